@@ -1,0 +1,228 @@
+//! `railwear contact …`: contact tables, equivalent conicity, creep forces.
+
+use super::emit;
+use super::profile::{builtin_rail, builtin_wheel};
+use anyhow::Context;
+use clap::{Args, Subcommand, ValueEnum};
+use railwear::contact::conicity::{KinematicWheelset, equivalent_conicity};
+use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
+use railwear::contact::fastsim::{FastsimParameters, TractionBound};
+use railwear::contact::geometry::{SearchParameters, Track, Wheelset};
+use railwear::contact::table::ContactTable;
+use railwear::csv::Table;
+use railwear::profile::{Profile, ProfileKind, import, rail::incline};
+use std::path::PathBuf;
+
+const SIGN_HELP: &str = "Sign convention: track y is positive to the left (looking in the direction of travel); \
+a lateral shift y > 0 moves the wheelset towards the LEFT rail, so the left wheel runs towards its flange. \
+Δr = r_left − r_right. Profile positions (y_wheel_mm, y_rail_mm) are in each profile's own frame, positive towards the field side.";
+
+#[derive(Debug, Subcommand)]
+pub enum ContactCommand {
+    /// Tabulate the rigid contact points of a wheelset over its lateral shift.
+    #[command(after_help = SIGN_HELP)]
+    Table {
+        #[command(flatten)]
+        pair: PairArgs,
+        #[command(flatten)]
+        range: RangeArgs,
+        /// Output CSV (standard output if absent).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// Equivalent conicity (EN 15302, kinematic integration of Δr) at one or more amplitudes.
+    #[command(after_help = SIGN_HELP)]
+    Conicity {
+        #[command(flatten)]
+        pair: PairArgs,
+        #[command(flatten)]
+        range: RangeArgs,
+        /// Amplitudes [mm] (half peak-to-peak), comma separated.
+        #[arg(long, value_delimiter = ',', num_args = 1.., default_value = "3")]
+        amplitude_mm: Vec<f64>,
+        /// Output CSV (standard output if absent).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// Creep forces for a batch of Hertzian patches.
+    ///
+    /// Input CSV columns: a_mm,b_mm,fn_n,mu,cksi,ceta,cphi_per_mm,g_mpa,nu
+    /// (a: semi-axis in the rolling direction). Output: the input columns
+    /// and fx_n,fy_n,mz_nmm,slip_fraction, in Kalker's sign convention
+    /// (forces on the wheel, F = −G·a·b·C11·ξ for small ξ).
+    Creep {
+        /// Input CSV of cases.
+        #[arg(long)]
+        input: PathBuf,
+        /// Output CSV (standard output if absent).
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// Tangential-contact method.
+        #[arg(long, value_enum, default_value = "fastsim")]
+        method: Method,
+        /// FASTSIM elements per strip (rolling direction).
+        #[arg(long, default_value_t = 30)]
+        nx: usize,
+        /// FASTSIM strips across the patch.
+        #[arg(long, default_value_t = 30)]
+        ny: usize,
+        /// FASTSIM traction bound.
+        #[arg(long, value_enum, default_value = "parabolic")]
+        bound: Bound,
+        /// Polach's adhesion-area reduction factor kA (1 = Polach 1999).
+        #[arg(long, default_value_t = 1.0)]
+        polach_ka: f64,
+        /// Polach's slip-area reduction factor kS (1 = Polach 1999).
+        #[arg(long, default_value_t = 1.0)]
+        polach_ks: f64,
+    },
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Method {
+    /// Kalker's simplified theory (FASTSIM).
+    Fastsim,
+    /// Kalker's linear theory.
+    Linear,
+    /// Shen–Hedrick–Elkins.
+    She,
+    /// Polach.
+    Polach,
+    /// F = −f·ε·[(f·ε/(μN))²+1]^(−1/2) (seed 000, eq. 1).
+    Eq1,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Bound {
+    /// μ·2N/(πab)·(1 − x²/a² − y²/b²).
+    Parabolic,
+    /// The Hertzian ellipsoid.
+    Elliptic,
+}
+
+/// The wheelset and track.
+#[derive(Debug, Args)]
+pub struct PairArgs {
+    /// Built-in wheel profile on both wheels.
+    #[arg(long, default_value = "s1002", conflicts_with = "wheel_file")]
+    wheel: String,
+    /// Measured wheel profile for both wheels (CSV y_mm,z_mm).
+    #[arg(long)]
+    wheel_file: Option<PathBuf>,
+    /// Built-in rail head on both rails.
+    #[arg(long, default_value = "uic60", conflicts_with = "rail_file")]
+    rail: String,
+    /// Measured rail profile for both rails (CSV y_mm,z_mm, upright; --inclination is applied).
+    #[arg(long)]
+    rail_file: Option<PathBuf>,
+    /// Rail inclination 1:N towards the track centre (0: upright).
+    #[arg(long, default_value_t = 40.0)]
+    inclination: f64,
+    /// Track gauge [mm], measured 14 mm below the top of rail.
+    #[arg(long, default_value_t = 1435.0)]
+    gauge_mm: f64,
+    /// Flange-back (back-to-back) spacing [mm].
+    #[arg(long, default_value_t = 1360.0)]
+    flange_back_mm: f64,
+    /// Nominal rolling radius at the taping line [mm].
+    #[arg(long, default_value_t = 460.0)]
+    wheel_radius_mm: f64,
+    /// A second contact point is reported when its gap is below this [mm].
+    #[arg(long, default_value_t = 0.05)]
+    two_point_gap_mm: f64,
+}
+
+/// The lateral-shift grid.
+#[derive(Debug, Args)]
+pub struct RangeArgs {
+    /// First lateral shift [mm].
+    #[arg(long, default_value_t = -10.0, allow_negative_numbers = true)]
+    y_from_mm: f64,
+    /// Last lateral shift [mm].
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    y_to_mm: f64,
+    /// Shift step [mm].
+    #[arg(long, default_value_t = 0.1)]
+    y_step_mm: f64,
+}
+
+impl PairArgs {
+    fn build(&self) -> anyhow::Result<(Wheelset, Track, SearchParameters)> {
+        let wheel: Profile = match &self.wheel_file {
+            Some(f) => import::read_csv(f, ProfileKind::Wheel)?,
+            None => builtin_wheel(&self.wheel)?,
+        };
+        let inclination = Some(self.inclination).filter(|&n| n != 0.0);
+        let rail = match &self.rail_file {
+            Some(f) => incline(&import::read_csv(f, ProfileKind::Rail)?, inclination)?,
+            None => builtin_rail(&self.rail, inclination)?,
+        };
+        let ws = Wheelset { left: wheel.clone(), right: wheel, flange_back_spacing: self.flange_back_mm * 1e-3, nominal_radius: self.wheel_radius_mm * 1e-3 };
+        let track = Track { left: rail.clone(), right: rail, gauge: self.gauge_mm * 1e-3 };
+        let params = SearchParameters { two_point_gap: self.two_point_gap_mm * 1e-3, ..SearchParameters::default() };
+        Ok((ws, track, params))
+    }
+}
+
+impl RangeArgs {
+    fn table(&self, pair: &PairArgs) -> anyhow::Result<ContactTable> {
+        let (ws, track, params) = pair.build()?;
+        Ok(ContactTable::build(&ws, &track, self.y_from_mm * 1e-3, self.y_to_mm * 1e-3, self.y_step_mm * 1e-3, params)?)
+    }
+}
+
+/// Column names of the creep input, in the order of `CreepInput`'s fields, with their unit factor to SI.
+const CREEP_COLUMNS: [(&str, f64); 9] =
+    [("a_mm", 1e-3), ("b_mm", 1e-3), ("fn_n", 1.0), ("mu", 1.0), ("cksi", 1.0), ("ceta", 1.0), ("cphi_per_mm", 1e3), ("g_mpa", 1e6), ("nu", 1.0)];
+
+fn creep(input: &PathBuf, method: CreepMethod) -> anyhow::Result<String> {
+    let text = std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
+    let file = input.display().to_string();
+    let table = Table::parse(&text, &file)?;
+    let idx = CREEP_COLUMNS.map(|(name, _)| table.column(name));
+    let idx: Vec<usize> = idx.into_iter().collect::<Result<_, _>>()?;
+    let mut out = format!("{},fx_n,fy_n,mz_nmm,slip_fraction\n", CREEP_COLUMNS.map(|c| c.0).join(","));
+    for row in table.rows() {
+        let mut v = [0.0; 9];
+        for (k, (&i, (name, scale))) in idx.iter().zip(CREEP_COLUMNS).enumerate() {
+            v[k] = table.number(row, i, name)? * scale;
+        }
+        let case = CreepInput { a: v[0], b: v[1], fn_: v[2], mu: v[3], cksi: v[4], ceta: v[5], cphi: v[6], g: v[7], nu: v[8] };
+        case.validate().with_context(|| format!("{file}:{}", row.0))?;
+        let f = method.evaluate(&case);
+        let fields: Vec<String> = idx.iter().map(|&i| row.1[i].to_string()).collect();
+        out.push_str(&format!("{},{:.6e},{:.6e},{:.6e},{:.6}\n", fields.join(","), f.fx, f.fy, f.mz * 1e3, f.slip_fraction));
+    }
+    Ok(out)
+}
+
+pub fn run(cmd: ContactCommand) -> anyhow::Result<()> {
+    match cmd {
+        ContactCommand::Table { pair, range, output } => emit(&range.table(&pair)?.to_csv(), output.as_deref()),
+        ContactCommand::Conicity { pair, range, amplitude_mm, output } => {
+            let table = range.table(&pair)?;
+            let dr = table.delta_r();
+            let mut out = String::from("amplitude_mm,equivalent_conicity\n");
+            for amp in amplitude_mm {
+                let c = equivalent_conicity(&dr, amp * 1e-3, KinematicWheelset::default()).with_context(|| format!("amplitude {amp} mm"))?;
+                out.push_str(&format!("{amp},{:.4}\n", c.conicity));
+            }
+            emit(&out, output.as_deref())
+        }
+        ContactCommand::Creep { input, output, method, nx, ny, bound, polach_ka, polach_ks } => {
+            anyhow::ensure!((1..=2000).contains(&nx) && (1..=2000).contains(&ny), "--nx and --ny must be between 1 and 2000 (got {nx} × {ny})");
+            let bound = match bound {
+                Bound::Parabolic => TractionBound::Parabolic,
+                Bound::Elliptic => TractionBound::Elliptic,
+            };
+            let method = match method {
+                Method::Fastsim => CreepMethod::Fastsim(FastsimParameters { nx, ny, bound }),
+                Method::Linear => CreepMethod::Linear,
+                Method::She => CreepMethod::ShenHedrickElkins,
+                Method::Polach => CreepMethod::Polach(PolachParameters { ka: polach_ka, ks: polach_ks }),
+                Method::Eq1 => CreepMethod::RootLaw,
+            };
+            emit(&creep(&input, method)?, output.as_deref())
+        }
+    }
+}

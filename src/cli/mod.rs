@@ -1,0 +1,46 @@
+//! Argument definitions and dispatch of the CLI's commands.
+
+mod contact;
+mod profile;
+
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::path::Path;
+
+/// Railway wheel and rail wear engine.
+#[derive(Debug, Parser)]
+#[command(name = "railwear", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Wheel and rail profiles: export, measure.
+    #[command(subcommand)]
+    Profile(profile::ProfileCommand),
+    /// Contact mechanics: contact tables, equivalent conicity, creep forces.
+    #[command(subcommand)]
+    Contact(contact::ContactCommand),
+}
+
+/// Runs one parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Profile(cmd) => profile::run(cmd),
+        Command::Contact(cmd) => contact::run(cmd),
+    }
+}
+
+/// Writes `text` to `path`, or to standard output when no path is given.
+fn emit(text: &str, path: Option<&Path>) -> anyhow::Result<()> {
+    use anyhow::Context;
+    match path {
+        Some(p) => std::fs::write(p, text).with_context(|| format!("writing {}", p.display())),
+        None => {
+            std::io::stdout().lock().write_all(text.as_bytes()).context("writing to standard output")?;
+            Ok(())
+        }
+    }
+}

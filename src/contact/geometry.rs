@@ -1,0 +1,426 @@
+//! Rigid-profile contact search of a wheelset on a track.
+//!
+//! For a lateral shift `y` (yaw zero) the wheelset roll `φ` and height are
+//! solved so that both wheels touch their rails: on each side the vertical
+//! gap between wheel and rail surfaces is minimised over the wheel profile
+//! (at the minimum the two surfaces share their tangent, so this is the
+//! rigid contact point), and `φ` is the root of `gap_left(φ) − gap_right(φ)`.
+//! A second local minimum of the gap whose value stays below a small
+//! threshold is reported as a second patch (tread and flange at once).
+//! Frames and signs: see `crate::contact`.
+
+use super::Side;
+use crate::error::{Error, Result, check_range};
+use crate::profile::measure::DATUM_FROM_FLANGE_BACK;
+use crate::profile::{Profile, ProfileKind};
+
+/// Depth below the top of rail at which the track gauge is measured [m] (EN 13848-1).
+pub const GAUGE_DEPTH: f64 = 0.014;
+
+/// A wheelset: its two wheel profiles and how they sit on the axle.
+#[derive(Debug, Clone)]
+pub struct Wheelset {
+    /// Left wheel profile (wheel frame: field side positive).
+    pub left: Profile,
+    /// Right wheel profile (wheel frame: field side positive).
+    pub right: Profile,
+    /// Flange-back spacing (back-to-back) [m]; 1.360 m for standard gauge.
+    pub flange_back_spacing: f64,
+    /// Nominal rolling radius at the taping line [m]; 0.46 m for a 920 mm wheel.
+    pub nominal_radius: f64,
+}
+
+/// A track cross-section: its two rail profiles (as inclined) and the gauge.
+#[derive(Debug, Clone)]
+pub struct Track {
+    /// Left rail profile (rail frame: field side positive), already inclined.
+    pub left: Profile,
+    /// Right rail profile (rail frame: field side positive), already inclined.
+    pub right: Profile,
+    /// Track gauge between the gauge faces, 14 mm below the top of rail [m]; 1.435 m standard.
+    pub gauge: f64,
+}
+
+/// Parameters of the contact search.
+#[derive(Debug, Clone, Copy)]
+pub struct SearchParameters {
+    /// A second local gap minimum below this [m] is reported as a second patch.
+    /// 0.05 mm is about the elastic approach of a Hertzian contact under a
+    /// 50–100 kN wheel load, so such a gap closes when the wheel is loaded.
+    pub two_point_gap: f64,
+    /// Roll angle convergence [rad].
+    pub roll_tolerance: f64,
+}
+
+impl Default for SearchParameters {
+    fn default() -> Self {
+        Self { two_point_gap: 5e-5, roll_tolerance: 1e-12 }
+    }
+}
+
+/// One contact point (patch centre) on one wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPoint {
+    /// Lateral position on the wheel profile [m] (wheel frame, field side positive).
+    pub y_wheel: f64,
+    /// Lateral position on the rail profile [m] (rail frame, field side positive).
+    pub y_rail: f64,
+    /// Lateral position in the track frame [m].
+    pub y_track: f64,
+    /// Rolling radius [m].
+    pub rolling_radius: f64,
+    /// Contact angle [rad]: slope of the common tangent, positive where it
+    /// rises towards the field side (tread ≈ 1/40, flange ≈ 70°).
+    pub contact_angle: f64,
+    /// Wheel curvature in the rolling direction [1/m] (cos δ / r, convex positive).
+    pub curv_wheel_long: f64,
+    /// Wheel lateral (profile) curvature [1/m], convex positive.
+    pub curv_wheel_lat: f64,
+    /// Rail curvature in the rolling direction [1/m] (zero on straight track).
+    pub curv_rail_long: f64,
+    /// Rail lateral (profile) curvature [1/m], convex positive.
+    pub curv_rail_lat: f64,
+    /// Vertical gap before loading [m]: zero at the touching point, positive at a second point.
+    pub gap: f64,
+}
+
+/// The contact of one wheel: the touching point and, in two-point contact, a second one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelContact {
+    /// The point where wheel and rail touch.
+    pub primary: ContactPoint,
+    /// A second point whose gap is below the two-point threshold.
+    pub secondary: Option<ContactPoint>,
+}
+
+/// The solved position of the wheelset and its contacts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelsetContact {
+    /// Lateral shift [m], positive towards the left rail.
+    pub y: f64,
+    /// Roll angle [rad], positive lifting the left wheel.
+    pub roll: f64,
+    /// Height of the axle centre above the plane of the rail tops [m].
+    pub axle_height: f64,
+    /// Left wheel contact.
+    pub left: WheelContact,
+    /// Right wheel contact.
+    pub right: WheelContact,
+}
+
+impl WheelsetContact {
+    /// Contact of one side.
+    pub fn side(&self, side: Side) -> &WheelContact {
+        match side {
+            Side::Left => &self.left,
+            Side::Right => &self.right,
+        }
+    }
+
+    /// Rolling-radius difference r_left − r_right [m] at the touching points.
+    pub fn delta_r(&self) -> f64 {
+        self.left.primary.rolling_radius - self.right.primary.rolling_radius
+    }
+}
+
+/// Coarse-scan lookup step of the rail height [m].
+const RAIL_TABLE_STEP: f64 = 2e-5;
+
+/// One side's wheel and rail, prepared for fast gap evaluation.
+struct SideGeometry<'a> {
+    sign: f64,
+    wheel: &'a Profile,
+    rail: &'a Profile,
+    /// Lateral position of the taping line on the axle [m].
+    wheel_offset: f64,
+    /// Track y of the rail frame origin [m] (signed).
+    rail_origin: f64,
+    /// Height of the top of rail in the rail frame [m].
+    rail_top: f64,
+    /// Rail height sampled every RAIL_TABLE_STEP from `rail_y0`, for the coarse scan.
+    rail_table: Vec<f64>,
+    rail_y0: f64,
+    /// Wheel knots: (t, y, z).
+    wheel_knots: Vec<(f64, f64, f64)>,
+}
+
+/// The position of the rail's gauge point: (y, top) in the rail frame.
+fn gauge_point(rail: &Profile) -> Result<(f64, f64)> {
+    let pts = rail.points();
+    let (i_top, top) = pts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
+        .map(|(i, p)| (i, p.1))
+        .expect("profiles have points");
+    let level = top - GAUGE_DEPTH;
+    let k = (0..i_top).rev().find(|&k| pts[k].1 <= level).ok_or_else(|| Error::Profile {
+        source_name: rail.name().to_string(),
+        message: "the gauge side does not reach 14 mm below the top of rail, where the gauge is measured".into(),
+    })?;
+    let (mut lo, mut hi) = (pts[k].0, pts[k + 1].0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if rail.z_at(mid).unwrap_or(f64::NEG_INFINITY) <= level {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((0.5 * (lo + hi), top))
+}
+
+impl<'a> SideGeometry<'a> {
+    fn new(side: Side, wheelset: &'a Wheelset, track: &'a Track) -> Result<Self> {
+        let (wheel, rail) = match side {
+            Side::Left => (&wheelset.left, &track.left),
+            Side::Right => (&wheelset.right, &track.right),
+        };
+        if wheel.kind() != ProfileKind::Wheel || rail.kind() != ProfileKind::Rail {
+            return Err(Error::Profile {
+                source_name: format!("{} / {}", wheel.name(), rail.name()),
+                message: "expected a wheel profile on the wheelset and a rail profile on the track".into(),
+            });
+        }
+        let (y_gauge, rail_top) = gauge_point(rail)?;
+        let (ry0, ry1) = rail.spline().y_range();
+        let n = ((ry1 - ry0) / RAIL_TABLE_STEP).floor() as usize;
+        let rail_table = (0..=n).map(|k| rail.z_at(ry0 + k as f64 * RAIL_TABLE_STEP).unwrap_or(f64::NEG_INFINITY)).collect();
+        let spline = wheel.spline();
+        let wheel_knots = spline.knots().iter().zip(wheel.points()).map(|(&t, &(y, z))| (t, y, z)).collect();
+        Ok(Self {
+            sign: side.sign(),
+            wheel,
+            rail,
+            wheel_offset: 0.5 * wheelset.flange_back_spacing + DATUM_FROM_FLANGE_BACK,
+            rail_origin: side.sign() * (0.5 * track.gauge - y_gauge),
+            rail_top,
+            rail_table,
+            rail_y0: ry0,
+            wheel_knots,
+        })
+    }
+
+    /// Track position (Y, Z) of a wheel profile point for shift `y`, roll `(sin, cos)`, axle at z = 0.
+    #[inline]
+    fn wheel_to_track(&self, yw: f64, zw: f64, r0: f64, y: f64, (s, c): (f64, f64)) -> (f64, f64) {
+        let lat = self.sign * (self.wheel_offset + yw);
+        let vert = -(r0 + zw);
+        (y + lat * c - vert * s, lat * s + vert * c)
+    }
+
+    /// Rail frame y of a track Y.
+    #[inline]
+    fn rail_y(&self, track_y: f64) -> f64 {
+        self.sign * (track_y - self.rail_origin)
+    }
+
+    /// Rail surface height in the track frame from the lookup table (coarse scan).
+    #[inline]
+    fn rail_height_fast(&self, track_y: f64) -> f64 {
+        let u = (self.rail_y(track_y) - self.rail_y0) / RAIL_TABLE_STEP;
+        if !(u >= 0.0) || u >= (self.rail_table.len() - 1) as f64 {
+            return f64::NEG_INFINITY;
+        }
+        let k = u as usize;
+        let f = u - k as f64;
+        self.rail_table[k] * (1.0 - f) + self.rail_table[k + 1] * f - self.rail_top
+    }
+
+    /// Exact vertical gap at wheel parameter `t`; +∞ where the wheel point is beyond the rail.
+    fn gap_exact(&self, t: f64, r0: f64, y: f64, sc: (f64, f64)) -> f64 {
+        let p = self.wheel.spline().at(t);
+        let (ty, tz) = self.wheel_to_track(p.y, p.z, r0, y, sc);
+        match self.rail.z_at(self.rail_y(ty)) {
+            Some(zr) => tz - (zr - self.rail_top),
+            None => f64::INFINITY,
+        }
+    }
+
+    /// Coarse gaps at every wheel knot.
+    fn coarse_gaps(&self, r0: f64, y: f64, sc: (f64, f64), out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.wheel_knots.iter().map(|&(_, yw, zw)| {
+            let (ty, tz) = self.wheel_to_track(yw, zw, r0, y, sc);
+            tz - self.rail_height_fast(ty)
+        }));
+    }
+
+    /// Golden-section refinement of a gap minimum bracketed by knots `k−1 … k+1`.
+    fn refine(&self, k: usize, r0: f64, y: f64, sc: (f64, f64)) -> (f64, f64) {
+        let last = self.wheel_knots.len() - 1;
+        let (mut lo, mut hi) = (self.wheel_knots[k.saturating_sub(1)].0, self.wheel_knots[(k + 1).min(last)].0);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let mut t1 = hi - g * (hi - lo);
+        let mut t2 = lo + g * (hi - lo);
+        let mut f1 = self.gap_exact(t1, r0, y, sc);
+        let mut f2 = self.gap_exact(t2, r0, y, sc);
+        while hi - lo > 1e-11 {
+            if f1 < f2 {
+                hi = t2;
+                t2 = t1;
+                f2 = f1;
+                t1 = hi - g * (hi - lo);
+                f1 = self.gap_exact(t1, r0, y, sc);
+            } else {
+                lo = t1;
+                t1 = t2;
+                f1 = f2;
+                t2 = lo + g * (hi - lo);
+                f2 = self.gap_exact(t2, r0, y, sc);
+            }
+        }
+        let t = 0.5 * (lo + hi);
+        (t, self.gap_exact(t, r0, y, sc))
+    }
+
+    /// Index of the smallest finite coarse gap.
+    fn coarse_min(gaps: &[f64]) -> Option<usize> {
+        gaps.iter().enumerate().filter(|g| g.1.is_finite()).min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i)
+    }
+
+    /// Minimum gap (refined) for a roll angle.
+    fn min_gap(&self, r0: f64, y: f64, roll: f64, scratch: &mut Vec<f64>) -> Result<(f64, f64)> {
+        let sc = roll.sin_cos();
+        self.coarse_gaps(r0, y, sc, scratch);
+        let k = Self::coarse_min(scratch).ok_or_else(|| Error::NoContact(format!("the wheel does not overlap its rail laterally at y = {:.2} mm", y * 1e3)))?;
+        Ok(self.refine(k, r0, y, sc))
+    }
+
+    /// The contact point at wheel parameter `t` with the given gap.
+    fn point(&self, t: f64, gap: f64, r0: f64, y: f64, roll: f64) -> ContactPoint {
+        let w = self.wheel.spline().at(t);
+        let (ty, _) = self.wheel_to_track(w.y, w.z, r0, y, roll.sin_cos());
+        let y_rail = self.rail_y(ty);
+        let r = self.rail.spline().at_y(y_rail).expect("contact lies on the rail");
+        let rolling_radius = r0 + w.z;
+        // Wheel surface slope towards the field side is −dF/dy (the wheel's z is radial).
+        let wheel_angle = (-w.dz).atan2(w.dy);
+        ContactPoint {
+            y_wheel: w.y,
+            y_rail,
+            y_track: ty,
+            rolling_radius,
+            contact_angle: r.dz.atan2(r.dy),
+            curv_wheel_long: wheel_angle.cos() / rolling_radius,
+            curv_wheel_lat: -w.curvature(),
+            curv_rail_long: 0.0,
+            curv_rail_lat: -r.curvature(),
+            gap,
+        }
+    }
+
+    /// Primary and (if close) secondary contact at the solved roll, for gap offset `gap0`.
+    fn contact(&self, r0: f64, y: f64, roll: f64, params: &SearchParameters, scratch: &mut Vec<f64>) -> Result<WheelContact> {
+        let sc = roll.sin_cos();
+        self.coarse_gaps(r0, y, sc, scratch);
+        let gaps = scratch.clone();
+        let k0 = Self::coarse_min(&gaps).ok_or_else(|| Error::NoContact(format!("no overlap at y = {:.2} mm", y * 1e3)))?;
+        let (t0, g0) = self.refine(k0, r0, y, sc);
+        // The best other local minimum, separated from the primary by a real ridge.
+        let mut best: Option<usize> = None;
+        for k in 1..gaps.len() - 1 {
+            let is_min = gaps[k].is_finite() && gaps[k] <= gaps[k - 1] && gaps[k] < gaps[k + 1];
+            if !is_min || k.abs_diff(k0) < 2 {
+                continue;
+            }
+            let (a, b) = if k < k0 { (k, k0) } else { (k0, k) };
+            let ridge = gaps[a..=b].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if ridge > gaps[k] + 1e-6 && best.is_none_or(|j| gaps[k] < gaps[j]) {
+                best = Some(k);
+            }
+        }
+        let secondary = best.and_then(|k| {
+            let (t1, g1) = self.refine(k, r0, y, sc);
+            (g1 - g0 < params.two_point_gap).then(|| self.point(t1, g1 - g0, r0, y, roll))
+        });
+        Ok(WheelContact { primary: self.point(t0, 0.0, r0, y, roll), secondary })
+    }
+}
+
+/// The contact search for one wheelset on one track, set up once and
+/// evaluated for many lateral shifts.
+pub struct ContactSearch<'a> {
+    wheelset: &'a Wheelset,
+    sides: [SideGeometry<'a>; 2],
+    params: SearchParameters,
+}
+
+impl<'a> ContactSearch<'a> {
+    /// Prepares the search (gauge points, lookup tables).
+    pub fn new(wheelset: &'a Wheelset, track: &'a Track, params: SearchParameters) -> Result<Self> {
+        check_range("gauge [m]", track.gauge, 0.5, 2.0, "a track gauge between 0.5 and 2 m")?;
+        check_range("flange-back spacing [m]", wheelset.flange_back_spacing, 0.4, 2.0, "a back-to-back between 0.4 and 2 m")?;
+        check_range("nominal wheel radius [m]", wheelset.nominal_radius, 0.1, 1.0, "a radius between 0.1 and 1 m")?;
+        Ok(Self { wheelset, sides: [SideGeometry::new(Side::Left, wheelset, track)?, SideGeometry::new(Side::Right, wheelset, track)?], params })
+    }
+
+    /// Solves the wheelset position and contacts at lateral shift `y` [m].
+    pub fn solve(&self, y: f64) -> Result<WheelsetContact> {
+        let r0 = self.wheelset.nominal_radius;
+        let mut scratch = Vec::new();
+        let [left, right] = &self.sides;
+        let mut f = |roll: f64| -> Result<(f64, f64)> {
+            let (_, gl) = left.min_gap(r0, y, roll, &mut scratch)?;
+            let (_, gr) = right.min_gap(r0, y, roll, &mut scratch)?;
+            Ok((gl - gr, gl))
+        };
+        // Bracket the root of gap_left − gap_right (increasing in roll) and
+        // refine by the Illinois variant of regula falsi.
+        let half_track = 0.5 * (left.wheel_offset + right.wheel_offset);
+        let (f0, _) = f(0.0)?;
+        let step = (-f0 / (2.0 * half_track)).abs().max(1e-6) * 1.5;
+        let (mut a, mut fa, mut b, mut fb) = if f0 < 0.0 { (0.0, f0, step, f(step)?.0) } else { (-step, f(-step)?.0, 0.0, f0) };
+        let mut widen = 0;
+        while fa > 0.0 || fb < 0.0 {
+            widen += 1;
+            if widen > 40 {
+                return Err(Error::NoContact(format!("no roll angle puts both wheels on their rails at y = {:.2} mm", y * 1e3)));
+            }
+            let w = b - a;
+            if fa > 0.0 {
+                a -= w;
+                fa = f(a)?.0;
+            }
+            if fb < 0.0 {
+                b += w;
+                fb = f(b)?.0;
+            }
+        }
+        let mut side_kept = 0i32;
+        let mut roll = 0.5 * (a + b);
+        for _ in 0..200 {
+            roll = (a * fb - b * fa) / (fb - fa);
+            let (fr, _) = f(roll)?;
+            if fr == 0.0 || (b - a).abs() < self.params.roll_tolerance {
+                break;
+            }
+            if fr < 0.0 {
+                a = roll;
+                fa = fr;
+                if side_kept == -1 {
+                    fb *= 0.5;
+                }
+                side_kept = -1;
+            } else {
+                b = roll;
+                fb = fr;
+                if side_kept == 1 {
+                    fa *= 0.5;
+                }
+                side_kept = 1;
+            }
+            if fr.abs() < 1e-13 {
+                break;
+            }
+        }
+        let (_, gl) = f(roll)?;
+        Ok(WheelsetContact {
+            y,
+            roll,
+            axle_height: -gl,
+            left: left.contact(r0, y, roll, &self.params, &mut scratch)?,
+            right: right.contact(r0, y, roll, &self.params, &mut scratch)?,
+        })
+    }
+}

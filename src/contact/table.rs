@@ -1,0 +1,95 @@
+//! Contact tables: the contact search tabulated over the wheelset lateral
+//! shift, interpolated by the dynamics, with the rolling-radius difference
+//! Δr(y) = r_left − r_right that the equivalent conicity is computed from.
+
+use super::Side;
+use super::geometry::{ContactPoint, ContactSearch, SearchParameters, Track, Wheelset, WheelsetContact};
+use crate::error::{Error, Result};
+
+/// Contacts of a wheelset on a track at evenly spaced lateral shifts.
+#[derive(Debug, Clone)]
+pub struct ContactTable {
+    y0: f64,
+    step: f64,
+    rows: Vec<WheelsetContact>,
+}
+
+impl ContactTable {
+    /// Tabulates the contact for shifts `y_from ..= y_to` [m] every `step` [m].
+    pub fn build(wheelset: &Wheelset, track: &Track, y_from: f64, y_to: f64, step: f64, params: SearchParameters) -> Result<Self> {
+        if !(step > 0.0) || !(y_to >= y_from) || !y_from.is_finite() || !y_to.is_finite() {
+            return Err(Error::Parameter { name: "lateral shift range [m]", value: step, expected: "y_from ≤ y_to and a positive step" });
+        }
+        let n = ((y_to - y_from) / step + 1e-9).floor() as usize;
+        if n > 1_000_000 {
+            return Err(Error::Parameter { name: "lateral shift step [m]", value: step, expected: "at most 10⁶ shifts in the range" });
+        }
+        let search = ContactSearch::new(wheelset, track, params)?;
+        let rows = (0..=n).map(|k| search.solve(y_from + k as f64 * step)).collect::<Result<Vec<_>>>()?;
+        Ok(Self { y0: y_from, step, rows })
+    }
+
+    /// The tabulated rows, in increasing shift.
+    pub fn rows(&self) -> &[WheelsetContact] {
+        &self.rows
+    }
+
+    /// The rolling-radius difference Δr(y) [m] at each tabulated shift [m].
+    pub fn delta_r(&self) -> Vec<(f64, f64)> {
+        self.rows.iter().map(|r| (r.y, r.delta_r())).collect()
+    }
+
+    /// The primary contact of one side at shift `y` [m], linearly
+    /// interpolated between the tabulated shifts (clamped to the table).
+    /// Across a jump of the contact point (tread to flange) the values are
+    /// blended over one table step.
+    pub fn primary_at(&self, y: f64, side: Side) -> ContactPoint {
+        let u = ((y - self.y0) / self.step).clamp(0.0, (self.rows.len() - 1) as f64);
+        let k = (u.floor() as usize).min(self.rows.len().saturating_sub(2));
+        let f = u - k as f64;
+        let a = &self.rows[k].side(side).primary;
+        let Some(next) = self.rows.get(k + 1) else { return *a };
+        let b = &next.side(side).primary;
+        let l = |p: f64, q: f64| p + f * (q - p);
+        ContactPoint {
+            y_wheel: l(a.y_wheel, b.y_wheel),
+            y_rail: l(a.y_rail, b.y_rail),
+            y_track: l(a.y_track, b.y_track),
+            rolling_radius: l(a.rolling_radius, b.rolling_radius),
+            contact_angle: l(a.contact_angle, b.contact_angle),
+            curv_wheel_long: l(a.curv_wheel_long, b.curv_wheel_long),
+            curv_wheel_lat: l(a.curv_wheel_lat, b.curv_wheel_lat),
+            curv_rail_long: l(a.curv_rail_long, b.curv_rail_long),
+            curv_rail_lat: l(a.curv_rail_lat, b.curv_rail_lat),
+            gap: 0.0,
+        }
+    }
+
+    /// The table as CSV, one row per (shift, side, patch):
+    /// `y_mm,side,patch,y_wheel_mm,y_rail_mm,rolling_radius_mm,contact_angle_rad,curv_wheel_lat_per_m,curv_rail_lat_per_m,delta_r_mm`.
+    /// Patch 0 is the touching point, patch 1 a second point within the two-point gap.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("y_mm,side,patch,y_wheel_mm,y_rail_mm,rolling_radius_mm,contact_angle_rad,curv_wheel_lat_per_m,curv_rail_lat_per_m,delta_r_mm\n");
+        for row in &self.rows {
+            for side in Side::BOTH {
+                let c = row.side(side);
+                for (patch, p) in std::iter::once(&c.primary).chain(c.secondary.as_ref()).enumerate() {
+                    out.push_str(&format!(
+                        "{:.4},{},{},{:.4},{:.4},{:.4},{:.6},{:.4},{:.4},{:.5}\n",
+                        row.y * 1e3,
+                        side.name(),
+                        patch,
+                        p.y_wheel * 1e3,
+                        p.y_rail * 1e3,
+                        p.rolling_radius * 1e3,
+                        p.contact_angle,
+                        p.curv_wheel_lat,
+                        p.curv_rail_lat,
+                        row.delta_r() * 1e3
+                    ));
+                }
+            }
+        }
+        out
+    }
+}

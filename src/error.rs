@@ -1,0 +1,62 @@
+//! Typed errors of the library. Every variant names what was wrong, where,
+//! and what was expected, so the CLI can report it without a backtrace.
+
+use std::path::PathBuf;
+
+/// Errors the library reports instead of panicking or returning NaN.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// A value in an input file is malformed or out of range.
+    #[error("{file}:{line}: field `{field}`: {message}")]
+    Input {
+        /// The file (or `<stdin>`, `<built-in>`).
+        file: String,
+        /// 1-based line number (0 when the problem is with the file as a whole).
+        line: usize,
+        /// The column or quantity.
+        field: String,
+        /// What was found and what was expected.
+        message: String,
+    },
+    /// A profile is unusable (too short, non-monotone, self-intersecting).
+    #[error("profile {source_name}: {message}")]
+    Profile {
+        /// Where the profile came from.
+        source_name: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A parameter is out of its physical range.
+    #[error("parameter `{name}` = {value}: expected {expected}")]
+    Parameter {
+        /// The parameter's name, with its unit.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The range or condition it must satisfy.
+        expected: &'static str,
+    },
+    /// The wheel and rail profiles do not meet for this wheelset position.
+    #[error("no contact: {0}")]
+    NoContact(String),
+}
+
+/// Result with the library's error.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that a parameter is finite and inside `[lo, hi]`.
+pub fn check_range(name: &'static str, value: f64, lo: f64, hi: f64, expected: &'static str) -> Result<f64> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(Error::Parameter { name, value, expected })
+    }
+}

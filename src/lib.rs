@@ -1,0 +1,17 @@
+//! **railwear** — railway wheel and rail wear prediction for whole fleets.
+//!
+//! The pipeline, stage by stage (each a module):
+//! - [`profile`]: wheel and rail profiles (S1002, 60E1/54E1, measured CSV),
+//!   their splines and the workshop measurement Sd, Sh, qR;
+//! - [`contact`]: contact geometry and tables, equivalent conicity, Hertz,
+//!   Kalker, saturated creep-force laws and FASTSIM.
+//!
+//! Units are SI inside the engine (m, N, s, rad, Pa); millimetres appear
+//! only in profile files and reports.
+
+pub mod contact;
+pub mod csv;
+pub mod error;
+pub mod profile;
+
+pub use error::{Error, Result};
