@@ -12,12 +12,18 @@ use std::collections::BTreeMap;
 
 #[test]
 fn annex_e_reference_cases() {
-    let Some(dir) = reference::reference_dir() else { return };
+    let Some(dir) = reference::reference_dir() else {
+        return;
+    };
     let dr_text = std::fs::read_to_string(dir.join("en15302_annexE_delta_r.csv")).unwrap();
-    let ref_text = std::fs::read_to_string(dir.join("en15302_annexE_reference_conicity.csv")).unwrap();
+    let ref_text =
+        std::fs::read_to_string(dir.join("en15302_annexE_reference_conicity.csv")).unwrap();
     let mut functions: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     for r in reference::csv_rows(&dr_text) {
-        functions.entry(r[0].clone()).or_default().push((r[1].parse::<f64>().unwrap() * 1e-3, r[2].parse::<f64>().unwrap() * 1e-3));
+        functions.entry(r[0].clone()).or_default().push((
+            r[1].parse::<f64>().unwrap() * 1e-3,
+            r[2].parse::<f64>().unwrap() * 1e-3,
+        ));
     }
     let mut checked = 0;
     let mut skipped = 0;
@@ -25,11 +31,18 @@ fn annex_e_reference_cases() {
     for r in reference::csv_rows(&ref_text) {
         let case = &r[0];
         let amp: f64 = r[1].parse().unwrap();
-        let (reference, upper, lower): (f64, f64, f64) = (r[2].parse().unwrap(), r[3].parse().unwrap(), r[4].parse().unwrap());
+        let (reference, upper, lower): (f64, f64, f64) = (
+            r[2].parse().unwrap(),
+            r[3].parse().unwrap(),
+            r[4].parse().unwrap(),
+        );
         let dr = &functions[case];
         let Ok(c) = equivalent_conicity(dr, amp * 1e-3, KinematicWheelset::default()) else {
             // The tabulated Δr ends near ±7 mm; larger oscillations need data the benchmark does not give.
-            assert!(amp > 5.0, "{case} at {amp} mm should lie inside the tabulated Δr");
+            assert!(
+                amp > 5.0,
+                "{case} at {amp} mm should lie inside the tabulated Δr"
+            );
             skipped += 1;
             continue;
         };
@@ -41,7 +54,9 @@ fn annex_e_reference_cases() {
         worst = worst.max((c.conicity - reference).abs());
         checked += 1;
     }
-    println!("{checked} Annex E points inside the tolerance band ({skipped} beyond the tabulated Δr); largest |γe − ref| = {worst:.4}");
+    println!(
+        "{checked} Annex E points inside the tolerance band ({skipped} beyond the tabulated Δr); largest |γe − ref| = {worst:.4}"
+    );
     // Beyond the standard's band: the references are rounded to 0.001 and
     // this integration meets them within 0.0062 (E5, 1.5 mm); 0.008 guards it.
     assert!(worst < 0.008, "largest deviation {worst:.4}");

@@ -157,9 +157,21 @@ impl PairArgs {
             Some(f) => incline(&import::read_csv(f, ProfileKind::Rail)?, inclination)?,
             None => builtin_rail(&self.rail, inclination)?,
         };
-        let ws = Wheelset { left: wheel.clone(), right: wheel, flange_back_spacing: self.flange_back_mm * 1e-3, nominal_radius: self.wheel_radius_mm * 1e-3 };
-        let track = Track { left: rail.clone(), right: rail, gauge: self.gauge_mm * 1e-3 };
-        let params = SearchParameters { two_point_gap: self.two_point_gap_mm * 1e-3, ..SearchParameters::default() };
+        let ws = Wheelset {
+            left: wheel.clone(),
+            right: wheel,
+            flange_back_spacing: self.flange_back_mm * 1e-3,
+            nominal_radius: self.wheel_radius_mm * 1e-3,
+        };
+        let track = Track {
+            left: rail.clone(),
+            right: rail,
+            gauge: self.gauge_mm * 1e-3,
+        };
+        let params = SearchParameters {
+            two_point_gap: self.two_point_gap_mm * 1e-3,
+            ..SearchParameters::default()
+        };
         Ok((ws, track, params))
     }
 }
@@ -167,50 +179,110 @@ impl PairArgs {
 impl RangeArgs {
     fn table(&self, pair: &PairArgs) -> anyhow::Result<ContactTable> {
         let (ws, track, params) = pair.build()?;
-        Ok(ContactTable::build(&ws, &track, self.y_from_mm * 1e-3, self.y_to_mm * 1e-3, self.y_step_mm * 1e-3, params)?)
+        Ok(ContactTable::build(
+            &ws,
+            &track,
+            self.y_from_mm * 1e-3,
+            self.y_to_mm * 1e-3,
+            self.y_step_mm * 1e-3,
+            params,
+        )?)
     }
 }
 
 /// Column names of the creep input, in the order of `CreepInput`'s fields, with their unit factor to SI.
-const CREEP_COLUMNS: [(&str, f64); 9] =
-    [("a_mm", 1e-3), ("b_mm", 1e-3), ("fn_n", 1.0), ("mu", 1.0), ("cksi", 1.0), ("ceta", 1.0), ("cphi_per_mm", 1e3), ("g_mpa", 1e6), ("nu", 1.0)];
+const CREEP_COLUMNS: [(&str, f64); 9] = [
+    ("a_mm", 1e-3),
+    ("b_mm", 1e-3),
+    ("fn_n", 1.0),
+    ("mu", 1.0),
+    ("cksi", 1.0),
+    ("ceta", 1.0),
+    ("cphi_per_mm", 1e3),
+    ("g_mpa", 1e6),
+    ("nu", 1.0),
+];
 
 fn creep(input: &PathBuf, method: CreepMethod) -> anyhow::Result<String> {
-    let text = std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
+    let text =
+        std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
     let file = input.display().to_string();
     let table = Table::parse(&text, &file)?;
     let idx = CREEP_COLUMNS.map(|(name, _)| table.column(name));
     let idx: Vec<usize> = idx.into_iter().collect::<Result<_, _>>()?;
-    let mut out = format!("{},fx_n,fy_n,mz_nmm,slip_fraction\n", CREEP_COLUMNS.map(|c| c.0).join(","));
+    let mut out = format!(
+        "{},fx_n,fy_n,mz_nmm,slip_fraction\n",
+        CREEP_COLUMNS.map(|c| c.0).join(",")
+    );
     for row in table.rows() {
         let mut v = [0.0; 9];
         for (k, (&i, (name, scale))) in idx.iter().zip(CREEP_COLUMNS).enumerate() {
             v[k] = table.number(row, i, name)? * scale;
         }
-        let case = CreepInput { a: v[0], b: v[1], fn_: v[2], mu: v[3], cksi: v[4], ceta: v[5], cphi: v[6], g: v[7], nu: v[8] };
-        case.validate().with_context(|| format!("{file}:{}", row.0))?;
+        let case = CreepInput {
+            a: v[0],
+            b: v[1],
+            fn_: v[2],
+            mu: v[3],
+            cksi: v[4],
+            ceta: v[5],
+            cphi: v[6],
+            g: v[7],
+            nu: v[8],
+        };
+        case.validate()
+            .with_context(|| format!("{file}:{}", row.0))?;
         let f = method.evaluate(&case);
         let fields: Vec<String> = idx.iter().map(|&i| row.1[i].to_string()).collect();
-        out.push_str(&format!("{},{:.6e},{:.6e},{:.6e},{:.6}\n", fields.join(","), f.fx, f.fy, f.mz * 1e3, f.slip_fraction));
+        out.push_str(&format!(
+            "{},{:.6e},{:.6e},{:.6e},{:.6}\n",
+            fields.join(","),
+            f.fx,
+            f.fy,
+            f.mz * 1e3,
+            f.slip_fraction
+        ));
     }
     Ok(out)
 }
 
 pub fn run(cmd: ContactCommand) -> anyhow::Result<()> {
     match cmd {
-        ContactCommand::Table { pair, range, output } => emit(&range.table(&pair)?.to_csv(), output.as_deref()),
-        ContactCommand::Conicity { pair, range, amplitude_mm, output } => {
+        ContactCommand::Table {
+            pair,
+            range,
+            output,
+        } => emit(&range.table(&pair)?.to_csv(), output.as_deref()),
+        ContactCommand::Conicity {
+            pair,
+            range,
+            amplitude_mm,
+            output,
+        } => {
             let table = range.table(&pair)?;
             let dr = table.delta_r();
             let mut out = String::from("amplitude_mm,equivalent_conicity\n");
             for amp in amplitude_mm {
-                let c = equivalent_conicity(&dr, amp * 1e-3, KinematicWheelset::default()).with_context(|| format!("amplitude {amp} mm"))?;
+                let c = equivalent_conicity(&dr, amp * 1e-3, KinematicWheelset::default())
+                    .with_context(|| format!("amplitude {amp} mm"))?;
                 out.push_str(&format!("{amp},{:.4}\n", c.conicity));
             }
             emit(&out, output.as_deref())
         }
-        ContactCommand::Creep { input, output, method, nx, ny, bound, polach_ka, polach_ks } => {
-            anyhow::ensure!((1..=2000).contains(&nx) && (1..=2000).contains(&ny), "--nx and --ny must be between 1 and 2000 (got {nx} × {ny})");
+        ContactCommand::Creep {
+            input,
+            output,
+            method,
+            nx,
+            ny,
+            bound,
+            polach_ka,
+            polach_ks,
+        } => {
+            anyhow::ensure!(
+                (1..=2000).contains(&nx) && (1..=2000).contains(&ny),
+                "--nx and --ny must be between 1 and 2000 (got {nx} × {ny})"
+            );
             let bound = match bound {
                 Bound::Parabolic => TractionBound::Parabolic,
                 Bound::Elliptic => TractionBound::Elliptic,
@@ -219,7 +291,10 @@ pub fn run(cmd: ContactCommand) -> anyhow::Result<()> {
                 Method::Fastsim => CreepMethod::Fastsim(FastsimParameters { nx, ny, bound }),
                 Method::Linear => CreepMethod::Linear,
                 Method::She => CreepMethod::ShenHedrickElkins,
-                Method::Polach => CreepMethod::Polach(PolachParameters { ka: polach_ka, ks: polach_ks }),
+                Method::Polach => CreepMethod::Polach(PolachParameters {
+                    ka: polach_ka,
+                    ks: polach_ks,
+                }),
                 Method::Eq1 => CreepMethod::RootLaw,
             };
             emit(&creep(&input, method)?, output.as_deref())

@@ -39,7 +39,10 @@ fn emit(text: &str, path: Option<&Path>) -> anyhow::Result<()> {
     match path {
         Some(p) => std::fs::write(p, text).with_context(|| format!("writing {}", p.display())),
         None => {
-            std::io::stdout().lock().write_all(text.as_bytes()).context("writing to standard output")?;
+            std::io::stdout()
+                .lock()
+                .write_all(text.as_bytes())
+                .context("writing to standard output")?;
             Ok(())
         }
     }

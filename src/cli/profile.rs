@@ -53,19 +53,30 @@ pub enum Kind {
 pub fn builtin_wheel(name: &str) -> anyhow::Result<Profile> {
     match name.to_ascii_lowercase().as_str() {
         "s1002" => Ok(s1002::s1002()),
-        other => bail!("unknown wheel profile `{other}`; expected `s1002` (or give a measured profile with a file option)"),
+        other => bail!(
+            "unknown wheel profile `{other}`; expected `s1002` (or give a measured profile with a file option)"
+        ),
     }
 }
 
 /// A built-in rail head by name, inclined 1:`inclination` (0 or none: upright).
 pub fn builtin_rail(name: &str, inclination: Option<f64>) -> anyhow::Result<Profile> {
-    let head = RailHead::from_name(name).with_context(|| format!("unknown rail profile `{name}`; expected `uic60` (60e1) or `uic54` (54e1)"))?;
+    let head = RailHead::from_name(name).with_context(|| {
+        format!("unknown rail profile `{name}`; expected `uic60` (60e1) or `uic54` (54e1)")
+    })?;
     Ok(head.inclined(inclination.filter(|&n| n != 0.0))?)
 }
 
 pub fn run(cmd: ProfileCommand) -> anyhow::Result<()> {
     match cmd {
-        ProfileCommand::Export { wheel, rail, file, inclination, kind, output } => {
+        ProfileCommand::Export {
+            wheel,
+            rail,
+            file,
+            inclination,
+            kind,
+            output,
+        } => {
             let profile = match (wheel, rail, file) {
                 (Some(w), _, _) => builtin_wheel(&w)?,
                 (None, Some(r), _) => builtin_rail(&r, inclination)?,
@@ -88,7 +99,15 @@ pub fn run(cmd: ProfileCommand) -> anyhow::Result<()> {
                 (None, None) => bail!("give --wheel or --file"),
             };
             let m = measure::measure(&profile)?;
-            super::emit(&format!("sd_mm,sh_mm,qr_mm\n{:.3},{:.3},{:.3}\n", m.sd * 1e3, m.sh * 1e3, m.qr * 1e3), None)
+            super::emit(
+                &format!(
+                    "sd_mm,sh_mm,qr_mm\n{:.3},{:.3},{:.3}\n",
+                    m.sd * 1e3,
+                    m.sh * 1e3,
+                    m.qr * 1e3
+                ),
+                None,
+            )
         }
     }
 }

@@ -64,7 +64,10 @@ fn half_period(dr: &DeltaR, y2: f64, k: f64, step: f64) -> Option<(f64, f64)> {
         let a2 = acc(y + 0.5 * h * v)?;
         let a3 = acc(y + 0.5 * h * v + 0.25 * h * h * a1)?;
         let a4 = acc(y + h * v + 0.5 * h * h * a2)?;
-        Some((y + h * v + h * h * (a1 + a2 + a3) / 6.0, v + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0))
+        Some((
+            y + h * v + h * h * (a1 + a2 + a3) / 6.0,
+            v + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0,
+        ))
     };
     let (mut y, mut v, mut x) = (y2, 0.0, 0.0);
     for _ in 0..200_000 {
@@ -92,7 +95,13 @@ fn half_period(dr: &DeltaR, y2: f64, k: f64, step: f64) -> Option<(f64, f64)> {
 /// is zero (a single point for a strictly rising Δr, a band for wheels with
 /// a cylindrical zone).
 fn zero_set(p: &[(f64, f64)]) -> Option<(f64, f64)> {
-    let root = |a: (f64, f64), b: (f64, f64)| if b.1 == a.1 { a.0 } else { a.0 + (b.0 - a.0) * (-a.1) / (b.1 - a.1) };
+    let root = |a: (f64, f64), b: (f64, f64)| {
+        if b.1 == a.1 {
+            a.0
+        } else {
+            a.0 + (b.0 - a.0) * (-a.1) / (b.1 - a.1)
+        }
+    };
     let mut best: Option<(f64, f64)> = None;
     let mut i = 0;
     while i + 1 < p.len() {
@@ -121,20 +130,39 @@ fn zero_set(p: &[(f64, f64)]) -> Option<(f64, f64)> {
 
 /// Equivalent conicity of Δr function `delta_r` (points (y, Δr) [m],
 /// increasing y) at amplitude `amplitude` [m].
-pub fn equivalent_conicity(delta_r: &[(f64, f64)], amplitude: f64, ws: KinematicWheelset) -> Result<EquivalentConicity> {
+pub fn equivalent_conicity(
+    delta_r: &[(f64, f64)],
+    amplitude: f64,
+    ws: KinematicWheelset,
+) -> Result<EquivalentConicity> {
     if delta_r.len() < 3 || delta_r.windows(2).any(|w| !(w[1].0 > w[0].0)) {
-        return Err(Error::Parameter { name: "Δr function", value: delta_r.len() as f64, expected: "at least 3 points with strictly increasing y" });
+        return Err(Error::Parameter {
+            name: "Δr function",
+            value: delta_r.len() as f64,
+            expected: "at least 3 points with strictly increasing y",
+        });
     }
     if !(amplitude > 0.0) {
-        return Err(Error::Parameter { name: "amplitude [m]", value: amplitude, expected: "a positive amplitude" });
+        return Err(Error::Parameter {
+            name: "amplitude [m]",
+            value: amplitude,
+            expected: "a positive amplitude",
+        });
     }
     let dr = DeltaR { pts: delta_r };
     let k = 1.0 / (2.0 * ws.e0 * ws.r0);
-    let (zero_lo, zero_hi) = zero_set(delta_r).ok_or_else(|| Error::NoContact("Δr does not rise through zero: the wheelset has no centring".into()))?;
+    let (zero_lo, zero_hi) = zero_set(delta_r).ok_or_else(|| {
+        Error::NoContact("Δr does not rise through zero: the wheelset has no centring".into())
+    })?;
     let centre = 0.5 * (zero_lo + zero_hi);
     if amplitude <= 0.5 * (zero_hi - zero_lo) {
         // Inside a band where Δr vanishes there is no restoring force: no oscillation, zero conicity.
-        return Ok(EquivalentConicity { amplitude, conicity: 0.0, wavelength: f64::INFINITY, centre });
+        return Ok(EquivalentConicity {
+            amplitude,
+            conicity: 0.0,
+            wavelength: f64::INFINITY,
+            centre,
+        });
     }
     let y_max = delta_r[delta_r.len() - 1].0;
     // Half peak-to-peak amplitude of the oscillation released at y2; None when it leaves the table.
@@ -159,12 +187,21 @@ pub fn equivalent_conicity(delta_r: &[(f64, f64)], amplitude: f64, ws: Kinematic
             break;
         }
     }
-    let (amp, y1, half) = amp_of(lo).filter(|(a, _, _)| (a - amplitude).abs() < 1e-6 * amplitude.max(1e-3)).ok_or_else(|| {
-        Error::Parameter { name: "amplitude [m]", value: amplitude, expected: "an amplitude whose oscillation stays inside the tabulated Δr range" }
-    })?;
+    let (amp, y1, half) = amp_of(lo)
+        .filter(|(a, _, _)| (a - amplitude).abs() < 1e-6 * amplitude.max(1e-3))
+        .ok_or(Error::Parameter {
+            name: "amplitude [m]",
+            value: amplitude,
+            expected: "an amplitude whose oscillation stays inside the tabulated Δr range",
+        })?;
     let wavelength = 2.0 * half;
     let omega = 2.0 * std::f64::consts::PI / wavelength;
-    Ok(EquivalentConicity { amplitude: amp, conicity: ws.e0 * ws.r0 * omega * omega, wavelength, centre: 0.5 * (lo + y1) })
+    Ok(EquivalentConicity {
+        amplitude: amp,
+        conicity: ws.e0 * ws.r0 * omega * omega,
+        wavelength,
+        centre: 0.5 * (lo + y1),
+    })
 }
 
 #[cfg(test)]
@@ -177,7 +214,9 @@ mod tests {
     #[test]
     fn cone_wheelset_is_exact() {
         let gamma = 0.025;
-        let pts: Vec<(f64, f64)> = (-150..=150).map(|i| (i as f64 * 1e-4, 2.0 * gamma * i as f64 * 1e-4)).collect();
+        let pts: Vec<(f64, f64)> = (-150..=150)
+            .map(|i| (i as f64 * 1e-4, 2.0 * gamma * i as f64 * 1e-4))
+            .collect();
         let ws = KinematicWheelset { e0: 0.76, r0: 0.61 };
         for amp in [1e-3, 3e-3, 6e-3] {
             let c = equivalent_conicity(&pts, amp, ws).unwrap();

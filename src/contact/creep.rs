@@ -45,7 +45,13 @@ impl CreepInput {
         check_range("a [m]", self.a, 1e-6, 1.0, "a positive semi-axis below 1 m")?;
         check_range("b [m]", self.b, 1e-6, 1.0, "a positive semi-axis below 1 m")?;
         check_range("fn [N]", self.fn_, 1e-9, 1e8, "a positive normal force")?;
-        check_range("mu [-]", self.mu, 1e-6, 5.0, "a friction coefficient in (0, 5]")?;
+        check_range(
+            "mu [-]",
+            self.mu,
+            1e-6,
+            5.0,
+            "a friction coefficient in (0, 5]",
+        )?;
         check_range("cksi [-]", self.cksi, -1e3, 1e3, "a finite creepage")?;
         check_range("ceta [-]", self.ceta, -1e3, 1e3, "a finite creepage")?;
         check_range("cphi [1/m]", self.cphi, -1e6, 1e6, "a finite spin")?;
@@ -80,8 +86,21 @@ pub struct CreepForces {
 
 /// Kalker's linear theory (no slip, no saturation).
 pub fn linear(input: &CreepInput) -> CreepForces {
-    let (fx, fy, mz) = linear_forces(&input.kalker(), input.a, input.b, input.g, input.cksi, input.ceta, input.cphi);
-    CreepForces { fx, fy, mz, slip_fraction: 0.0 }
+    let (fx, fy, mz) = linear_forces(
+        &input.kalker(),
+        input.a,
+        input.b,
+        input.g,
+        input.cksi,
+        input.ceta,
+        input.cphi,
+    );
+    CreepForces {
+        fx,
+        fy,
+        mz,
+        slip_fraction: 0.0,
+    }
 }
 
 /// Slip-area fraction of the Vermeulen–Johnson theory at saturation `tau = F/μN` (0…1).
@@ -92,7 +111,12 @@ fn vermeulen_johnson_slip(tau: f64) -> f64 {
 
 /// Scales the linear forces by `factor`, the saturated/linear ratio of the resultant.
 fn scaled(lin: CreepForces, factor: f64, slip_fraction: f64) -> CreepForces {
-    CreepForces { fx: lin.fx * factor, fy: lin.fy * factor, mz: lin.mz * factor, slip_fraction }
+    CreepForces {
+        fx: lin.fx * factor,
+        fy: lin.fy * factor,
+        mz: lin.mz * factor,
+        slip_fraction,
+    }
 }
 
 /// Shen, Hedrick & Elkins (1983): the linear resultant `F'` is saturated
@@ -106,7 +130,11 @@ pub fn shen_hedrick_elkins(input: &CreepInput) -> CreepForces {
         return lin;
     }
     let u = f_lin / bound;
-    let f = if u < 3.0 { bound * (u - u * u / 3.0 + u * u * u / 27.0) } else { bound };
+    let f = if u < 3.0 {
+        bound * (u - u * u / 3.0 + u * u * u / 27.0)
+    } else {
+        bound
+    };
     let q = (1.0 - u / 3.0).max(0.0);
     scaled(lin, f / f_lin, 1.0 - q * q)
 }
@@ -154,13 +182,21 @@ pub fn polach(input: &CreepInput, params: PolachParameters) -> CreepForces {
     let bound = input.traction_bound();
     let (sx, sy, phi) = (input.cksi, input.ceta, input.cphi);
     // Spin counts towards the lateral creepage only where it adds to it.
-    let sy_c = if (sy + phi * a).abs() > sy.abs() { sy + phi * a } else { sy };
+    let sy_c = if (sy + phi * a).abs() > sy.abs() {
+        sy + phi * a
+    } else {
+        sy
+    };
     let s_c = sx.hypot(sy_c);
     if s_c == 0.0 {
         return CreepForces::default();
     }
     let s = sx.hypot(sy);
-    let c_jj = if s > 0.0 { ((c.c11 * sx / s).powi(2) + (c.c22 * sy / s).powi(2)).sqrt() } else { c.c22 };
+    let c_jj = if s > 0.0 {
+        ((c.c11 * sx / s).powi(2) + (c.c22 * sy / s).powi(2)).sqrt()
+    } else {
+        c.c22
+    };
     let eps = std::f64::consts::PI * g * a * b * c_jj * s_c / (4.0 * bound);
     let (ka, ks) = (params.ka * eps, params.ks * eps);
     let f = 2.0 * bound / std::f64::consts::PI * (ka / (1.0 + ka * ka) + ks.atan());
@@ -168,14 +204,24 @@ pub fn polach(input: &CreepInput, params: PolachParameters) -> CreepForces {
     let k_s = 1.0 + 6.3 * (1.0 - (-a / b).exp());
     let eps_m = 8.0 * b * (a * b).sqrt() * g * c.c23 * sy_c.abs() / (3.0 * k_s * bound);
     let delta = (eps_m * eps_m - 1.0) / (eps_m * eps_m + 1.0);
-    let k_m = eps_m * (delta.powi(3) / 3.0 - delta * delta / 2.0 + 1.0 / 6.0) - (1.0 - delta * delta).max(0.0).powf(1.5) / 3.0;
+    let k_m = eps_m * (delta.powi(3) / 3.0 - delta * delta / 2.0 + 1.0 / 6.0)
+        - (1.0 - delta * delta).max(0.0).powf(1.5) / 3.0;
     let fy_spin = 9.0 / 16.0 * a * bound * k_m * k_s * phi / s_c;
     let fx = -f * sx / s_c;
     let fy = -f * sy / s_c + fy_spin;
     let lin = linear(input);
     let f_lin = lin.fx.hypot(lin.fy);
-    let mz = if f_lin > 0.0 { lin.mz * (fx.hypot(fy) / f_lin).min(1.0) } else { 0.0 };
-    CreepForces { fx, fy, mz, slip_fraction: eps * eps / (1.0 + eps * eps) }
+    let mz = if f_lin > 0.0 {
+        lin.mz * (fx.hypot(fy) / f_lin).min(1.0)
+    } else {
+        0.0
+    };
+    CreepForces {
+        fx,
+        fy,
+        mz,
+        slip_fraction: eps * eps / (1.0 + eps * eps),
+    }
 }
 
 /// A tangential-contact method, chosen per run.
@@ -211,14 +257,28 @@ mod tests {
     use super::*;
 
     fn case(cksi: f64, ceta: f64, cphi: f64) -> CreepInput {
-        CreepInput { a: 6e-3, b: 4e-3, fn_: 80e3, mu: 0.3, cksi, ceta, cphi, g: 8.08e10, nu: 0.3 }
+        CreepInput {
+            a: 6e-3,
+            b: 4e-3,
+            fn_: 80e3,
+            mu: 0.3,
+            cksi,
+            ceta,
+            cphi,
+            g: 8.08e10,
+            nu: 0.3,
+        }
     }
 
     /// Every saturated law meets linear theory at small creepage (0.1 %
     /// at ξ = 1e-6) and tends to μN at large creepage (0.5 % at ξ = 1).
     #[test]
     fn limits_of_saturated_laws() {
-        for law in [shen_hedrick_elkins as fn(&CreepInput) -> CreepForces, root_law, |i: &CreepInput| polach(i, PolachParameters::default())] {
+        for law in [
+            shen_hedrick_elkins as fn(&CreepInput) -> CreepForces,
+            root_law,
+            |i: &CreepInput| polach(i, PolachParameters::default()),
+        ] {
             for (x, y) in [(1e-6, 0.0), (0.0, 1e-6), (6e-7, 8e-7)] {
                 let lin = linear(&case(x, y, 0.0));
                 let sat = law(&case(x, y, 0.0));

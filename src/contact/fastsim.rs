@@ -16,8 +16,11 @@
 //! Tractions are evaluated at element centres (the first step from the
 //! leading edge is half an element), so the stick solution integrates
 //! exactly along x; the local slip `s = w + L Δp/Δx` is zero in stick and
-//! opposite to the traction in slip, and `−p·s·V` is the frictional power
-//! density that the wear distribution uses.
+//! opposite to the traction in slip, and `|p|·|s|·V` (with |p| averaged
+//! over the element's step, and the elastic energy still stored at a
+//! strip's last centre released there, which makes the elements'
+//! dissipation add up to the creep-force power −V(Fx ξ + Fy η + Mz φ)) is
+//! the frictional power density that the wear distribution uses.
 
 use super::creep::{CreepForces, CreepInput};
 use std::f64::consts::PI;
@@ -47,7 +50,11 @@ pub struct FastsimParameters {
 impl Default for FastsimParameters {
     /// 30 × 30: forces within 0.5 % of the converged grid for the cases in the tests.
     fn default() -> Self {
-        Self { nx: 30, ny: 30, bound: TractionBound::Parabolic }
+        Self {
+            nx: 30,
+            ny: 30,
+            bound: TractionBound::Parabolic,
+        }
     }
 }
 
@@ -68,7 +75,7 @@ pub struct FastsimElement {
     pub slip_vx: f64,
     /// Lateral slip velocity [m/s].
     pub slip_vy: f64,
-    /// Frictional power density −p·ṡ [W/m²].
+    /// Frictional power density |p|·|ṡ| [W/m²], |p| averaged over the element's step.
     pub power_density: f64,
     /// Whether the element slips.
     pub slipping: bool,
@@ -83,19 +90,54 @@ fn flexibility(input: &CreepInput) -> Option<f64> {
     let l2 = 8.0 * a / (3.0 * g * c.c22);
     let l3 = PI * a * a / (4.0 * g * sq * c.c23);
     let norm = (input.cksi.powi(2) + input.ceta.powi(2) + (sq * input.cphi).powi(2)).sqrt();
-    (norm > 0.0).then(|| (input.cksi.abs() * l1 + input.ceta.abs() * l2 + (sq * input.cphi).abs() * l3) / norm)
+    (norm > 0.0).then(|| {
+        (input.cksi.abs() * l1 + input.ceta.abs() * l2 + (sq * input.cphi).abs() * l3) / norm
+    })
 }
 
 /// The solve, calling `visit` for each element (strip by strip, leading edge first).
-fn solve(input: &CreepInput, params: &FastsimParameters, speed: f64, mut visit: impl FnMut(&FastsimElement)) -> CreepForces {
-    let Some(l) = flexibility(input) else { return CreepForces::default() };
+fn solve(
+    input: &CreepInput,
+    params: &FastsimParameters,
+    speed: f64,
+    mut visit: impl FnMut(&FastsimElement),
+) -> CreepForces {
+    let Some(l) = flexibility(input) else {
+        return CreepForces::default();
+    };
     let (a, b) = (input.a, input.b);
     let (nx, ny) = (params.nx.max(1), params.ny.max(1));
-    let peak = match params.bound {
-        TractionBound::Parabolic => 2.0 * input.fn_ / (PI * a * b),
-        TractionBound::Elliptic => 3.0 * input.fn_ / (2.0 * PI * a * b),
-    } * input.mu;
     let dy = 2.0 * b / ny as f64;
+    // Scale the bound so the discrete pressure carries exactly N: then
+    // |F| ≤ μN holds on every grid, not only in the limit.
+    let strip_half = |j: usize| a * (1.0 - ((-b + (j as f64 + 0.5) * dy) / b).powi(2)).sqrt();
+    let shape_integral: f64 = match params.bound {
+        // Midpoint rule of 1 − x²/a² − y²/b² along a strip of half-length h, in closed form.
+        TractionBound::Parabolic => (0..ny)
+            .map(|j| {
+                strip_half(j).powi(3) * 2.0 / (a * a)
+                    * (2.0 / 3.0 + 1.0 / (3.0 * (nx * nx) as f64))
+                    * dy
+            })
+            .sum(),
+        TractionBound::Elliptic => (0..ny)
+            .map(|j| {
+                let (y, h) = (-b + (j as f64 + 0.5) * dy, strip_half(j));
+                let dx = 2.0 * h / nx as f64;
+                (0..nx)
+                    .map(|i| {
+                        (1.0 - ((h - (i as f64 + 0.5) * dx) / a).powi(2) - (y / b).powi(2))
+                            .max(0.0)
+                            .sqrt()
+                    })
+                    .sum::<f64>()
+                    * dx
+                    * dy
+            })
+            .sum(),
+    };
+    let peak = input.mu * input.fn_ / shape_integral;
+    let (inv_l, inv_a2, inv_b2) = (1.0 / l, 1.0 / (a * a), 1.0 / (b * b));
     let (mut fx, mut fy, mut mz, mut slip_area, mut total_area) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for j in 0..ny {
         let y = -b + (j as f64 + 0.5) * dy;
@@ -110,19 +152,42 @@ fn solve(input: &CreepInput, params: &FastsimParameters, speed: f64, mut visit: 
             let x = half - (i as f64 + 0.5) * dx;
             let step = x_prev - x;
             let wy = input.ceta + input.cphi * 0.5 * (x + x_prev);
-            let hx = px - step * wx / l;
-            let hy = py - step * wy / l;
-            let rho = 1.0 - (x / a).powi(2) - (y / b).powi(2);
+            let hx = px - step * wx * inv_l;
+            let hy = py - step * wy * inv_l;
+            let rho = 1.0 - x * x * inv_a2 - y * y * inv_b2;
             let bound = peak
                 * match params.bound {
                     TractionBound::Parabolic => rho.max(0.0),
                     TractionBound::Elliptic => rho.max(0.0).sqrt(),
                 };
-            let h = hx.hypot(hy);
-            let slipping = h > bound;
-            let (nxt, nyt) = if slipping { (hx * bound / h, hy * bound / h) } else { (hx, hy) };
+            // Compare squares so the stick path needs no square root.
+            let h2 = hx * hx + hy * hy;
+            let slipping = h2 > bound * bound;
+            let (nxt, nyt) = if slipping {
+                let scale = bound / h2.sqrt();
+                (hx * scale, hy * scale)
+            } else {
+                (hx, hy)
+            };
             // Local slip per distance rolled; zero in stick.
-            let (sx, sy) = if slipping { (wx + l * (nxt - px) / step, wy + l * (nyt - py) / step) } else { (0.0, 0.0) };
+            let (sx, sy) = if slipping {
+                (wx + l * (nxt - px) / step, wy + l * (nyt - py) / step)
+            } else {
+                (0.0, 0.0)
+            };
+            // Dissipation with the traction averaged over the step: the
+            // elastic energy ½L|p|² released in slip is then accounted exactly
+            // and the elements' power sums to the creep-force power.
+            let mut dissipation = if slipping {
+                0.5 * ((px * px + py * py).sqrt() + bound) * (sx * sx + sy * sy).sqrt()
+            } else {
+                0.0
+            };
+            if i + 1 == nx {
+                // The traction left at the last centre drops to zero at the
+                // trailing edge: its elastic energy is dissipated there too.
+                dissipation += 0.5 * l * (nxt * nxt + nyt * nyt) / step;
+            }
             px = nxt;
             py = nyt;
             x_prev = x;
@@ -140,12 +205,17 @@ fn solve(input: &CreepInput, params: &FastsimParameters, speed: f64, mut visit: 
                 py,
                 slip_vx: sx * speed,
                 slip_vy: sy * speed,
-                power_density: -(px * sx + py * sy) * speed,
+                power_density: dissipation * speed,
                 slipping,
             });
         }
     }
-    CreepForces { fx, fy, mz, slip_fraction: slip_area / total_area }
+    CreepForces {
+        fx,
+        fy,
+        mz,
+        slip_fraction: slip_area / total_area,
+    }
 }
 
 /// Resultant forces by FASTSIM.
@@ -155,7 +225,11 @@ pub fn fastsim(input: &CreepInput, params: &FastsimParameters) -> CreepForces {
 
 /// Resultant forces and the per-element tractions, slip velocities and
 /// frictional power densities at rolling speed `speed` [m/s].
-pub fn fastsim_field(input: &CreepInput, params: &FastsimParameters, speed: f64) -> (CreepForces, Vec<FastsimElement>) {
+pub fn fastsim_field(
+    input: &CreepInput,
+    params: &FastsimParameters,
+    speed: f64,
+) -> (CreepForces, Vec<FastsimElement>) {
     let mut elements = Vec::with_capacity(params.nx.max(1) * params.ny.max(1));
     let forces = solve(input, params, speed, |e| elements.push(*e));
     (forces, elements)

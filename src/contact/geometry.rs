@@ -54,7 +54,10 @@ pub struct SearchParameters {
 
 impl Default for SearchParameters {
     fn default() -> Self {
-        Self { two_point_gap: 5e-5, roll_tolerance: 1e-12 }
+        Self {
+            two_point_gap: 5e-5,
+            roll_tolerance: 1e-12,
+        }
     }
 }
 
@@ -179,15 +182,26 @@ impl<'a> SideGeometry<'a> {
         if wheel.kind() != ProfileKind::Wheel || rail.kind() != ProfileKind::Rail {
             return Err(Error::Profile {
                 source_name: format!("{} / {}", wheel.name(), rail.name()),
-                message: "expected a wheel profile on the wheelset and a rail profile on the track".into(),
+                message: "expected a wheel profile on the wheelset and a rail profile on the track"
+                    .into(),
             });
         }
         let (y_gauge, rail_top) = gauge_point(rail)?;
         let (ry0, ry1) = rail.spline().y_range();
         let n = ((ry1 - ry0) / RAIL_TABLE_STEP).floor() as usize;
-        let rail_table = (0..=n).map(|k| rail.z_at(ry0 + k as f64 * RAIL_TABLE_STEP).unwrap_or(f64::NEG_INFINITY)).collect();
+        let rail_table = (0..=n)
+            .map(|k| {
+                rail.z_at(ry0 + k as f64 * RAIL_TABLE_STEP)
+                    .unwrap_or(f64::NEG_INFINITY)
+            })
+            .collect();
         let spline = wheel.spline();
-        let wheel_knots = spline.knots().iter().zip(wheel.points()).map(|(&t, &(y, z))| (t, y, z)).collect();
+        let wheel_knots = spline
+            .knots()
+            .iter()
+            .zip(wheel.points())
+            .map(|(&t, &(y, z))| (t, y, z))
+            .collect();
         Ok(Self {
             sign: side.sign(),
             wheel,
@@ -249,7 +263,10 @@ impl<'a> SideGeometry<'a> {
     /// Golden-section refinement of a gap minimum bracketed by knots `k−1 … k+1`.
     fn refine(&self, k: usize, r0: f64, y: f64, sc: (f64, f64)) -> (f64, f64) {
         let last = self.wheel_knots.len() - 1;
-        let (mut lo, mut hi) = (self.wheel_knots[k.saturating_sub(1)].0, self.wheel_knots[(k + 1).min(last)].0);
+        let (mut lo, mut hi) = (
+            self.wheel_knots[k.saturating_sub(1)].0,
+            self.wheel_knots[(k + 1).min(last)].0,
+        );
         let g = 0.5 * (5f64.sqrt() - 1.0);
         let mut t1 = hi - g * (hi - lo);
         let mut t2 = lo + g * (hi - lo);
@@ -276,14 +293,23 @@ impl<'a> SideGeometry<'a> {
 
     /// Index of the smallest finite coarse gap.
     fn coarse_min(gaps: &[f64]) -> Option<usize> {
-        gaps.iter().enumerate().filter(|g| g.1.is_finite()).min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i)
+        gaps.iter()
+            .enumerate()
+            .filter(|g| g.1.is_finite())
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, _)| i)
     }
 
     /// Minimum gap (refined) for a roll angle.
     fn min_gap(&self, r0: f64, y: f64, roll: f64, scratch: &mut Vec<f64>) -> Result<(f64, f64)> {
         let sc = roll.sin_cos();
         self.coarse_gaps(r0, y, sc, scratch);
-        let k = Self::coarse_min(scratch).ok_or_else(|| Error::NoContact(format!("the wheel does not overlap its rail laterally at y = {:.2} mm", y * 1e3)))?;
+        let k = Self::coarse_min(scratch).ok_or_else(|| {
+            Error::NoContact(format!(
+                "the wheel does not overlap its rail laterally at y = {:.2} mm",
+                y * 1e3
+            ))
+        })?;
         Ok(self.refine(k, r0, y, sc))
     }
 
@@ -292,7 +318,11 @@ impl<'a> SideGeometry<'a> {
         let w = self.wheel.spline().at(t);
         let (ty, _) = self.wheel_to_track(w.y, w.z, r0, y, roll.sin_cos());
         let y_rail = self.rail_y(ty);
-        let r = self.rail.spline().at_y(y_rail).expect("contact lies on the rail");
+        let r = self
+            .rail
+            .spline()
+            .at_y(y_rail)
+            .expect("contact lies on the rail");
         let rolling_radius = r0 + w.z;
         // Wheel surface slope towards the field side is −dF/dy (the wheel's z is radial).
         let wheel_angle = (-w.dz).atan2(w.dy);
@@ -311,11 +341,19 @@ impl<'a> SideGeometry<'a> {
     }
 
     /// Primary and (if close) secondary contact at the solved roll, for gap offset `gap0`.
-    fn contact(&self, r0: f64, y: f64, roll: f64, params: &SearchParameters, scratch: &mut Vec<f64>) -> Result<WheelContact> {
+    fn contact(
+        &self,
+        r0: f64,
+        y: f64,
+        roll: f64,
+        params: &SearchParameters,
+        scratch: &mut Vec<f64>,
+    ) -> Result<WheelContact> {
         let sc = roll.sin_cos();
         self.coarse_gaps(r0, y, sc, scratch);
         let gaps = scratch.clone();
-        let k0 = Self::coarse_min(&gaps).ok_or_else(|| Error::NoContact(format!("no overlap at y = {:.2} mm", y * 1e3)))?;
+        let k0 = Self::coarse_min(&gaps)
+            .ok_or_else(|| Error::NoContact(format!("no overlap at y = {:.2} mm", y * 1e3)))?;
         let (t0, g0) = self.refine(k0, r0, y, sc);
         // The best other local minimum, separated from the primary by a real ridge.
         let mut best: Option<usize> = None;
@@ -325,7 +363,10 @@ impl<'a> SideGeometry<'a> {
                 continue;
             }
             let (a, b) = if k < k0 { (k, k0) } else { (k0, k) };
-            let ridge = gaps[a..=b].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let ridge = gaps[a..=b]
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
             if ridge > gaps[k] + 1e-6 && best.is_none_or(|j| gaps[k] < gaps[j]) {
                 best = Some(k);
             }
@@ -334,7 +375,10 @@ impl<'a> SideGeometry<'a> {
             let (t1, g1) = self.refine(k, r0, y, sc);
             (g1 - g0 < params.two_point_gap).then(|| self.point(t1, g1 - g0, r0, y, roll))
         });
-        Ok(WheelContact { primary: self.point(t0, 0.0, r0, y, roll), secondary })
+        Ok(WheelContact {
+            primary: self.point(t0, 0.0, r0, y, roll),
+            secondary,
+        })
     }
 }
 
@@ -349,10 +393,35 @@ pub struct ContactSearch<'a> {
 impl<'a> ContactSearch<'a> {
     /// Prepares the search (gauge points, lookup tables).
     pub fn new(wheelset: &'a Wheelset, track: &'a Track, params: SearchParameters) -> Result<Self> {
-        check_range("gauge [m]", track.gauge, 0.5, 2.0, "a track gauge between 0.5 and 2 m")?;
-        check_range("flange-back spacing [m]", wheelset.flange_back_spacing, 0.4, 2.0, "a back-to-back between 0.4 and 2 m")?;
-        check_range("nominal wheel radius [m]", wheelset.nominal_radius, 0.1, 1.0, "a radius between 0.1 and 1 m")?;
-        Ok(Self { wheelset, sides: [SideGeometry::new(Side::Left, wheelset, track)?, SideGeometry::new(Side::Right, wheelset, track)?], params })
+        check_range(
+            "gauge [m]",
+            track.gauge,
+            0.5,
+            2.0,
+            "a track gauge between 0.5 and 2 m",
+        )?;
+        check_range(
+            "flange-back spacing [m]",
+            wheelset.flange_back_spacing,
+            0.4,
+            2.0,
+            "a back-to-back between 0.4 and 2 m",
+        )?;
+        check_range(
+            "nominal wheel radius [m]",
+            wheelset.nominal_radius,
+            0.1,
+            1.0,
+            "a radius between 0.1 and 1 m",
+        )?;
+        Ok(Self {
+            wheelset,
+            sides: [
+                SideGeometry::new(Side::Left, wheelset, track)?,
+                SideGeometry::new(Side::Right, wheelset, track)?,
+            ],
+            params,
+        })
     }
 
     /// Solves the wheelset position and contacts at lateral shift `y` [m].
@@ -370,12 +439,19 @@ impl<'a> ContactSearch<'a> {
         let half_track = 0.5 * (left.wheel_offset + right.wheel_offset);
         let (f0, _) = f(0.0)?;
         let step = (-f0 / (2.0 * half_track)).abs().max(1e-6) * 1.5;
-        let (mut a, mut fa, mut b, mut fb) = if f0 < 0.0 { (0.0, f0, step, f(step)?.0) } else { (-step, f(-step)?.0, 0.0, f0) };
+        let (mut a, mut fa, mut b, mut fb) = if f0 < 0.0 {
+            (0.0, f0, step, f(step)?.0)
+        } else {
+            (-step, f(-step)?.0, 0.0, f0)
+        };
         let mut widen = 0;
         while fa > 0.0 || fb < 0.0 {
             widen += 1;
             if widen > 40 {
-                return Err(Error::NoContact(format!("no roll angle puts both wheels on their rails at y = {:.2} mm", y * 1e3)));
+                return Err(Error::NoContact(format!(
+                    "no roll angle puts both wheels on their rails at y = {:.2} mm",
+                    y * 1e3
+                )));
             }
             let w = b - a;
             if fa > 0.0 {

@@ -21,7 +21,10 @@ pub struct Elastic {
 impl Elastic {
     /// Wheel and rail steel: E = 210 GPa, ν = 0.3 (the values of most
     /// railway dynamics codes; seed 002 quotes 210 GPa and ν ≈ 0.25–0.3).
-    pub const STEEL: Elastic = Elastic { youngs_modulus: 210e9, poisson: 0.3 };
+    pub const STEEL: Elastic = Elastic {
+        youngs_modulus: 210e9,
+        poisson: 0.3,
+    };
 
     /// Shear modulus G = E / (2(1+ν)) [Pa].
     pub fn shear_modulus(&self) -> f64 {
@@ -31,7 +34,8 @@ impl Elastic {
 
 /// Contact modulus E* [Pa]: 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2.
 pub fn contact_modulus(one: Elastic, two: Elastic) -> f64 {
-    1.0 / ((1.0 - one.poisson.powi(2)) / one.youngs_modulus + (1.0 - two.poisson.powi(2)) / two.youngs_modulus)
+    1.0 / ((1.0 - one.poisson.powi(2)) / one.youngs_modulus
+        + (1.0 - two.poisson.powi(2)) / two.youngs_modulus)
 }
 
 /// The Hertzian contact patch.
@@ -72,7 +76,11 @@ pub fn elliptic_ke(e: f64) -> (f64, f64) {
 
 /// `(K(e) − E(e)) / e²`, with its series where the difference cancels.
 fn k_minus_e_over_e2(e: f64, k: f64, ee: f64) -> f64 {
-    if e * e < 1e-6 { std::f64::consts::FRAC_PI_4 * (1.0 + 0.375 * e * e) } else { (k - ee) / (e * e) }
+    if e * e < 1e-6 {
+        std::f64::consts::FRAC_PI_4 * (1.0 + 0.375 * e * e)
+    } else {
+        (k - ee) / (e * e)
+    }
 }
 
 /// Curvature ratio B/A (≥ 1) of the patch whose minor/major axis ratio is `k1 = b/a`.
@@ -98,10 +106,18 @@ pub fn hertz(big_a: f64, big_b: f64, normal_force: f64, e_star: f64) -> Result<H
         });
     }
     if !(normal_force > 0.0 && normal_force.is_finite()) {
-        return Err(Error::Parameter { name: "normal force [N]", value: normal_force, expected: "a positive force" });
+        return Err(Error::Parameter {
+            name: "normal force [N]",
+            value: normal_force,
+            expected: "a positive force",
+        });
     }
     // Work with the smaller curvature first: its axis carries the longer semi-axis.
-    let (small, large) = if big_a <= big_b { (big_a, big_b) } else { (big_b, big_a) };
+    let (small, large) = if big_a <= big_b {
+        (big_a, big_b)
+    } else {
+        (big_b, big_a)
+    };
     let ratio = large / small;
     // Bisection on ln(b/a): the curvature ratio falls monotonically from ∞ to 1 as b/a rises to 1.
     let (mut lo, mut hi) = (-40.0f64, 0.0f64);
@@ -119,11 +135,17 @@ pub fn hertz(big_a: f64, big_b: f64, normal_force: f64, e_star: f64) -> Result<H
     let k1 = (0.5 * (lo + hi)).exp();
     let e = (1.0 - k1 * k1).sqrt();
     let (k, ee) = elliptic_ke(e);
-    let major = (3.0 * normal_force * k_minus_e_over_e2(e, k, ee) / (std::f64::consts::PI * 2.0 * e_star * small)).cbrt();
+    let major = (3.0 * normal_force * k_minus_e_over_e2(e, k, ee)
+        / (std::f64::consts::PI * 2.0 * e_star * small))
+        .cbrt();
     let minor = major * k1;
     let p0 = 3.0 * normal_force / (2.0 * std::f64::consts::PI * major * minor);
     let approach = p0 * minor * k / e_star;
-    let (a, b) = if big_a <= big_b { (major, minor) } else { (minor, major) };
+    let (a, b) = if big_a <= big_b {
+        (major, minor)
+    } else {
+        (minor, major)
+    };
     Ok(HertzPatch { a, b, approach, p0 })
 }
 
@@ -136,7 +158,10 @@ mod tests {
     #[test]
     fn elliptic_integrals() {
         let (k, e) = elliptic_ke(0.0);
-        assert!((k - std::f64::consts::FRAC_PI_2).abs() < 1e-15 && (e - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!(
+            (k - std::f64::consts::FRAC_PI_2).abs() < 1e-15
+                && (e - std::f64::consts::FRAC_PI_2).abs() < 1e-15
+        );
         let (k, e) = elliptic_ke(0.5f64.sqrt());
         assert!((k - 1.854_074_677).abs() < 1e-8, "K {k}");
         assert!((e - 1.350_643_881).abs() < 1e-8, "E {e}");

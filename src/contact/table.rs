@@ -3,7 +3,9 @@
 //! Δr(y) = r_left − r_right that the equivalent conicity is computed from.
 
 use super::Side;
-use super::geometry::{ContactPoint, ContactSearch, SearchParameters, Track, Wheelset, WheelsetContact};
+use super::geometry::{
+    ContactPoint, ContactSearch, SearchParameters, Track, Wheelset, WheelsetContact,
+};
 use crate::error::{Error, Result};
 
 /// Contacts of a wheelset on a track at evenly spaced lateral shifts.
@@ -16,17 +18,38 @@ pub struct ContactTable {
 
 impl ContactTable {
     /// Tabulates the contact for shifts `y_from ..= y_to` [m] every `step` [m].
-    pub fn build(wheelset: &Wheelset, track: &Track, y_from: f64, y_to: f64, step: f64, params: SearchParameters) -> Result<Self> {
+    pub fn build(
+        wheelset: &Wheelset,
+        track: &Track,
+        y_from: f64,
+        y_to: f64,
+        step: f64,
+        params: SearchParameters,
+    ) -> Result<Self> {
         if !(step > 0.0) || !(y_to >= y_from) || !y_from.is_finite() || !y_to.is_finite() {
-            return Err(Error::Parameter { name: "lateral shift range [m]", value: step, expected: "y_from ≤ y_to and a positive step" });
+            return Err(Error::Parameter {
+                name: "lateral shift range [m]",
+                value: step,
+                expected: "y_from ≤ y_to and a positive step",
+            });
         }
         let n = ((y_to - y_from) / step + 1e-9).floor() as usize;
         if n > 1_000_000 {
-            return Err(Error::Parameter { name: "lateral shift step [m]", value: step, expected: "at most 10⁶ shifts in the range" });
+            return Err(Error::Parameter {
+                name: "lateral shift step [m]",
+                value: step,
+                expected: "at most 10⁶ shifts in the range",
+            });
         }
         let search = ContactSearch::new(wheelset, track, params)?;
-        let rows = (0..=n).map(|k| search.solve(y_from + k as f64 * step)).collect::<Result<Vec<_>>>()?;
-        Ok(Self { y0: y_from, step, rows })
+        let rows = (0..=n)
+            .map(|k| search.solve(y_from + k as f64 * step))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self {
+            y0: y_from,
+            step,
+            rows,
+        })
     }
 
     /// The tabulated rows, in increasing shift.
@@ -48,7 +71,9 @@ impl ContactTable {
         let k = (u.floor() as usize).min(self.rows.len().saturating_sub(2));
         let f = u - k as f64;
         let a = &self.rows[k].side(side).primary;
-        let Some(next) = self.rows.get(k + 1) else { return *a };
+        let Some(next) = self.rows.get(k + 1) else {
+            return *a;
+        };
         let b = &next.side(side).primary;
         let l = |p: f64, q: f64| p + f * (q - p);
         ContactPoint {
@@ -69,11 +94,16 @@ impl ContactTable {
     /// `y_mm,side,patch,y_wheel_mm,y_rail_mm,rolling_radius_mm,contact_angle_rad,curv_wheel_lat_per_m,curv_rail_lat_per_m,delta_r_mm`.
     /// Patch 0 is the touching point, patch 1 a second point within the two-point gap.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("y_mm,side,patch,y_wheel_mm,y_rail_mm,rolling_radius_mm,contact_angle_rad,curv_wheel_lat_per_m,curv_rail_lat_per_m,delta_r_mm\n");
+        let mut out = String::from(
+            "y_mm,side,patch,y_wheel_mm,y_rail_mm,rolling_radius_mm,contact_angle_rad,curv_wheel_lat_per_m,curv_rail_lat_per_m,delta_r_mm\n",
+        );
         for row in &self.rows {
             for side in Side::BOTH {
                 let c = row.side(side);
-                for (patch, p) in std::iter::once(&c.primary).chain(c.secondary.as_ref()).enumerate() {
+                for (patch, p) in std::iter::once(&c.primary)
+                    .chain(c.secondary.as_ref())
+                    .enumerate()
+                {
                     out.push_str(&format!(
                         "{:.4},{},{},{:.4},{:.4},{:.4},{:.6},{:.4},{:.4},{:.5}\n",
                         row.y * 1e3,

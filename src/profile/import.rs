@@ -9,12 +9,15 @@ use std::path::Path;
 
 /// Reads a measured profile from a CSV file.
 pub fn read_csv(path: &Path, kind: ProfileKind) -> Result<Profile> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse_csv(&text, &path.display().to_string(), kind)
 }
 
 fn split_fields(line: &str) -> Vec<&str> {
-    line.split(|c: char| c == ',' || c == ';' || c == '\t' || c == ' ')
+    line.split([',', ';', '\t', ' '])
         .map(str::trim)
         .filter(|f| !f.is_empty())
         .collect()
@@ -46,14 +49,29 @@ pub fn parse_csv(text: &str, name: &str, kind: ProfileKind) -> Result<Profile> {
         }
         seen_data = true;
         if fields.len() < 2 {
-            return Err(input_error(line_no, "z_mm", format!("found {} column(s) in `{content}`, expected two numbers y_mm,z_mm", fields.len())));
+            return Err(input_error(
+                line_no,
+                "z_mm",
+                format!(
+                    "found {} column(s) in `{content}`, expected two numbers y_mm,z_mm",
+                    fields.len()
+                ),
+            ));
         }
         let parse = |idx: usize, field: &str| -> Result<f64> {
-            let v: f64 = fields[idx]
-                .parse()
-                .map_err(|_| input_error(line_no, field, format!("`{}` is not a number (expected millimetres)", fields[idx])))?;
+            let v: f64 = fields[idx].parse().map_err(|_| {
+                input_error(
+                    line_no,
+                    field,
+                    format!("`{}` is not a number (expected millimetres)", fields[idx]),
+                )
+            })?;
             if !v.is_finite() {
-                return Err(input_error(line_no, field, format!("`{}` is not a finite number", fields[idx])));
+                return Err(input_error(
+                    line_no,
+                    field,
+                    format!("`{}` is not a finite number", fields[idx]),
+                ));
             }
             Ok(v)
         };
@@ -71,7 +89,10 @@ pub fn parse_csv(text: &str, name: &str, kind: ProfileKind) -> Result<Profile> {
 
 /// Writes a profile as `y_mm,z_mm` with a header.
 pub fn write_csv(profile: &Profile, path: &Path) -> Result<()> {
-    std::fs::write(path, to_csv(profile)).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+    std::fs::write(path, to_csv(profile)).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// The profile as CSV text `y_mm,z_mm`.
@@ -88,7 +109,9 @@ mod tests {
     use super::*;
 
     fn err(text: &str) -> String {
-        parse_csv(text, "t.csv", ProfileKind::Wheel).unwrap_err().to_string()
+        parse_csv(text, "t.csv", ProfileKind::Wheel)
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -103,14 +126,22 @@ mod tests {
 
     #[test]
     fn header_comments_and_reversed_order() {
-        let p = parse_csv("# measured\ny_mm;z_mm\n10 1\n5 0.5 # note\n\n0 0\n-5 0.5\n", "m.csv", ProfileKind::Rail).unwrap();
+        let p = parse_csv(
+            "# measured\ny_mm;z_mm\n10 1\n5 0.5 # note\n\n0 0\n-5 0.5\n",
+            "m.csv",
+            ProfileKind::Rail,
+        )
+        .unwrap();
         assert_eq!(p.points()[0], (-0.005, 0.0005));
     }
 
     #[test]
     fn bad_inputs_name_line_and_field() {
         let e = err("y_mm,z_mm\n0,0\n1,abc\n");
-        assert!(e.contains("t.csv:3") && e.contains("z_mm") && e.contains("not a number"), "{e}");
+        assert!(
+            e.contains("t.csv:3") && e.contains("z_mm") && e.contains("not a number"),
+            "{e}"
+        );
         let e = err("0,0\n5,1\n4,2\n10,3\n20,4\n");
         assert!(e.contains("t.csv:3") && e.contains("non-monotone"), "{e}");
         let e = err("0,0\n20,1\n");
@@ -119,6 +150,9 @@ mod tests {
         let e = err("0,0\n20,0\n20,10\n10,-5\n30,-5\n");
         assert!(e.contains("self-intersecting"), "{e}");
         let e = err("0,0\n5\n");
-        assert!(e.contains("t.csv:2") && e.contains("expected two numbers"), "{e}");
+        assert!(
+            e.contains("t.csv:2") && e.contains("expected two numbers"),
+            "{e}"
+        );
     }
 }

@@ -29,7 +29,10 @@ pub struct WheelMeasurement {
 }
 
 fn measure_error(profile: &Profile, message: String) -> Error {
-    Error::Profile { source_name: profile.name().to_string(), message }
+    Error::Profile {
+        source_name: profile.name().to_string(),
+        message,
+    }
 }
 
 /// Lateral position where the flank, walked from the tip towards the
@@ -54,12 +57,20 @@ fn flank_crossing(profile: &Profile, y_tip: f64, h: f64) -> Option<f64> {
 /// Measures Sd, Sh and qR of a wheel profile.
 pub fn measure(profile: &Profile) -> Result<WheelMeasurement> {
     if profile.kind() != ProfileKind::Wheel {
-        return Err(measure_error(profile, "Sd/Sh/qR are defined for wheel profiles, not rails".into()));
+        return Err(measure_error(
+            profile,
+            "Sd/Sh/qR are defined for wheel profiles, not rails".into(),
+        ));
     }
     let s = profile.spline();
     let datum = s
         .at_y(0.0)
-        .ok_or_else(|| measure_error(profile, "does not reach the tread datum y = 0 (70 mm from the flange back)".into()))?
+        .ok_or_else(|| {
+            measure_error(
+                profile,
+                "does not reach the tread datum y = 0 (70 mm from the flange back)".into(),
+            )
+        })?
         .z;
     // Flange tip: the highest point between the flange back and the datum.
     let back = -DATUM_FROM_FLANGE_BACK;
@@ -69,8 +80,16 @@ pub fn measure(profile: &Profile) -> Result<WheelMeasurement> {
         .enumerate()
         .filter(|(_, p)| p.0 >= back && p.0 <= 0.0)
         .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
-        .ok_or_else(|| measure_error(profile, "has no points between the flange back and the tread datum".into()))?;
-    let (mut lo, mut hi) = (pts[i_tip.saturating_sub(1)].0, pts[(i_tip + 1).min(pts.len() - 1)].0);
+        .ok_or_else(|| {
+            measure_error(
+                profile,
+                "has no points between the flange back and the tread datum".into(),
+            )
+        })?;
+    let (mut lo, mut hi) = (
+        pts[i_tip.saturating_sub(1)].0,
+        pts[(i_tip + 1).min(pts.len() - 1)].0,
+    );
     // Golden-section search for the maximum of z(y) around the highest knot.
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let z = |y: f64| s.at_y(y).map_or(f64::NEG_INFINITY, |p| p.z);
@@ -86,13 +105,32 @@ pub fn measure(profile: &Profile) -> Result<WheelMeasurement> {
     let tip = z(y_tip);
     let sh = tip - datum;
     if sh <= SD_HEIGHT + QR_DEPTH {
-        return Err(measure_error(profile, format!("flange height {:.2} mm is too small to place the Sd and qR points", sh * 1e3)));
+        return Err(measure_error(
+            profile,
+            format!(
+                "flange height {:.2} mm is too small to place the Sd and qR points",
+                sh * 1e3
+            ),
+        ));
     }
-    let y_sd = flank_crossing(profile, y_tip, datum + SD_HEIGHT)
-        .ok_or_else(|| measure_error(profile, "the flange flank does not come down to 10 mm above the datum".into()))?;
-    let y_qr = flank_crossing(profile, y_tip, tip - QR_DEPTH)
-        .ok_or_else(|| measure_error(profile, "the flange flank has no point 2 mm below the tip".into()))?;
-    Ok(WheelMeasurement { sd: y_sd - back, sh, qr: y_sd - y_qr, y_tip })
+    let y_sd = flank_crossing(profile, y_tip, datum + SD_HEIGHT).ok_or_else(|| {
+        measure_error(
+            profile,
+            "the flange flank does not come down to 10 mm above the datum".into(),
+        )
+    })?;
+    let y_qr = flank_crossing(profile, y_tip, tip - QR_DEPTH).ok_or_else(|| {
+        measure_error(
+            profile,
+            "the flange flank has no point 2 mm below the tip".into(),
+        )
+    })?;
+    Ok(WheelMeasurement {
+        sd: y_sd - back,
+        sh,
+        qr: y_sd - y_qr,
+        y_tip,
+    })
 }
 
 #[cfg(test)]
@@ -118,7 +156,18 @@ mod tests {
         let pts: Vec<(f64, f64)> = s
             .points()
             .iter()
-            .map(|&(y, z)| if y > -0.055 && y < -0.026 { (y - 0.002 * ((y + 0.055) / 0.003).min(1.0) * ((-0.026 - y) / 0.003).min(1.0), z) } else { (y, z) })
+            .map(|&(y, z)| {
+                if y > -0.055 && y < -0.026 {
+                    (
+                        y - 0.002
+                            * ((y + 0.055) / 0.003).min(1.0)
+                            * ((-0.026 - y) / 0.003).min(1.0),
+                        z,
+                    )
+                } else {
+                    (y, z)
+                }
+            })
             .collect();
         let worn = Profile::new("thinned", ProfileKind::Wheel, &pts).unwrap();
         let m = measure(&worn).unwrap();

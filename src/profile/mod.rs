@@ -63,13 +63,26 @@ pub fn validate_points(points: &[(f64, f64)]) -> std::result::Result<Vec<(f64, f
     if points.len() < MIN_POINTS {
         return Err(PointError {
             index: points.len().saturating_sub(1),
-            message: format!("too short: {} points, expected at least {MIN_POINTS}", points.len()),
+            message: format!(
+                "too short: {} points, expected at least {MIN_POINTS}",
+                points.len()
+            ),
         });
     }
-    if let Some(i) = points.iter().position(|p| !p.0.is_finite() || !p.1.is_finite()) {
-        return Err(PointError { index: i, message: "coordinate is not a finite number".into() });
+    if let Some(i) = points
+        .iter()
+        .position(|p| !p.0.is_finite() || !p.1.is_finite())
+    {
+        return Err(PointError {
+            index: i,
+            message: "coordinate is not a finite number".into(),
+        });
     }
-    let (ymin, ymax) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
+    let (ymin, ymax) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.0), hi.max(p.0))
+        });
     if ymax - ymin < MIN_WIDTH {
         return Err(PointError {
             index: points.len() - 1,
@@ -83,7 +96,11 @@ pub fn validate_points(points: &[(f64, f64)]) -> std::result::Result<Vec<(f64, f
     if let Some((i, j)) = first_self_intersection(points) {
         return Err(PointError {
             index: j,
-            message: format!("self-intersecting: segment from point {} crosses segment from point {}", i + 1, j + 1),
+            message: format!(
+                "self-intersecting: segment from point {} crosses segment from point {}",
+                i + 1,
+                j + 1
+            ),
         });
     }
     let increasing = points[points.len() - 1].0 > points[0].0;
@@ -96,7 +113,11 @@ pub fn validate_points(points: &[(f64, f64)]) -> std::result::Result<Vec<(f64, f
                     "non-monotone: y goes from {:.4} to {:.4} mm; a profile must run strictly {} in y",
                     w[0].0 * 1e3,
                     w[1].0 * 1e3,
-                    if increasing { "increasing" } else { "decreasing" }
+                    if increasing {
+                        "increasing"
+                    } else {
+                        "decreasing"
+                    }
                 ),
             });
         }
@@ -110,13 +131,19 @@ pub fn validate_points(points: &[(f64, f64)]) -> std::result::Result<Vec<(f64, f
 
 /// First pair of non-adjacent polyline segments (by start index) that cross.
 fn first_self_intersection(p: &[(f64, f64)]) -> Option<(usize, usize)> {
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
     let n = p.len();
     for j in 2..n - 1 {
         let (c, d) = (p[j], p[j + 1]);
         for i in 0..j - 1 {
             let (a, b) = (p[i], p[i + 1]);
-            if a.0.max(b.0) < c.0.min(d.0) || c.0.max(d.0) < a.0.min(b.0) || a.1.max(b.1) < c.1.min(d.1) || c.1.max(d.1) < a.1.min(b.1) {
+            if a.0.max(b.0) < c.0.min(d.0)
+                || c.0.max(d.0) < a.0.min(b.0)
+                || a.1.max(b.1) < c.1.min(d.1)
+                || c.1.max(d.1) < a.1.min(b.1)
+            {
                 continue;
             }
             let d1 = cross(c, d, a);
@@ -140,7 +167,12 @@ impl Profile {
             message: format!("point {}: {}", e.index + 1, e.message),
         })?;
         let spline = ProfileSpline::new(&points);
-        Ok(Self { name, kind, points, spline })
+        Ok(Self {
+            name,
+            kind,
+            points,
+            spline,
+        })
     }
 
     /// Where the profile came from.
@@ -173,10 +205,19 @@ impl Profile {
     /// rotated curve would no longer be a graph z(y) (steeper than 89°).
     pub fn rotated(&self, angle: f64, name: impl Into<String>) -> Result<Self> {
         let (s, c) = angle.sin_cos();
-        let rotated: Vec<(f64, f64)> = self.points.iter().map(|&(y, z)| (y * c - z * s, y * s + z * c)).collect();
+        let rotated: Vec<(f64, f64)> = self
+            .points
+            .iter()
+            .map(|&(y, z)| (y * c - z * s, y * s + z * c))
+            .collect();
         let max_steep = 89f64.to_radians().tan();
         // Keep the longest run around the highest point where each step rises by less than 89°.
-        let top = rotated.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1)).map(|(i, _)| i).unwrap_or(0);
+        let top = rotated
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
+            .map(|(i, _)| i)
+            .unwrap_or(0);
         let steep = |w: &[(f64, f64)]| {
             let dy = w[1].0 - w[0].0;
             dy <= 0.0 || ((w[1].1 - w[0].1) / dy).abs() > max_steep

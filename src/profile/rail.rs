@@ -32,19 +32,54 @@ struct Element {
 /// The gauge-side elements of each head, crown first (upright rail,
 /// crown at (0, 0), y towards the field side, so the gauge side is y < 0).
 fn elements(head: RailHead) -> [Element; 4] {
-    let e = |radius, centre, start, end| Element { radius, centre, start, end };
+    let e = |radius, centre, start, end| Element {
+        radius,
+        centre,
+        start,
+        end,
+    };
     match head {
         RailHead::Uic60 => [
             e(300.0, (0.0, -300.0), (0.0, 0.0), (-10.2280, -0.17440)),
-            e(80.0, (-7.5005, -80.1279), (-10.2280, -0.17440), (-26.0265, -2.30252)),
-            e(13.0, (-23.0160, -14.9491), (-26.0265, -2.30252), (-35.9998, -14.29996)),
-            e(f64::INFINITY, (0.0, 0.0), (-35.9998, -14.29996), (-36.2853, -20.0)),
+            e(
+                80.0,
+                (-7.5005, -80.1279),
+                (-10.2280, -0.17440),
+                (-26.0265, -2.30252),
+            ),
+            e(
+                13.0,
+                (-23.0160, -14.9491),
+                (-26.0265, -2.30252),
+                (-35.9998, -14.29996),
+            ),
+            e(
+                f64::INFINITY,
+                (0.0, 0.0),
+                (-35.9998, -14.29996),
+                (-36.2853, -20.0),
+            ),
         ],
         RailHead::Uic54 => [
             e(300.0, (0.0, -300.0), (0.0, 0.0), (-10.0120, -0.16711)),
-            e(80.0, (-7.3421, -80.1225), (-10.0120, -0.16711), (-24.8635, -2.06487)),
-            e(13.0, (-22.0163, -14.7492), (-24.8635, -2.06487), (-35.0001, -14.10005)),
-            e(f64::INFINITY, (0.0, 0.0), (-35.0001, -14.10005), (-35.2951, -20.0)),
+            e(
+                80.0,
+                (-7.3421, -80.1225),
+                (-10.0120, -0.16711),
+                (-24.8635, -2.06487),
+            ),
+            e(
+                13.0,
+                (-22.0163, -14.7492),
+                (-24.8635, -2.06487),
+                (-35.0001, -14.10005),
+            ),
+            e(
+                f64::INFINITY,
+                (0.0, 0.0),
+                (-35.0001, -14.10005),
+                (-35.2951, -20.0),
+            ),
         ],
     }
 }
@@ -81,21 +116,32 @@ impl RailHead {
                 let n = ((a1 - a0).abs() * el.radius / STEP_MM).ceil().max(1.0) as usize;
                 for k in 1..=n {
                     let a = a0 + (a1 - a0) * k as f64 / n as f64;
-                    half.push((el.centre.0 + el.radius * a.cos(), el.centre.1 + el.radius * a.sin()));
+                    half.push((
+                        el.centre.0 + el.radius * a.cos(),
+                        el.centre.1 + el.radius * a.sin(),
+                    ));
                 }
             } else {
                 let len = (el.end.0 - el.start.0).hypot(el.end.1 - el.start.1);
                 let n = (len / (5.0 * STEP_MM)).ceil() as usize;
                 for k in 1..=n {
                     let f = k as f64 / n as f64;
-                    half.push((el.start.0 + f * (el.end.0 - el.start.0), el.start.1 + f * (el.end.1 - el.start.1)));
+                    half.push((
+                        el.start.0 + f * (el.end.0 - el.start.0),
+                        el.start.1 + f * (el.end.1 - el.start.1),
+                    ));
                 }
             }
         }
         // Gauge side (y < 0) in increasing y, then the mirrored field side.
-        let mut pts: Vec<(f64, f64)> = half.iter().rev().map(|&(y, z)| (y * 1e-3, z * 1e-3)).collect();
+        let mut pts: Vec<(f64, f64)> = half
+            .iter()
+            .rev()
+            .map(|&(y, z)| (y * 1e-3, z * 1e-3))
+            .collect();
         pts.extend(half.iter().skip(1).map(|&(y, z)| (-y * 1e-3, z * 1e-3)));
-        Profile::new(self.designation(), ProfileKind::Rail, &pts).expect("built-in rail heads are valid profiles")
+        Profile::new(self.designation(), ProfileKind::Rail, &pts)
+            .expect("built-in rail heads are valid profiles")
     }
 
     /// The head as it stands in the track, inclined 1:`n` towards the track
@@ -111,7 +157,13 @@ pub fn incline(rail: &Profile, n: Option<f64>) -> Result<Profile> {
     match n {
         None => Ok(rail.clone()),
         Some(n) => {
-            check_range("inclination 1:n", n, 5.0, 1e6, "n between 5 and 1e6 (1:20, 1:40, …)")?;
+            check_range(
+                "inclination 1:n",
+                n,
+                5.0,
+                1e6,
+                "n between 5 and 1e6 (1:20, 1:40, …)",
+            )?;
             rail.rotated((1.0 / n).atan(), format!("{} 1:{n}", rail.name()))
         }
     }
@@ -126,12 +178,23 @@ mod tests {
     #[test]
     fn uic60_dimensions() {
         let rail = RailHead::Uic60.upright();
-        let corner = rail.points().iter().find(|p| (p.1 + 0.01429996).abs() < 1e-7).expect("corner end");
+        let corner = rail
+            .points()
+            .iter()
+            .find(|p| (p.1 + 0.01429996).abs() < 1e-7)
+            .expect("corner end");
         assert!((corner.0 + 0.0359998).abs() < 1e-6);
         let crown = rail.spline().at_y(0.005).unwrap();
-        assert!((crown.curvature() + 1.0 / 0.3).abs() < 0.01, "crown curvature {}", crown.curvature());
+        assert!(
+            (crown.curvature() + 1.0 / 0.3).abs() < 0.01,
+            "crown curvature {}",
+            crown.curvature()
+        );
         let z = rail.z_at(-0.005).unwrap();
-        assert!((z - ((0.3f64.powi(2) - 0.005f64.powi(2)).sqrt() - 0.3)).abs() < 1e-7, "z {z}");
+        assert!(
+            (z - ((0.3f64.powi(2) - 0.005f64.powi(2)).sqrt() - 0.3)).abs() < 1e-7,
+            "z {z}"
+        );
     }
 
     /// Inclined 1:40, the crown's slope at the origin is 1/40.

@@ -41,7 +41,10 @@ pub fn height_mm(s: f64) -> f64 {
         -93.576667419 - 2.747477419 * s
     } else if s < LIMITS[5] {
         // D: flange root, concave arc R13.
-        16.446 - (13.0f64 * 13.0 - (s + 26.210665) * (s + 26.210665)).max(0.0).sqrt()
+        16.446
+            - (13.0f64 * 13.0 - (s + 26.210665) * (s + 26.210665))
+                .max(0.0)
+                .sqrt()
     } else if s < LIMITS[6] {
         // C: polynomial of degree 7.
         let c = [
@@ -90,7 +93,8 @@ pub fn s1002() -> Profile {
             pts.push((s * 1e-3, height_mm(s) * 1e-3));
         }
     }
-    Profile::new("S1002", ProfileKind::Wheel, &pts).expect("the S1002 definition is a valid profile")
+    Profile::new("S1002", ProfileKind::Wheel, &pts)
+        .expect("the S1002 definition is a valid profile")
 }
 
 #[cfg(test)]

@@ -102,7 +102,11 @@ impl ProfileSpline {
         }
         let ys: Vec<f64> = points.iter().map(|p| p.0).collect();
         let zs: Vec<f64> = points.iter().map(|p| p.1).collect();
-        Self { y: Cubic::new(&t, &ys), z: Cubic::new(&t, &zs), t }
+        Self {
+            y: Cubic::new(&t, &ys),
+            z: Cubic::new(&t, &zs),
+            t,
+        }
     }
 
     /// Total chord length [m].
@@ -136,7 +140,14 @@ impl ProfileSpline {
         let s = t - self.t[i];
         let [y, dy, ddy] = self.y.eval(i, s, h);
         let [z, dz, ddz] = self.z.eval(i, s, h);
-        CurvePoint { y, z, dy, dz, ddy, ddz }
+        CurvePoint {
+            y,
+            z,
+            dy,
+            dz,
+            ddy,
+            ddz,
+        }
     }
 
     /// Parameter t [m] where the curve reaches lateral coordinate `y` [m],
@@ -168,7 +179,7 @@ impl ProfileSpline {
                 break;
             }
             let mut next = t - f / d;
-            if !(next > lo && next < hi) || !next.is_finite() {
+            if !(next > lo && next < hi) {
                 next = 0.5 * (lo + hi);
             }
             if (next - t).abs() < 1e-15 {
@@ -205,8 +216,17 @@ mod tests {
         for y in [-0.1, -0.05, 0.0, 0.02, 0.1] {
             let p = s.at_y(y).unwrap();
             let z_exact = r - (r * r - y * y).sqrt();
-            assert!((p.z - z_exact).abs() < 1e-7, "z at {y}: {} vs {}", p.z, z_exact);
-            assert!((p.curvature() - 1.0 / r).abs() < 1e-3 / r, "curvature {}", p.curvature());
+            assert!(
+                (p.z - z_exact).abs() < 1e-7,
+                "z at {y}: {} vs {}",
+                p.z,
+                z_exact
+            );
+            assert!(
+                (p.curvature() - 1.0 / r).abs() < 1e-3 / r,
+                "curvature {}",
+                p.curvature()
+            );
             assert!((p.slope() - y / (r * r - y * y).sqrt()).abs() < 1e-5);
         }
         assert!(s.at_y(0.2).is_none());

@@ -9,7 +9,10 @@ pub fn reference_dir() -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        println!("skipped: reference data folder {} is absent (it ships beside the checkout, not with the crate)", dir.display());
+        println!(
+            "skipped: reference data folder {} is absent (it ships beside the checkout, not with the crate)",
+            dir.display()
+        );
         None
     }
 }

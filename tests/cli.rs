@@ -1,0 +1,283 @@
+//! The command line as users script it: exact column names, sign
+//! convention, numbers against the library and theory, and clear errors
+//! (non-zero exit, a message naming file, line and field, never a panic).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn railwear(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = railwear(args);
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Runs a command that must fail cleanly; returns its error text.
+fn fails(args: &[&str]) -> String {
+    let out = railwear(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    err
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("railwear-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// The new S1002 measures Sd 32.500, Sh 28.000, qR 10.794 mm; an exported
+/// copy, read back as a measured profile, measures the same to 0.001 mm.
+#[test]
+fn profile_measure_and_round_trip() {
+    assert_eq!(
+        ok(&["profile", "measure", "--wheel", "s1002"]),
+        "sd_mm,sh_mm,qr_mm\n32.500,28.000,10.794\n"
+    );
+    let f = scratch("s1002.csv");
+    ok(&[
+        "profile",
+        "export",
+        "--wheel",
+        "s1002",
+        "--output",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        ok(&["profile", "measure", "--file", f.to_str().unwrap()]),
+        "sd_mm,sh_mm,qr_mm\n32.500,28.000,10.794\n"
+    );
+    let r = scratch("uic60.csv");
+    ok(&[
+        "profile",
+        "export",
+        "--rail",
+        "uic60",
+        "--inclination",
+        "40",
+        "--output",
+        r.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&r).unwrap();
+    assert!(text.starts_with("y_mm,z_mm\n"));
+    // Inclined 1:40 towards the track centre: the field side (y > 0) stands higher.
+    let pts: Vec<(f64, f64)> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (y, z) = l.split_once(',').unwrap();
+            (y.parse().unwrap(), z.parse().unwrap())
+        })
+        .collect();
+    assert!(pts.last().unwrap().1 > pts[0].1 + 1.0);
+}
+
+/// The table command: exact header; a shift towards the left rail
+/// (y > 0) puts the left wheel on a larger radius, so Δr > 0.
+#[test]
+fn contact_table_columns_and_sign() {
+    let t = scratch("t.csv");
+    ok(&[
+        "contact",
+        "table",
+        "--wheel",
+        "s1002",
+        "--rail",
+        "uic60",
+        "--inclination",
+        "40",
+        "--gauge-mm",
+        "1435",
+        "--flange-back-mm",
+        "1360",
+        "--wheel-radius-mm",
+        "460",
+        "--y-from-mm",
+        "-10",
+        "--y-to-mm",
+        "10",
+        "--y-step-mm",
+        "0.5",
+        "--output",
+        t.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&t).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "y_mm,side,patch,y_wheel_mm,y_rail_mm,rolling_radius_mm,contact_angle_rad,curv_wheel_lat_per_m,curv_rail_lat_per_m,delta_r_mm"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let shifts: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(shifts.len(), 41);
+    let at = |y: &str, side: &str| {
+        rows.iter()
+            .find(|r| r[0] == y && r[1] == side && r[2] == "0")
+            .unwrap()
+            .clone()
+    };
+    let (l, r) = (at("3.0000", "left"), at("3.0000", "right"));
+    let (rl, rr): (f64, f64) = (l[5].parse().unwrap(), r[5].parse().unwrap());
+    assert!(rl > rr);
+    let dr: f64 = l[9].parse().unwrap();
+    assert!((dr - (rl - rr)).abs() < 2e-4 && dr > 0.0);
+    assert!(
+        String::from_utf8(railwear(&["contact", "table", "--help"]).stdout)
+            .unwrap()
+            .contains("towards the LEFT rail")
+    );
+}
+
+/// Conicity at several amplitudes, one row each, equal to the library's value.
+#[test]
+fn conicity_rows_match_the_library() {
+    let out = ok(&[
+        "contact",
+        "conicity",
+        "--amplitude-mm",
+        "2,3",
+        "--y-from-mm",
+        "-12",
+        "--y-to-mm",
+        "12",
+    ]);
+    let mut lines = out.lines();
+    assert_eq!(lines.next().unwrap(), "amplitude_mm,equivalent_conicity");
+    let rows: Vec<(f64, f64)> = lines
+        .map(|l| {
+            let (a, c) = l.split_once(',').unwrap();
+            (a.parse().unwrap(), c.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(rows.len(), 2);
+    use railwear::contact::{conicity, geometry, table::ContactTable};
+    let w = railwear::profile::s1002::s1002();
+    let r = railwear::profile::rail::RailHead::Uic60
+        .inclined(Some(40.0))
+        .unwrap();
+    let ws = geometry::Wheelset {
+        left: w.clone(),
+        right: w,
+        flange_back_spacing: 1.36,
+        nominal_radius: 0.46,
+    };
+    let tr = geometry::Track {
+        left: r.clone(),
+        right: r,
+        gauge: 1.435,
+    };
+    let table = ContactTable::build(
+        &ws,
+        &tr,
+        -0.012,
+        0.012,
+        1e-4,
+        geometry::SearchParameters::default(),
+    )
+    .unwrap();
+    let lib = conicity::equivalent_conicity(
+        &table.delta_r(),
+        0.003,
+        conicity::KinematicWheelset::default(),
+    )
+    .unwrap();
+    assert!((rows[1].1 - lib.conicity).abs() < 1e-4);
+}
+
+/// Creep batch: every method runs; the linear method reproduces
+/// Fx = −G a b C11 ξ with Kalker's C11 = 4.12 (circle, ν = 0.25).
+#[test]
+fn creep_batch_methods() {
+    let input = scratch("cases.csv");
+    std::fs::write(&input, "a_mm,b_mm,fn_n,mu,cksi,ceta,cphi_per_mm,g_mpa,nu\n5,5,50000,0.3,1e-4,0,0,80000,0.25\n6,3,80000,0.3,2e-3,1e-3,1e-4,80000,0.3\n").unwrap();
+    for method in ["fastsim", "linear", "she", "polach", "eq1"] {
+        let out = ok(&[
+            "contact",
+            "creep",
+            "--input",
+            input.to_str().unwrap(),
+            "--method",
+            method,
+            "--nx",
+            "20",
+            "--ny",
+            "20",
+        ]);
+        let mut lines = out.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "a_mm,b_mm,fn_n,mu,cksi,ceta,cphi_per_mm,g_mpa,nu,fx_n,fy_n,mz_nmm,slip_fraction"
+        );
+        let first: Vec<f64> = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
+        let kalker = -80e9 * 5e-3 * 5e-3 * 4.12 * 1e-4;
+        let tol = if method == "linear" { 1e-6 } else { 0.03 };
+        assert!(
+            (first[9] / kalker - 1.0).abs() < tol,
+            "{method}: fx {} vs {kalker}",
+            first[9]
+        );
+        assert_eq!(lines.count(), 1);
+    }
+}
+
+#[test]
+fn bad_inputs_fail_clearly() {
+    let p = scratch("bad.csv");
+    std::fs::write(&p, "y_mm,z_mm\n-70,10\n-60,x\n").unwrap();
+    let e = fails(&["profile", "measure", "--file", p.to_str().unwrap()]);
+    assert!(
+        e.contains("bad.csv:3") && e.contains("z_mm") && e.contains("not a number"),
+        "{e}"
+    );
+
+    let e = fails(&["profile", "measure", "--file", "/nonexistent/wheel.csv"]);
+    assert!(e.contains("/nonexistent/wheel.csv"), "{e}");
+
+    let e = fails(&[
+        "profile",
+        "export",
+        "--wheel",
+        "s2000",
+        "--output",
+        scratch("x.csv").to_str().unwrap(),
+    ]);
+    assert!(e.contains("s2000") && e.contains("s1002"), "{e}");
+
+    let c = scratch("cases_bad.csv");
+    std::fs::write(
+        &c,
+        "a_mm,b_mm,fn_n,mu,cksi,ceta,g_mpa,nu\n5,5,50000,0.3,1e-4,0,80000,0.25\n",
+    )
+    .unwrap();
+    let e = fails(&["contact", "creep", "--input", c.to_str().unwrap()]);
+    assert!(
+        e.contains("cphi_per_mm") && e.contains("missing column"),
+        "{e}"
+    );
+
+    std::fs::write(&c, "a_mm,b_mm,fn_n,mu,cksi,ceta,cphi_per_mm,g_mpa,nu\n5,5,50000,0.3,1e-4,0,0,80000,0.25\n-5,5,50000,0.3,1e-4,0,0,80000,0.25\n").unwrap();
+    let e = fails(&["contact", "creep", "--input", c.to_str().unwrap()]);
+    assert!(e.contains("cases_bad.csv:3") && e.contains("a [m]"), "{e}");
+
+    let e = fails(&["contact", "conicity", "--amplitude-mm", "30"]);
+    assert!(e.contains("amplitude"), "{e}");
+
+    let e = fails(&["contact", "table", "--gauge-mm", "14350"]);
+    assert!(e.contains("gauge"), "{e}");
+}
