@@ -38,7 +38,8 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// The new S1002 measures Sd 32.500, Sh 28.000, qR 10.794 mm; an exported
-/// copy, read back as a measured profile, measures the same to 0.001 mm.
+/// copy read back as given measures the same to 0.001 mm, and with the
+/// default 1 mm smoothing of measured profiles within 0.02 mm.
 #[test]
 fn profile_measure_and_round_trip() {
     assert_eq!(
@@ -54,9 +55,20 @@ fn profile_measure_and_round_trip() {
         "--output",
         f.to_str().unwrap(),
     ]);
-    assert_eq!(
-        ok(&["profile", "measure", "--file", f.to_str().unwrap()]),
-        "sd_mm,sh_mm,qr_mm\n32.500,28.000,10.794\n"
+    let file = f.to_str().unwrap();
+    let as_given = ok(&["profile", "measure", "--file", file, "--smoothing-mm", "0"]);
+    assert_eq!(as_given, "sd_mm,sh_mm,qr_mm\n32.500,28.000,10.794\n");
+    let smoothed = ok(&["profile", "measure", "--file", file]);
+    let v: Vec<f64> = smoothed
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(
+        (v[0] - 32.5).abs() < 0.02 && (v[1] - 28.0).abs() < 0.02 && (v[2] - 10.794).abs() < 0.02,
+        "{smoothed}"
     );
     let r = scratch("uic60.csv");
     ok(&[
@@ -233,6 +245,30 @@ fn creep_batch_methods() {
             first[9]
         );
         assert_eq!(lines.count(), 1);
+    }
+}
+
+/// The shipped sweep (datasets/creep_sweep.csv: a/b 0.2–5, creepage to
+/// full slip, with spin) runs through every method, one output row per case,
+/// and never exceeds μN = 24 kN.
+#[test]
+fn shipped_creep_sweep() {
+    let input = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/creep_sweep.csv");
+    for method in ["fastsim", "linear", "she", "polach", "eq1"] {
+        let out = ok(&["contact", "creep", "--input", input, "--method", method]);
+        let rows: Vec<Vec<f64>> = out
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 135);
+        if method != "linear" {
+            assert!(
+                rows.iter()
+                    .all(|r| r[9].hypot(r[10]) <= 24e3 * (1.0 + 1e-9)),
+                "{method}"
+            );
+        }
     }
 }
 

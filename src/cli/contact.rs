@@ -1,7 +1,7 @@
 //! `railwear contact …`: contact tables, equivalent conicity, creep forces.
 
 use super::emit;
-use super::profile::{builtin_rail, builtin_wheel};
+use super::profile::{DEFAULT_SMOOTHING_MM, builtin_rail, builtin_wheel, measured};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use railwear::contact::conicity::{KinematicWheelset, equivalent_conicity};
@@ -10,7 +10,7 @@ use railwear::contact::fastsim::{FastsimParameters, TractionBound};
 use railwear::contact::geometry::{SearchParameters, Track, Wheelset};
 use railwear::contact::table::ContactTable;
 use railwear::csv::Table;
-use railwear::profile::{Profile, ProfileKind, import, rail::incline};
+use railwear::profile::{Profile, ProfileKind, rail::incline};
 use std::path::PathBuf;
 
 const SIGN_HELP: &str = "Sign convention: track y is positive to the left (looking in the direction of travel); \
@@ -127,6 +127,9 @@ pub struct PairArgs {
     /// Nominal rolling radius at the taping line [mm].
     #[arg(long, default_value_t = 460.0)]
     wheel_radius_mm: f64,
+    /// Smoothing length for measured profiles [mm] (0: the points as given).
+    #[arg(long, default_value_t = DEFAULT_SMOOTHING_MM)]
+    smoothing_mm: f64,
     /// A second contact point is reported when its gap is below this [mm].
     #[arg(long, default_value_t = 0.05)]
     two_point_gap_mm: f64,
@@ -149,12 +152,15 @@ pub struct RangeArgs {
 impl PairArgs {
     fn build(&self) -> anyhow::Result<(Wheelset, Track, SearchParameters)> {
         let wheel: Profile = match &self.wheel_file {
-            Some(f) => import::read_csv(f, ProfileKind::Wheel)?,
+            Some(f) => measured(f, ProfileKind::Wheel, self.smoothing_mm)?,
             None => builtin_wheel(&self.wheel)?,
         };
         let inclination = Some(self.inclination).filter(|&n| n != 0.0);
         let rail = match &self.rail_file {
-            Some(f) => incline(&import::read_csv(f, ProfileKind::Rail)?, inclination)?,
+            Some(f) => incline(
+                &measured(f, ProfileKind::Rail, self.smoothing_mm)?,
+                inclination,
+            )?,
             None => builtin_rail(&self.rail, inclination)?,
         };
         let ws = Wheelset {

@@ -3,7 +3,7 @@
 use anyhow::{Context, bail};
 use clap::{Subcommand, ValueEnum};
 use railwear::profile::{Profile, ProfileKind, import, measure, rail::RailHead, s1002};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Subcommand)]
 pub enum ProfileCommand {
@@ -26,6 +26,9 @@ pub enum ProfileCommand {
         /// What the file holds (with --file; default wheel).
         #[arg(long, value_enum, requires = "file")]
         kind: Option<Kind>,
+        /// Smoothing length for a measured profile [mm] (0: the points as given).
+        #[arg(long, default_value_t = DEFAULT_SMOOTHING_MM)]
+        smoothing_mm: f64,
         /// Output CSV file.
         #[arg(long)]
         output: PathBuf,
@@ -38,6 +41,9 @@ pub enum ProfileCommand {
         /// A measured wheel profile (CSV `y_mm,z_mm`, y from the taping line).
         #[arg(long)]
         file: Option<PathBuf>,
+        /// Smoothing length for a measured profile [mm] (0: the points as given).
+        #[arg(long, default_value_t = DEFAULT_SMOOTHING_MM)]
+        smoothing_mm: f64,
     },
 }
 
@@ -47,6 +53,16 @@ pub enum Kind {
     Wheel,
     /// A rail profile (z up).
     Rail,
+}
+
+/// Smoothing applied to measured profiles by default [mm]: removes gauge
+/// noise of a few µm at 0.1 mm spacing from the curvature the contact
+/// search uses, and moves Sd by about 0.01 mm.
+pub const DEFAULT_SMOOTHING_MM: f64 = 1.0;
+
+/// A measured profile from a CSV file, smoothed over `smoothing_mm`.
+pub fn measured(path: &Path, kind: ProfileKind, smoothing_mm: f64) -> anyhow::Result<Profile> {
+    Ok(import::read_csv(path, kind)?.smoothed(smoothing_mm * 1e-3)?)
 }
 
 /// A built-in wheel profile by name.
@@ -75,6 +91,7 @@ pub fn run(cmd: ProfileCommand) -> anyhow::Result<()> {
             file,
             inclination,
             kind,
+            smoothing_mm,
             output,
         } => {
             let profile = match (wheel, rail, file) {
@@ -85,17 +102,21 @@ pub fn run(cmd: ProfileCommand) -> anyhow::Result<()> {
                         Kind::Wheel => ProfileKind::Wheel,
                         Kind::Rail => ProfileKind::Rail,
                     };
-                    import::read_csv(&f, kind)?
+                    measured(&f, kind, smoothing_mm)?
                 }
                 (None, None, None) => bail!("give --wheel, --rail or --file"),
             };
             import::write_csv(&profile, &output)?;
             Ok(())
         }
-        ProfileCommand::Measure { wheel, file } => {
+        ProfileCommand::Measure {
+            wheel,
+            file,
+            smoothing_mm,
+        } => {
             let profile = match (&wheel, &file) {
                 (Some(w), _) => builtin_wheel(w)?,
-                (None, Some(f)) => import::read_csv(f, ProfileKind::Wheel)?,
+                (None, Some(f)) => measured(f, ProfileKind::Wheel, smoothing_mm)?,
                 (None, None) => bail!("give --wheel or --file"),
             };
             let m = measure::measure(&profile)?;

@@ -123,3 +123,43 @@ impl ContactTable {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::profile::{rail::RailHead, s1002};
+
+    /// Interpolation returns the rows at the nodes, the mean halfway
+    /// between two nodes, and the end rows outside the table.
+    #[test]
+    fn interpolation_between_rows() {
+        let w = s1002::s1002();
+        let r = RailHead::Uic60.inclined(Some(40.0)).unwrap();
+        let ws = Wheelset {
+            left: w.clone(),
+            right: w,
+            flange_back_spacing: 1.36,
+            nominal_radius: 0.46,
+        };
+        let tr = Track {
+            left: r.clone(),
+            right: r,
+            gauge: 1.435,
+        };
+        let t = ContactTable::build(&ws, &tr, 0.001, 0.003, 0.001, SearchParameters::default())
+            .unwrap();
+        let rows = t.rows();
+        assert_eq!(rows.len(), 3);
+        let at_node = t.primary_at(0.002, Side::Left);
+        assert!((at_node.rolling_radius - rows[1].left.primary.rolling_radius).abs() < 1e-15);
+        let mid = t.primary_at(0.0025, Side::Right);
+        let mean =
+            0.5 * (rows[1].right.primary.contact_angle + rows[2].right.primary.contact_angle);
+        assert!((mid.contact_angle - mean).abs() < 1e-12);
+        assert_eq!(t.primary_at(-1.0, Side::Left), rows[0].left.primary);
+        assert_eq!(
+            t.primary_at(1.0, Side::Left).y_wheel,
+            rows[2].left.primary.y_wheel
+        );
+    }
+}

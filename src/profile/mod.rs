@@ -200,6 +200,30 @@ impl Profile {
         self.spline.at_y(y).map(|p| p.z)
     }
 
+    /// The profile smoothed by a cubic smoothing spline of smoothing length
+    /// `length` [m] (see [`spline::smooth_points`]); 0 returns it unchanged.
+    /// For measured profiles: with ±5 µm gauge noise at 0.1 mm spacing, 1 mm
+    /// brings the tread curvature to within 1 /m of the true one while
+    /// moving Sd by about 0.01 mm (the flange root's curvature steps are
+    /// rounded over about a millimetre).
+    pub fn smoothed(&self, length: f64) -> Result<Self> {
+        crate::error::check_range(
+            "smoothing length [m]",
+            length,
+            0.0,
+            0.05,
+            "a length between 0 and 50 mm",
+        )?;
+        if length == 0.0 {
+            return Ok(self.clone());
+        }
+        Self::new(
+            format!("{} (smoothed {:.2} mm)", self.name, length * 1e3),
+            self.kind,
+            &spline::smooth_points(&self.points, length),
+        )
+    }
+
     /// The same curve rotated by `angle` [rad] about the frame origin
     /// (counter-clockwise in the y–z plane), with the ends cut where the
     /// rotated curve would no longer be a graph z(y) (steeper than 89°).
@@ -231,5 +255,47 @@ impl Profile {
             hi += 1;
         }
         Self::new(name, self.kind, &rotated[lo..=hi])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A "measured" S1002 (the built-in points with ±5 µm noise) smoothed
+    /// over 1 mm measures like the new profile (Sd, Sh, qR within 0.02 mm)
+    /// and has the design's tread curvature within 1 /m.
+    #[test]
+    fn smoothing_a_noisy_measured_wheel() {
+        let clean = s1002::s1002();
+        let e = spline::test_noise(clean.points().len(), 5e-6);
+        let noisy: Vec<(f64, f64)> = clean
+            .points()
+            .iter()
+            .zip(&e)
+            .map(|(&(y, z), n)| (y, z + n))
+            .collect();
+        let measured = Profile::new("noisy", ProfileKind::Wheel, &noisy)
+            .unwrap()
+            .smoothed(1e-3)
+            .unwrap();
+        let (m, m0) = (
+            measure::measure(&measured).unwrap(),
+            measure::measure(&clean).unwrap(),
+        );
+        assert!(
+            (m.sd - m0.sd).abs() < 2e-5
+                && (m.sh - m0.sh).abs() < 2e-5
+                && (m.qr - m0.qr).abs() < 2e-5,
+            "{m:?}"
+        );
+        for k in -20..=30 {
+            let y = k as f64 * 1e-3;
+            let (c, c0) = (
+                measured.spline().at_y(y).unwrap().curvature(),
+                clean.spline().at_y(y).unwrap().curvature(),
+            );
+            assert!((c - c0).abs() < 1.0, "tread curvature at {y}: {c} vs {c0}");
+        }
     }
 }

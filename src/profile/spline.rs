@@ -93,13 +93,7 @@ impl ProfileSpline {
     /// Builds the spline through points `(y, z)` [m], ordered by increasing y,
     /// distinct (the caller validates).
     pub fn new(points: &[(f64, f64)]) -> Self {
-        let mut t = Vec::with_capacity(points.len());
-        let mut acc = 0.0;
-        t.push(0.0);
-        for w in points.windows(2) {
-            acc += (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1);
-            t.push(acc);
-        }
+        let t = chord_parameters(points);
         let ys: Vec<f64> = points.iter().map(|p| p.0).collect();
         let zs: Vec<f64> = points.iter().map(|p| p.1).collect();
         Self {
@@ -197,6 +191,156 @@ impl ProfileSpline {
     }
 }
 
+/// Chord-length parameters of a point list [m].
+fn chord_parameters(points: &[(f64, f64)]) -> Vec<f64> {
+    let mut t = Vec::with_capacity(points.len());
+    let mut acc = 0.0;
+    t.push(0.0);
+    for w in points.windows(2) {
+        acc += (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1);
+        t.push(acc);
+    }
+    t
+}
+
+/// Values of the cubic smoothing spline of `v` over knots `t`: the g that
+/// minimises `Σ wᵢ (vᵢ − gᵢ)² + α ∫ g''² dt` with trapezoidal weights wᵢ,
+/// so the fit approximates the continuous problem and `α = ℓ⁴` damps
+/// wavelengths shorter than about 2πℓ. Reinsch's algorithm (P.J. Green &
+/// B.W. Silverman, *Nonparametric regression and generalized linear
+/// models*, 1994, §2.3): `(R + α Qᵀ W⁻¹ Q) γ = Qᵀ v`, `g = v − α W⁻¹ Q γ`,
+/// the pentadiagonal system solved by a banded LDLᵀ factorisation.
+fn smoothing_values(t: &[f64], v: &[f64], alpha: f64) -> Vec<f64> {
+    let n = t.len();
+    if n < 3 || alpha <= 0.0 {
+        return v.to_vec();
+    }
+    let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let w: Vec<f64> = (0..n)
+        .map(|i| 0.5 * (if i > 0 { h[i - 1] } else { 0.0 } + if i + 1 < n { h[i] } else { 0.0 }))
+        .collect();
+    let m = n - 2;
+    // Column c of Q belongs to interior knot k = c + 1 and has entries on rows k−1, k, k+1.
+    let q = |c: usize| -> [(usize, f64); 3] {
+        let k = c + 1;
+        [
+            (k - 1, 1.0 / h[k - 1]),
+            (k, -1.0 / h[k - 1] - 1.0 / h[k]),
+            (k + 1, 1.0 / h[k]),
+        ]
+    };
+    // Band storage of the symmetric matrix: diag[c], off1[c] = A[c][c+1], off2[c] = A[c][c+2].
+    let mut diag = vec![0.0; m];
+    let mut off1 = vec![0.0; m];
+    let mut off2 = vec![0.0; m];
+    for c in 0..m {
+        let k = c + 1;
+        diag[c] += (h[k - 1] + h[k]) / 3.0;
+        if c + 1 < m {
+            off1[c] += h[k] / 6.0;
+        }
+        let qc = q(c);
+        for (dc, band) in [(0usize, &mut diag), (1, &mut off1), (2, &mut off2)] {
+            if c + dc >= m {
+                continue;
+            }
+            let qd = q(c + dc);
+            let mut sum = 0.0;
+            for &(ri, vi) in &qc {
+                for &(rj, vj) in &qd {
+                    if ri == rj {
+                        sum += vi * vj / w[ri];
+                    }
+                }
+            }
+            band[c] += alpha * sum;
+        }
+    }
+    let mut rhs: Vec<f64> = (0..m)
+        .map(|c| q(c).iter().map(|&(r, qv)| qv * v[r]).sum())
+        .collect();
+    // LDLᵀ of the pentadiagonal matrix (L unit lower with two sub-diagonals).
+    let mut d = vec![0.0; m];
+    let mut l1 = vec![0.0; m];
+    let mut l2 = vec![0.0; m];
+    for c in 0..m {
+        let mut dc = diag[c];
+        if c >= 1 {
+            dc -= l1[c - 1] * l1[c - 1] * d[c - 1];
+        }
+        if c >= 2 {
+            dc -= l2[c - 2] * l2[c - 2] * d[c - 2];
+        }
+        d[c] = dc;
+        if c + 1 < m {
+            let mut a = off1[c];
+            if c >= 1 {
+                a -= l1[c - 1] * l2[c - 1] * d[c - 1];
+            }
+            l1[c] = a / dc;
+        }
+        if c + 2 < m {
+            l2[c] = off2[c] / dc;
+        }
+    }
+    for c in 0..m {
+        if c >= 1 {
+            rhs[c] -= l1[c - 1] * rhs[c - 1];
+        }
+        if c >= 2 {
+            rhs[c] -= l2[c - 2] * rhs[c - 2];
+        }
+    }
+    for c in 0..m {
+        rhs[c] /= d[c];
+    }
+    for c in (0..m).rev() {
+        if c + 1 < m {
+            rhs[c] -= l1[c] * rhs[c + 1];
+        }
+        if c + 2 < m {
+            rhs[c] -= l2[c] * rhs[c + 2];
+        }
+    }
+    let mut g = v.to_vec();
+    for (c, gamma) in rhs.iter().enumerate() {
+        for (r, qv) in q(c) {
+            g[r] -= alpha * qv * gamma / w[r];
+        }
+    }
+    g
+}
+
+/// Smooths a profile's points with a parametric cubic smoothing spline of
+/// smoothing length `length` [m] (y and z smoothed alike over the chord
+/// length); measurement noise on scales below ~2π·length is removed while
+/// arcs and lines keep their shape (the fit's bias scales with length⁴).
+pub fn smooth_points(points: &[(f64, f64)], length: f64) -> Vec<(f64, f64)> {
+    let t = chord_parameters(points);
+    let alpha = length.powi(4);
+    let ys: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let zs: Vec<f64> = points.iter().map(|p| p.1).collect();
+    smoothing_values(&t, &ys, alpha)
+        .into_iter()
+        .zip(smoothing_values(&t, &zs, alpha))
+        .collect()
+}
+
+/// Reproducible uniform noise in ±`amplitude` (a fixed linear congruential
+/// sequence), for tests of measured-profile handling.
+#[cfg(test)]
+pub(crate) fn test_noise(n: usize, amplitude: f64) -> Vec<f64> {
+    let mut state = 12345u64;
+    (0..n)
+        .map(|_| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            amplitude * (((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,5 +374,51 @@ mod tests {
             assert!((p.slope() - y / (r * r - y * y).sqrt()).abs() < 1e-5);
         }
         assert!(s.at_y(0.2).is_none());
+    }
+
+    /// A circle of R 300 mm sampled every 0.1 mm with ±5 µm noise: the
+    /// interpolating spline's curvature is swamped, the 2 mm smoothing
+    /// spline's is 1/R within 0.3 /m; positions stay within 5 µm.
+    #[test]
+    fn smoothing_recovers_the_curvature_of_a_noisy_arc() {
+        let r = 0.3;
+        let n = 801;
+        let e = test_noise(n, 5e-6);
+        let pts: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let y = -0.04 + i as f64 * 1e-4;
+                (y, r - (r * r - y * y).sqrt() + e[i])
+            })
+            .collect();
+        let raw = ProfileSpline::new(&pts);
+        let smooth = ProfileSpline::new(&smooth_points(&pts, 2e-3));
+        let mut raw_worst: f64 = 0.0;
+        for k in -20..=20 {
+            let y = k as f64 * 1e-3;
+            let exact = r - (r * r - y * y).sqrt();
+            let p = smooth.at_y(y).unwrap();
+            assert!(
+                (p.curvature() - 1.0 / r).abs() < 0.3,
+                "curvature at {y}: {}",
+                p.curvature()
+            );
+            assert!((p.z - exact).abs() < 5e-6);
+            raw_worst = raw_worst.max((raw.at_y(y).unwrap().curvature() - 1.0 / r).abs());
+        }
+        assert!(
+            raw_worst > 30.0,
+            "the noise should swamp the interpolating spline ({raw_worst})"
+        );
+    }
+
+    /// Smoothing leaves straight lines and the data's ends exactly in place.
+    #[test]
+    fn smoothing_keeps_lines() {
+        let pts: Vec<(f64, f64)> = (0..50)
+            .map(|i| (i as f64 * 1e-3, 0.025 * i as f64 * 1e-3))
+            .collect();
+        for (a, b) in smooth_points(&pts, 5e-3).iter().zip(&pts) {
+            assert!((a.0 - b.0).abs() < 1e-15 && (a.1 - b.1).abs() < 1e-15);
+        }
     }
 }
