@@ -27,17 +27,8 @@ fn case() -> CreepInput {
 fn contact_table(c: &mut Criterion) {
     let w = s1002::s1002();
     let r = RailHead::Uic60.inclined(Some(40.0)).unwrap();
-    let ws = Wheelset {
-        left: w.clone(),
-        right: w,
-        flange_back_spacing: 1.36,
-        nominal_radius: 0.46,
-    };
-    let tr = Track {
-        left: r.clone(),
-        right: r,
-        gauge: 1.435,
-    };
+    let ws = Wheelset::symmetric(w, 1.36, 0.46);
+    let tr = Track::symmetric(r, 1.435);
     let mut g = c.benchmark_group("contact");
     g.throughput(Throughput::Elements(201));
     g.bench_function("cpu_contact_table_201", |b| {

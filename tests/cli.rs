@@ -178,17 +178,8 @@ fn conicity_rows_match_the_library() {
     let r = railwear::profile::rail::RailHead::Uic60
         .inclined(Some(40.0))
         .unwrap();
-    let ws = geometry::Wheelset {
-        left: w.clone(),
-        right: w,
-        flange_back_spacing: 1.36,
-        nominal_radius: 0.46,
-    };
-    let tr = geometry::Track {
-        left: r.clone(),
-        right: r,
-        gauge: 1.435,
-    };
+    let ws = geometry::Wheelset::symmetric(w, 1.36, 0.46);
+    let tr = geometry::Track::symmetric(r, 1.435);
     let table = ContactTable::build(
         &ws,
         &tr,

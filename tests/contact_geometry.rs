@@ -13,17 +13,8 @@ fn standard(inclination: f64) -> (Wheelset, Track) {
     let w = s1002::s1002();
     let r = RailHead::Uic60.inclined(Some(inclination)).unwrap();
     (
-        Wheelset {
-            left: w.clone(),
-            right: w,
-            flange_back_spacing: 1.360,
-            nominal_radius: 0.46,
-        },
-        Track {
-            left: r.clone(),
-            right: r,
-            gauge: 1.435,
-        },
+        Wheelset::symmetric(w, 1.360, 0.46),
+        Track::symmetric(r, 1.435),
     )
 }
 

@@ -163,17 +163,12 @@ impl PairArgs {
             )?,
             None => builtin_rail(&self.rail, inclination)?,
         };
-        let ws = Wheelset {
-            left: wheel.clone(),
-            right: wheel,
-            flange_back_spacing: self.flange_back_mm * 1e-3,
-            nominal_radius: self.wheel_radius_mm * 1e-3,
-        };
-        let track = Track {
-            left: rail.clone(),
-            right: rail,
-            gauge: self.gauge_mm * 1e-3,
-        };
+        let ws = Wheelset::symmetric(
+            wheel,
+            self.flange_back_mm * 1e-3,
+            self.wheel_radius_mm * 1e-3,
+        );
+        let track = Track::symmetric(rail, self.gauge_mm * 1e-3);
         let params = SearchParameters {
             two_point_gap: self.two_point_gap_mm * 1e-3,
             ..SearchParameters::default()

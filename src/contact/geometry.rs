@@ -30,6 +30,18 @@ pub struct Wheelset {
     pub nominal_radius: f64,
 }
 
+impl Wheelset {
+    /// A wheelset with the same profile on both wheels.
+    pub fn symmetric(wheel: Profile, flange_back_spacing: f64, nominal_radius: f64) -> Self {
+        Self {
+            left: wheel.clone(),
+            right: wheel,
+            flange_back_spacing,
+            nominal_radius,
+        }
+    }
+}
+
 /// A track cross-section: its two rail profiles (as inclined) and the gauge.
 #[derive(Debug, Clone)]
 pub struct Track {
@@ -39,6 +51,17 @@ pub struct Track {
     pub right: Profile,
     /// Track gauge between the gauge faces, 14 mm below the top of rail [m]; 1.435 m standard.
     pub gauge: f64,
+}
+
+impl Track {
+    /// A track with the same rail profile on both sides.
+    pub fn symmetric(rail: Profile, gauge: f64) -> Self {
+        Self {
+            left: rail.clone(),
+            right: rail,
+            gauge,
+        }
+    }
 }
 
 /// Parameters of the contact search.

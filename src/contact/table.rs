@@ -135,17 +135,8 @@ mod tests {
     fn interpolation_between_rows() {
         let w = s1002::s1002();
         let r = RailHead::Uic60.inclined(Some(40.0)).unwrap();
-        let ws = Wheelset {
-            left: w.clone(),
-            right: w,
-            flange_back_spacing: 1.36,
-            nominal_radius: 0.46,
-        };
-        let tr = Track {
-            left: r.clone(),
-            right: r,
-            gauge: 1.435,
-        };
+        let ws = Wheelset::symmetric(w, 1.36, 0.46);
+        let tr = Track::symmetric(r, 1.435);
         let t = ContactTable::build(&ws, &tr, 0.001, 0.003, 0.001, SearchParameters::default())
             .unwrap();
         let rows = t.rows();
