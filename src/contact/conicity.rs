@@ -151,8 +151,10 @@ pub fn equivalent_conicity(
     }
     let dr = DeltaR { pts: delta_r };
     let k = 1.0 / (2.0 * ws.e0 * ws.r0);
-    let (zero_lo, zero_hi) = zero_set(delta_r).ok_or_else(|| {
-        Error::NoContact("Δr does not rise through zero: the wheelset has no centring".into())
+    let (zero_lo, zero_hi) = zero_set(delta_r).ok_or(Error::Parameter {
+        name: "Δr function",
+        value: delta_r.len() as f64,
+        expected: "a Δr that rises through zero (a wheelset that centres itself)",
     })?;
     let centre = 0.5 * (zero_lo + zero_hi);
     if amplitude <= 0.5 * (zero_hi - zero_lo) {

@@ -149,6 +149,10 @@ impl WheelsetContact {
     }
 }
 
+/// Spacing of the wheel points of the coarse scan [m]: finer than any
+/// tread or flange feature that could hold a separate contact point.
+const COARSE_STEP: f64 = 2.5e-4;
+
 /// Coarse-scan lookup step of the rail height [m].
 const RAIL_TABLE_STEP: f64 = 2e-5;
 
@@ -166,7 +170,7 @@ struct SideGeometry<'a> {
     /// Rail height sampled every RAIL_TABLE_STEP from `rail_y0`, for the coarse scan.
     rail_table: Vec<f64>,
     rail_y0: f64,
-    /// Wheel knots: (t, y, z).
+    /// Wheel points of the coarse scan, about COARSE_STEP apart: (t, y, z).
     wheel_knots: Vec<(f64, f64, f64)>,
 }
 
@@ -219,12 +223,12 @@ impl<'a> SideGeometry<'a> {
             })
             .collect();
         let spline = wheel.spline();
-        let wheel_knots = spline
-            .knots()
-            .iter()
-            .zip(wheel.points())
-            .map(|(&t, &(y, z))| (t, y, z))
-            .collect();
+        let mut wheel_knots: Vec<(f64, f64, f64)> = Vec::new();
+        for (&t, &(y, z)) in spline.knots().iter().zip(wheel.points()) {
+            if wheel_knots.last().is_none_or(|k| t - k.0 >= COARSE_STEP) {
+                wheel_knots.push((t, y, z));
+            }
+        }
         Ok(Self {
             sign: side.sign(),
             wheel,
@@ -264,17 +268,32 @@ impl<'a> SideGeometry<'a> {
         self.rail_table[k] * (1.0 - f) + self.rail_table[k + 1] * f - self.rail_top
     }
 
-    /// Exact vertical gap at wheel parameter `t`; +∞ where the wheel point is beyond the rail.
-    fn gap_exact(&self, t: f64, r0: f64, y: f64, sc: (f64, f64)) -> f64 {
+    /// Exact vertical gap at wheel parameter `t` and its first two
+    /// derivatives along t; `None` where the wheel point is beyond the rail.
+    fn gap_exact(&self, t: f64, r0: f64, y: f64, (s, c): (f64, f64)) -> Option<[f64; 3]> {
         let p = self.wheel.spline().at(t);
-        let (ty, tz) = self.wheel_to_track(p.y, p.z, r0, y, sc);
-        match self.rail.z_at(self.rail_y(ty)) {
-            Some(zr) => tz - (zr - self.rail_top),
-            None => f64::INFINITY,
-        }
+        let (ty, tz) = self.wheel_to_track(p.y, p.z, r0, y, (s, c));
+        // Track-frame velocity and acceleration of the wheel point along t.
+        let (dy, dz) = (
+            self.sign * p.dy * c + p.dz * s,
+            self.sign * p.dy * s - p.dz * c,
+        );
+        let (ddy, ddz) = (
+            self.sign * p.ddy * c + p.ddz * s,
+            self.sign * p.ddy * s - p.ddz * c,
+        );
+        let r = self.rail.spline().at_y(self.rail_y(ty))?;
+        // Rail height Z(Y) in the track frame: slope σ·dz/dy, second derivative d²z/dy².
+        let slope = self.sign * r.slope();
+        let second = (r.dy * r.ddz - r.dz * r.ddy) / r.dy.powi(3);
+        Some([
+            tz - (r.z - self.rail_top),
+            dz - slope * dy,
+            ddz - second * dy * dy - slope * ddy,
+        ])
     }
 
-    /// Coarse gaps at every wheel knot.
+    /// Coarse gaps at the scan points.
     fn coarse_gaps(&self, r0: f64, y: f64, sc: (f64, f64), out: &mut Vec<f64>) {
         out.clear();
         out.extend(self.wheel_knots.iter().map(|&(_, yw, zw)| {
@@ -283,35 +302,45 @@ impl<'a> SideGeometry<'a> {
         }));
     }
 
-    /// Golden-section refinement of a gap minimum bracketed by knots `k−1 … k+1`.
+    /// Refines a gap minimum bracketed by knots `k−1 … k+1`: Newton on
+    /// the gap's slope, kept inside a bracket that each step narrows.
     fn refine(&self, k: usize, r0: f64, y: f64, sc: (f64, f64)) -> (f64, f64) {
-        let last = self.wheel_knots.len() - 1;
+        let knots = &self.wheel_knots;
         let (mut lo, mut hi) = (
-            self.wheel_knots[k.saturating_sub(1)].0,
-            self.wheel_knots[(k + 1).min(last)].0,
+            knots[k.saturating_sub(1)].0,
+            knots[(k + 1).min(knots.len() - 1)].0,
         );
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let mut t1 = hi - g * (hi - lo);
-        let mut t2 = lo + g * (hi - lo);
-        let mut f1 = self.gap_exact(t1, r0, y, sc);
-        let mut f2 = self.gap_exact(t2, r0, y, sc);
-        while hi - lo > 1e-11 {
-            if f1 < f2 {
-                hi = t2;
-                t2 = t1;
-                f2 = f1;
-                t1 = hi - g * (hi - lo);
-                f1 = self.gap_exact(t1, r0, y, sc);
-            } else {
-                lo = t1;
-                t1 = t2;
-                f1 = f2;
-                t2 = lo + g * (hi - lo);
-                f2 = self.gap_exact(t2, r0, y, sc);
+        let mut t = knots[k].0;
+        let mut best = (
+            t,
+            self.gap_exact(t, r0, y, sc).map_or(f64::INFINITY, |g| g[0]),
+        );
+        for _ in 0..60 {
+            let Some([g, g1, g2]) = self.gap_exact(t, r0, y, sc) else {
+                // Beyond the rail: step back towards the coarse minimum.
+                t = 0.5 * (t + knots[k].0);
+                continue;
+            };
+            if g < best.1 {
+                best = (t, g);
             }
+            if g1 > 0.0 {
+                hi = t;
+            } else {
+                lo = t;
+            }
+            let newton = t - g1 / g2;
+            let next = if g2 > 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - t).abs() < 1e-13 || hi - lo < 1e-13 {
+                break;
+            }
+            t = next;
         }
-        let t = 0.5 * (lo + hi);
-        (t, self.gap_exact(t, r0, y, sc))
+        best
     }
 
     /// Index of the smallest finite coarse gap.

@@ -112,6 +112,13 @@ pub fn hertz(big_a: f64, big_b: f64, normal_force: f64, e_star: f64) -> Result<H
             expected: "a positive force",
         });
     }
+    if !(e_star > 0.0 && e_star.is_finite()) {
+        return Err(Error::Parameter {
+            name: "contact modulus E* [Pa]",
+            value: e_star,
+            expected: "a positive modulus",
+        });
+    }
     // Work with the smaller curvature first: its axis carries the longer semi-axis.
     let (small, large) = if big_a <= big_b {
         (big_a, big_b)
