@@ -151,3 +151,33 @@ fn cone_wheelset_has_its_taper_as_conicity() {
     let c = equivalent_conicity(&table.delta_r(), 0.003, KinematicWheelset::default()).unwrap();
     assert!((c.conicity / gamma - 1.0).abs() < 0.03, "γe {}", c.conicity);
 }
+
+/// Wheels of unequal radius (left 0.1 mm larger, as with 920.2/920 mm
+/// diameters) on the cone wheelset: Δr(y) ≈ 2γy + ΔR, so the wheelset
+/// oscillates about y = −ΔR/(2γ) = −2 mm (within 0.1 mm) with the same
+/// conicity (3 %).
+#[test]
+fn unequal_radii_shift_the_running_centre() {
+    let gamma = 1.0 / 40.0;
+    let pts: Vec<(f64, f64)> = (-60..=60)
+        .map(|i| (i as f64 * 1e-3, -gamma * i as f64 * 1e-3))
+        .collect();
+    let cone = Profile::new("cone 1:40", ProfileKind::Wheel, &pts).unwrap();
+    let (_, tr) = standard(40.0);
+    let ws = Wheelset {
+        left: cone.clone(),
+        right: cone,
+        flange_back_spacing: 1.36,
+        left_radius: 0.4601,
+        right_radius: 0.46,
+    };
+    let table =
+        ContactTable::build(&ws, &tr, -0.006, 0.002, 0.0001, SearchParameters::default()).unwrap();
+    let c = equivalent_conicity(&table.delta_r(), 0.003, KinematicWheelset::default()).unwrap();
+    assert!(
+        (c.centre + 0.002).abs() < 1e-4,
+        "centre {} mm",
+        c.centre * 1e3
+    );
+    assert!((c.conicity / gamma - 1.0).abs() < 0.03, "γe {}", c.conicity);
+}

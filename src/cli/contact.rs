@@ -106,9 +106,12 @@ pub struct PairArgs {
     /// Built-in wheel profile on both wheels.
     #[arg(long, default_value = "s1002", conflicts_with = "wheel_file")]
     wheel: String,
-    /// Measured wheel profile for both wheels (CSV y_mm,z_mm).
+    /// Measured wheel profile (CSV y_mm,z_mm): both wheels, or the left one with --right-wheel-file.
     #[arg(long)]
     wheel_file: Option<PathBuf>,
+    /// Measured profile of the right wheel, if it differs from the left.
+    #[arg(long, requires = "wheel_file")]
+    right_wheel_file: Option<PathBuf>,
     /// Built-in rail head on both rails.
     #[arg(long, default_value = "uic60", conflicts_with = "rail_file")]
     rail: String,
@@ -124,9 +127,12 @@ pub struct PairArgs {
     /// Flange-back (back-to-back) spacing [mm].
     #[arg(long, default_value_t = 1360.0)]
     flange_back_mm: f64,
-    /// Nominal rolling radius at the taping line [mm].
+    /// Rolling radius at the taping line [mm]: both wheels, or the left one with --right-wheel-radius-mm.
     #[arg(long, default_value_t = 460.0)]
     wheel_radius_mm: f64,
+    /// Rolling radius of the right wheel at its taping line [mm], if it differs.
+    #[arg(long)]
+    right_wheel_radius_mm: Option<f64>,
     /// Smoothing length for measured profiles [mm] (0: the points as given).
     #[arg(long, default_value_t = DEFAULT_SMOOTHING_MM)]
     smoothing_mm: f64,
@@ -163,11 +169,17 @@ impl PairArgs {
             )?,
             None => builtin_rail(&self.rail, inclination)?,
         };
-        let ws = Wheelset::symmetric(
-            wheel,
-            self.flange_back_mm * 1e-3,
-            self.wheel_radius_mm * 1e-3,
-        );
+        let right = match &self.right_wheel_file {
+            Some(f) => measured(f, ProfileKind::Wheel, self.smoothing_mm)?,
+            None => wheel.clone(),
+        };
+        let ws = Wheelset {
+            left: wheel,
+            right,
+            flange_back_spacing: self.flange_back_mm * 1e-3,
+            left_radius: self.wheel_radius_mm * 1e-3,
+            right_radius: self.right_wheel_radius_mm.unwrap_or(self.wheel_radius_mm) * 1e-3,
+        };
         let track = Track::symmetric(rail, self.gauge_mm * 1e-3);
         let params = SearchParameters {
             two_point_gap: self.two_point_gap_mm * 1e-3,

@@ -8,10 +8,19 @@
 //! `w = (ξ − φy, η + φx)` with one flexibility `L` (Kalker's weighted
 //! `L = (|ξ|L1 + |η|L2 + |φ|√(ab) L3)/√(ξ² + η² + abφ²)`, with
 //! `L1 = 8a/(3GC11)`, `L2 = 8a/(3GC22)`, `L3 = πa²/(4G√(ab)C23)`), so that
-//! small creepages give Kalker's linear Fx and Fy exactly; where the
-//! traction would exceed the bound `μ p(x, y)` (parabolic by default, the
-//! Hertzian ellipsoid as an option) the element slips and the traction is
-//! cut back to the bound along its own direction.
+//! each pure creepage gives Kalker's linear Fx or Fy in the small-creepage
+//! limit; where the traction would exceed the bound `μ p(x, y)` (parabolic
+//! by default, the Hertzian ellipsoid as an option) the element slips and
+//! the traction is cut back to the bound along its own direction.
+//!
+//! One flexibility keeps the simplified theory a consistent elastic model
+//! (displacement = L · traction), so the local slip and the frictional
+//! power are well defined and add up to the creep-force power, which the
+//! wear model needs. The price: for lateral creepage combined with spin in
+//! the linear regime, Fy falls short of Kalker's linear theory (by 22 % at
+//! a/b = 0.5 with φ·√(ab) = η, a case of `datasets/creep_sweep.csv`);
+//! three separate flexibilities would fix that limit but leave the slip
+//! undefined.
 //!
 //! Tractions are evaluated at element centres (the first step from the
 //! leading edge is half an element), so the stick solution integrates

@@ -26,18 +26,21 @@ pub struct Wheelset {
     pub right: Profile,
     /// Flange-back spacing (back-to-back) [m]; 1.360 m for standard gauge.
     pub flange_back_spacing: f64,
-    /// Nominal rolling radius at the taping line [m]; 0.46 m for a 920 mm wheel.
-    pub nominal_radius: f64,
+    /// Left wheel's rolling radius at its taping line [m]; 0.46 m for a 920 mm wheel.
+    pub left_radius: f64,
+    /// Right wheel's rolling radius at its taping line [m].
+    pub right_radius: f64,
 }
 
 impl Wheelset {
-    /// A wheelset with the same profile on both wheels.
+    /// A wheelset with the same profile and radius on both wheels.
     pub fn symmetric(wheel: Profile, flange_back_spacing: f64, nominal_radius: f64) -> Self {
         Self {
             left: wheel.clone(),
             right: wheel,
             flange_back_spacing,
-            nominal_radius,
+            left_radius: nominal_radius,
+            right_radius: nominal_radius,
         }
     }
 }
@@ -163,6 +166,8 @@ struct SideGeometry<'a> {
     rail: &'a Profile,
     /// Lateral position of the taping line on the axle [m].
     wheel_offset: f64,
+    /// Rolling radius at the taping line [m].
+    radius: f64,
     /// Track y of the rail frame origin [m] (signed).
     rail_origin: f64,
     /// Height of the top of rail in the rail frame [m].
@@ -234,6 +239,10 @@ impl<'a> SideGeometry<'a> {
             wheel,
             rail,
             wheel_offset: 0.5 * wheelset.flange_back_spacing + DATUM_FROM_FLANGE_BACK,
+            radius: match side {
+                Side::Left => wheelset.left_radius,
+                Side::Right => wheelset.right_radius,
+            },
             rail_origin: side.sign() * (0.5 * track.gauge - y_gauge),
             rail_top,
             rail_table,
@@ -244,9 +253,9 @@ impl<'a> SideGeometry<'a> {
 
     /// Track position (Y, Z) of a wheel profile point for shift `y`, roll `(sin, cos)`, axle at z = 0.
     #[inline]
-    fn wheel_to_track(&self, yw: f64, zw: f64, r0: f64, y: f64, (s, c): (f64, f64)) -> (f64, f64) {
+    fn wheel_to_track(&self, yw: f64, zw: f64, y: f64, (s, c): (f64, f64)) -> (f64, f64) {
         let lat = self.sign * (self.wheel_offset + yw);
-        let vert = -(r0 + zw);
+        let vert = -(self.radius + zw);
         (y + lat * c - vert * s, lat * s + vert * c)
     }
 
@@ -270,9 +279,9 @@ impl<'a> SideGeometry<'a> {
 
     /// Exact vertical gap at wheel parameter `t` and its first two
     /// derivatives along t; `None` where the wheel point is beyond the rail.
-    fn gap_exact(&self, t: f64, r0: f64, y: f64, (s, c): (f64, f64)) -> Option<[f64; 3]> {
+    fn gap_exact(&self, t: f64, y: f64, (s, c): (f64, f64)) -> Option<[f64; 3]> {
         let p = self.wheel.spline().at(t);
-        let (ty, tz) = self.wheel_to_track(p.y, p.z, r0, y, (s, c));
+        let (ty, tz) = self.wheel_to_track(p.y, p.z, y, (s, c));
         // Track-frame velocity and acceleration of the wheel point along t.
         let (dy, dz) = (
             self.sign * p.dy * c + p.dz * s,
@@ -294,29 +303,26 @@ impl<'a> SideGeometry<'a> {
     }
 
     /// Coarse gaps at the scan points.
-    fn coarse_gaps(&self, r0: f64, y: f64, sc: (f64, f64), out: &mut Vec<f64>) {
+    fn coarse_gaps(&self, y: f64, sc: (f64, f64), out: &mut Vec<f64>) {
         out.clear();
         out.extend(self.wheel_knots.iter().map(|&(_, yw, zw)| {
-            let (ty, tz) = self.wheel_to_track(yw, zw, r0, y, sc);
+            let (ty, tz) = self.wheel_to_track(yw, zw, y, sc);
             tz - self.rail_height_fast(ty)
         }));
     }
 
     /// Refines a gap minimum bracketed by knots `k−1 … k+1`: Newton on
     /// the gap's slope, kept inside a bracket that each step narrows.
-    fn refine(&self, k: usize, r0: f64, y: f64, sc: (f64, f64)) -> (f64, f64) {
+    fn refine(&self, k: usize, y: f64, sc: (f64, f64)) -> (f64, f64) {
         let knots = &self.wheel_knots;
         let (mut lo, mut hi) = (
             knots[k.saturating_sub(1)].0,
             knots[(k + 1).min(knots.len() - 1)].0,
         );
         let mut t = knots[k].0;
-        let mut best = (
-            t,
-            self.gap_exact(t, r0, y, sc).map_or(f64::INFINITY, |g| g[0]),
-        );
+        let mut best = (t, self.gap_exact(t, y, sc).map_or(f64::INFINITY, |g| g[0]));
         for _ in 0..60 {
-            let Some([g, g1, g2]) = self.gap_exact(t, r0, y, sc) else {
+            let Some([g, g1, g2]) = self.gap_exact(t, y, sc) else {
                 // Beyond the rail: step back towards the coarse minimum.
                 t = 0.5 * (t + knots[k].0);
                 continue;
@@ -353,29 +359,29 @@ impl<'a> SideGeometry<'a> {
     }
 
     /// Minimum gap (refined) for a roll angle.
-    fn min_gap(&self, r0: f64, y: f64, roll: f64, scratch: &mut Vec<f64>) -> Result<(f64, f64)> {
+    fn min_gap(&self, y: f64, roll: f64, scratch: &mut Vec<f64>) -> Result<(f64, f64)> {
         let sc = roll.sin_cos();
-        self.coarse_gaps(r0, y, sc, scratch);
+        self.coarse_gaps(y, sc, scratch);
         let k = Self::coarse_min(scratch).ok_or_else(|| {
             Error::NoContact(format!(
                 "the wheel does not overlap its rail laterally at y = {:.2} mm",
                 y * 1e3
             ))
         })?;
-        Ok(self.refine(k, r0, y, sc))
+        Ok(self.refine(k, y, sc))
     }
 
     /// The contact point at wheel parameter `t` with the given gap.
-    fn point(&self, t: f64, gap: f64, r0: f64, y: f64, roll: f64) -> ContactPoint {
+    fn point(&self, t: f64, gap: f64, y: f64, roll: f64) -> ContactPoint {
         let w = self.wheel.spline().at(t);
-        let (ty, _) = self.wheel_to_track(w.y, w.z, r0, y, roll.sin_cos());
+        let (ty, _) = self.wheel_to_track(w.y, w.z, y, roll.sin_cos());
         let y_rail = self.rail_y(ty);
         let r = self
             .rail
             .spline()
             .at_y(y_rail)
             .expect("contact lies on the rail");
-        let rolling_radius = r0 + w.z;
+        let rolling_radius = self.radius + w.z;
         // Wheel surface slope towards the field side is −dF/dy (the wheel's z is radial).
         let wheel_angle = (-w.dz).atan2(w.dy);
         ContactPoint {
@@ -395,18 +401,17 @@ impl<'a> SideGeometry<'a> {
     /// Primary and (if close) secondary contact at the solved roll, for gap offset `gap0`.
     fn contact(
         &self,
-        r0: f64,
         y: f64,
         roll: f64,
         params: &SearchParameters,
         scratch: &mut Vec<f64>,
     ) -> Result<WheelContact> {
         let sc = roll.sin_cos();
-        self.coarse_gaps(r0, y, sc, scratch);
+        self.coarse_gaps(y, sc, scratch);
         let gaps = scratch.clone();
         let k0 = Self::coarse_min(&gaps)
             .ok_or_else(|| Error::NoContact(format!("no overlap at y = {:.2} mm", y * 1e3)))?;
-        let (t0, g0) = self.refine(k0, r0, y, sc);
+        let (t0, g0) = self.refine(k0, y, sc);
         // The best other local minimum, separated from the primary by a real ridge.
         let mut best: Option<usize> = None;
         for k in 1..gaps.len() - 1 {
@@ -424,11 +429,11 @@ impl<'a> SideGeometry<'a> {
             }
         }
         let secondary = best.and_then(|k| {
-            let (t1, g1) = self.refine(k, r0, y, sc);
-            (g1 - g0 < params.two_point_gap).then(|| self.point(t1, g1 - g0, r0, y, roll))
+            let (t1, g1) = self.refine(k, y, sc);
+            (g1 - g0 < params.two_point_gap).then(|| self.point(t1, g1 - g0, y, roll))
         });
         Ok(WheelContact {
-            primary: self.point(t0, 0.0, r0, y, roll),
+            primary: self.point(t0, 0.0, y, roll),
             secondary,
         })
     }
@@ -437,7 +442,6 @@ impl<'a> SideGeometry<'a> {
 /// The contact search for one wheelset on one track, set up once and
 /// evaluated for many lateral shifts.
 pub struct ContactSearch<'a> {
-    wheelset: &'a Wheelset,
     sides: [SideGeometry<'a>; 2],
     params: SearchParameters,
 }
@@ -459,15 +463,16 @@ impl<'a> ContactSearch<'a> {
             2.0,
             "a back-to-back between 0.4 and 2 m",
         )?;
-        check_range(
-            "nominal wheel radius [m]",
-            wheelset.nominal_radius,
-            0.1,
-            1.0,
-            "a radius between 0.1 and 1 m",
-        )?;
+        for radius in [wheelset.left_radius, wheelset.right_radius] {
+            check_range(
+                "wheel radius [m]",
+                radius,
+                0.1,
+                1.0,
+                "a radius between 0.1 and 1 m",
+            )?;
+        }
         Ok(Self {
-            wheelset,
             sides: [
                 SideGeometry::new(Side::Left, wheelset, track)?,
                 SideGeometry::new(Side::Right, wheelset, track)?,
@@ -478,12 +483,11 @@ impl<'a> ContactSearch<'a> {
 
     /// Solves the wheelset position and contacts at lateral shift `y` [m].
     pub fn solve(&self, y: f64) -> Result<WheelsetContact> {
-        let r0 = self.wheelset.nominal_radius;
         let mut scratch = Vec::new();
         let [left, right] = &self.sides;
         let mut f = |roll: f64| -> Result<(f64, f64)> {
-            let (_, gl) = left.min_gap(r0, y, roll, &mut scratch)?;
-            let (_, gr) = right.min_gap(r0, y, roll, &mut scratch)?;
+            let (_, gl) = left.min_gap(y, roll, &mut scratch)?;
+            let (_, gr) = right.min_gap(y, roll, &mut scratch)?;
             Ok((gl - gr, gl))
         };
         // Bracket the root of gap_left − gap_right (increasing in roll) and
@@ -547,8 +551,8 @@ impl<'a> ContactSearch<'a> {
             y,
             roll,
             axle_height: -gl,
-            left: left.contact(r0, y, roll, &self.params, &mut scratch)?,
-            right: right.contact(r0, y, roll, &self.params, &mut scratch)?,
+            left: left.contact(y, roll, &self.params, &mut scratch)?,
+            right: right.contact(y, roll, &self.params, &mut scratch)?,
         })
     }
 }
