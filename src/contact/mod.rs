@@ -16,6 +16,7 @@
 pub mod conicity;
 pub mod creep;
 pub mod fastsim;
+pub mod friction;
 pub mod geometry;
 pub mod hertz;
 pub mod kalker;

@@ -1,0 +1,71 @@
+//! Friction at a wheel–rail contact: one coefficient for tread contact
+//! and one for flange / gauge-face contact, blended smoothly by the
+//! contact angle. With `flange = tread` this is constant μ. It models a
+//! flange coating or flange lubrication (seed 001 eq. 11: μ₁ = 0.4 on the
+//! tread, μ₂ = 0.1 on the flange) and a friction modifier on the rail's
+//! gauge face (seed 000: μ 0.25 dry → 0.05 modified).
+//!
+//! Seed 001 switches at 6 mm of wheelset shift, which it takes as contact
+//! on the flange root; on S1002/60E1 1:40 the contact angle there is
+//! 0.34–0.42 rad (5.5–6 mm), so the blend runs from 0.35 to 0.45 rad. The
+//! angle, unlike the shift, tells the tread and flange patches of a
+//! two-point contact apart.
+
+use crate::error::{Result, check_range};
+
+/// Contact angle where the blend from tread to flange friction starts [rad].
+pub const FLANGE_BLEND_START: f64 = 0.35;
+/// Contact angle where flange friction is reached [rad].
+pub const FLANGE_BLEND_END: f64 = 0.45;
+
+/// Friction coefficients of one wheel–rail pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Friction {
+    /// Coefficient of friction of tread (rail crown) contact [-].
+    pub tread: f64,
+    /// Coefficient of friction of flange (rail gauge face) contact [-].
+    pub flange: f64,
+}
+
+impl Friction {
+    /// The same coefficient everywhere.
+    pub fn constant(mu: f64) -> Result<Self> {
+        Self::new(mu, mu)
+    }
+
+    /// Tread and flange coefficients, each in (0, 1].
+    pub fn new(tread: f64, flange: f64) -> Result<Self> {
+        check_range("tread friction coefficient mu [-]", tread, 1e-3, 1.0, "a coefficient in (0, 1]")?;
+        check_range("flange friction coefficient [-]", flange, 1e-3, 1.0, "a coefficient in (0, 1]")?;
+        Ok(Self { tread, flange })
+    }
+
+    /// μ at a contact of angle `contact_angle` [rad] (smoothstep blend).
+    pub fn at(&self, contact_angle: f64) -> f64 {
+        let u = ((contact_angle - FLANGE_BLEND_START) / (FLANGE_BLEND_END - FLANGE_BLEND_START)).clamp(0.0, 1.0);
+        let w = u * u * (3.0 - 2.0 * u);
+        self.tread + w * (self.flange - self.tread)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Seed 001's coating: 0.4 on the tread (1/40 contact angle), 0.1 on
+    /// the 70° flank, halfway at the middle of the blend, monotone between.
+    #[test]
+    fn coating_blend() {
+        let f = Friction::new(0.4, 0.1).unwrap();
+        assert_eq!(f.at(0.025), 0.4);
+        assert!((f.at(70f64.to_radians()) - 0.1).abs() < 1e-15);
+        assert!((f.at(0.4) - 0.25).abs() < 1e-12);
+        let mut prev = 1.0;
+        for k in 0..=100 {
+            let mu = f.at(0.3 + 0.002 * k as f64);
+            assert!(mu <= prev);
+            prev = mu;
+        }
+        assert!(Friction::constant(0.0).is_err());
+    }
+}
