@@ -12,7 +12,12 @@
 pub mod contact;
 pub mod csv;
 pub mod error;
+pub mod pass;
 pub mod profile;
 pub mod track;
+pub mod vehicle;
 
 pub use error::{Error, Result};
+
+/// Standard gravity [m/s²].
+pub const GRAVITY: f64 = 9.81;

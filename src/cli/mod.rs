@@ -1,6 +1,7 @@
 //! Argument definitions and dispatch of the CLI's commands.
 
 mod contact;
+mod pass;
 mod profile;
 
 use clap::{Parser, Subcommand};
@@ -23,6 +24,8 @@ enum Command {
     /// Contact mechanics: contact tables, equivalent conicity, creep forces.
     #[command(subcommand)]
     Contact(contact::ContactCommand),
+    /// One vehicle through one curve: wheel loads, forces, wear numbers, safety margins (JSON).
+    Pass(pass::PassArgs),
 }
 
 /// Runs one parsed command line.
@@ -30,6 +33,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Profile(cmd) => profile::run(cmd),
         Command::Contact(cmd) => contact::run(cmd),
+        Command::Pass(args) => pass::run(args),
     }
 }
 

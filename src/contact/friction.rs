@@ -35,14 +35,27 @@ impl Friction {
 
     /// Tread and flange coefficients, each in (0, 1].
     pub fn new(tread: f64, flange: f64) -> Result<Self> {
-        check_range("tread friction coefficient mu [-]", tread, 1e-3, 1.0, "a coefficient in (0, 1]")?;
-        check_range("flange friction coefficient [-]", flange, 1e-3, 1.0, "a coefficient in (0, 1]")?;
+        check_range(
+            "tread friction coefficient mu [-]",
+            tread,
+            1e-3,
+            1.0,
+            "a coefficient in (0, 1]",
+        )?;
+        check_range(
+            "flange friction coefficient [-]",
+            flange,
+            1e-3,
+            1.0,
+            "a coefficient in (0, 1]",
+        )?;
         Ok(Self { tread, flange })
     }
 
     /// μ at a contact of angle `contact_angle` [rad] (smoothstep blend).
     pub fn at(&self, contact_angle: f64) -> f64 {
-        let u = ((contact_angle - FLANGE_BLEND_START) / (FLANGE_BLEND_END - FLANGE_BLEND_START)).clamp(0.0, 1.0);
+        let u = ((contact_angle - FLANGE_BLEND_START) / (FLANGE_BLEND_END - FLANGE_BLEND_START))
+            .clamp(0.0, 1.0);
         let w = u * u * (3.0 - 2.0 * u);
         self.tread + w * (self.flange - self.tread)
     }

@@ -90,6 +90,11 @@ impl ContactTable {
         }
     }
 
+    /// The rows' first shift [m] and step [m].
+    pub fn grid(&self) -> (f64, f64) {
+        (self.y0, self.step)
+    }
+
     /// The table as CSV, one row per (shift, side, patch):
     /// `y_mm,side,patch,y_wheel_mm,y_rail_mm,rolling_radius_mm,contact_angle_rad,curv_wheel_lat_per_m,curv_rail_lat_per_m,delta_r_mm`.
     /// Patch 0 is the touching point, patch 1 a second point within the two-point gap.

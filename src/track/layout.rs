@@ -112,23 +112,49 @@ pub struct Layout {
 }
 
 fn bad(file: &str, index: usize, field: &str, message: String) -> Error {
-    Error::Input { file: file.to_string(), line: 0, field: format!("section[{index}].{field}"), message }
+    Error::Input {
+        file: file.to_string(),
+        line: 0,
+        field: format!("section[{index}].{field}"),
+        message,
+    }
 }
 
 impl Layout {
     /// Builds a layout from sections in running order; `source` names them in errors.
-    pub fn from_sections(name: &str, sections: &[SectionSpec], cant_base: f64, source: &str) -> Result<Self> {
+    pub fn from_sections(
+        name: &str,
+        sections: &[SectionSpec],
+        cant_base: f64,
+        source: &str,
+    ) -> Result<Self> {
         if sections.is_empty() {
-            return Err(Error::Input { file: source.into(), line: 0, field: "section".into(), message: "a layout needs at least one section".into() });
+            return Err(Error::Input {
+                file: source.into(),
+                line: 0,
+                field: "section".into(),
+                message: "a layout needs at least one section".into(),
+            });
         }
         if !(cant_base > 0.5 && cant_base < 3.0) {
-            return Err(Error::Input { file: source.into(), line: 0, field: "cant_base_mm".into(), message: format!("{} mm; expected 500 to 3000 mm", cant_base * 1e3) });
+            return Err(Error::Input {
+                file: source.into(),
+                line: 0,
+                field: "cant_base_mm".into(),
+                message: format!("{} mm; expected 500 to 3000 mm", cant_base * 1e3),
+            });
         }
         // End values of the constant sections (straight or arc); transitions take their neighbours'.
         let constant = |s: &SectionSpec| -> Option<(f64, f64, f64)> {
             match *s {
                 SectionSpec::Straight { .. } => Some((0.0, 0.0, 0.0)),
-                SectionSpec::Arc { radius_m, direction, cant_mm, gauge_widening_mm, .. } => Some((
+                SectionSpec::Arc {
+                    radius_m,
+                    direction,
+                    cant_mm,
+                    gauge_widening_mm,
+                    ..
+                } => Some((
                     direction.sign() / radius_m,
                     direction.sign() * (cant_mm * 1e-3 / cant_base).asin(),
                     gauge_widening_mm * 1e-3,
@@ -140,26 +166,58 @@ impl Layout {
         let mut start = 0.0;
         for (i, s) in sections.iter().enumerate() {
             let length = match *s {
-                SectionSpec::Straight { length_m } | SectionSpec::Transition { length_m } | SectionSpec::Arc { length_m, .. } => length_m,
+                SectionSpec::Straight { length_m }
+                | SectionSpec::Transition { length_m }
+                | SectionSpec::Arc { length_m, .. } => length_m,
             };
             if !(length > 0.0 && length < 1e6) {
-                return Err(bad(source, i, "length_m", format!("{length}; expected a positive length in metres")));
+                return Err(bad(
+                    source,
+                    i,
+                    "length_m",
+                    format!("{length}; expected a positive length in metres"),
+                ));
             }
-            if let SectionSpec::Arc { radius_m, cant_mm, gauge_widening_mm, .. } = *s {
-                if !(radius_m >= 10.0 && radius_m < 1e6) {
-                    return Err(bad(source, i, "radius_m", format!("{radius_m}; expected a radius of at least 10 m")));
+            if let SectionSpec::Arc {
+                radius_m,
+                cant_mm,
+                gauge_widening_mm,
+                ..
+            } = *s
+            {
+                if !(10.0..1e6).contains(&radius_m) {
+                    return Err(bad(
+                        source,
+                        i,
+                        "radius_m",
+                        format!("{radius_m}; expected a radius of at least 10 m"),
+                    ));
                 }
-                if !(cant_mm >= 0.0 && cant_mm <= 200.0) {
-                    return Err(bad(source, i, "cant_mm", format!("{cant_mm}; expected 0 to 200 mm")));
+                if !(0.0..=200.0).contains(&cant_mm) {
+                    return Err(bad(
+                        source,
+                        i,
+                        "cant_mm",
+                        format!("{cant_mm}; expected 0 to 200 mm"),
+                    ));
                 }
-                if !(gauge_widening_mm >= 0.0 && gauge_widening_mm <= 40.0) {
-                    return Err(bad(source, i, "gauge_widening_mm", format!("{gauge_widening_mm}; expected 0 to 40 mm")));
+                if !(0.0..=40.0).contains(&gauge_widening_mm) {
+                    return Err(bad(
+                        source,
+                        i,
+                        "gauge_widening_mm",
+                        format!("{gauge_widening_mm}; expected 0 to 40 mm"),
+                    ));
                 }
             }
             let (a, b) = match constant(s) {
                 Some(v) => (v, v),
                 None => {
-                    let before = if i > 0 { constant(&sections[i - 1]) } else { Some((0.0, 0.0, 0.0)) };
+                    let before = if i > 0 {
+                        constant(&sections[i - 1])
+                    } else {
+                        Some((0.0, 0.0, 0.0))
+                    };
                     let after = sections.get(i + 1).map_or(Some((0.0, 0.0, 0.0)), constant);
                     match (before, after) {
                         (Some(p), Some(n)) => (p, n),
@@ -167,10 +225,19 @@ impl Layout {
                     }
                 }
             };
-            segments.push(Segment { start, length, curvature: (a.0, b.0), cant_angle: (a.1, b.1), widening: (a.2, b.2) });
+            segments.push(Segment {
+                start,
+                length,
+                curvature: (a.0, b.0),
+                cant_angle: (a.1, b.1),
+                widening: (a.2, b.2),
+            });
             start += length;
         }
-        Ok(Self { name: name.to_string(), segments })
+        Ok(Self {
+            name: name.to_string(),
+            segments,
+        })
     }
 
     /// Reads a layout from TOML text (`[[section]]` tables with `kind` =
@@ -178,23 +245,47 @@ impl Layout {
     pub fn from_toml(text: &str, file: &str) -> Result<Self> {
         let parsed: LayoutFile = toml::from_str(text).map_err(|e| Error::Input {
             file: file.to_string(),
-            line: e.span().map_or(0, |s| text[..s.start.min(text.len())].lines().count().max(1)),
+            line: e.span().map_or(0, |s| {
+                text[..s.start.min(text.len())].lines().count().max(1)
+            }),
             field: "toml".into(),
             message: e.message().to_string(),
         })?;
-        Self::from_sections(parsed.name.as_deref().unwrap_or(file), &parsed.section, parsed.cant_base_mm * 1e-3, file)
+        Self::from_sections(
+            parsed.name.as_deref().unwrap_or(file),
+            &parsed.section,
+            parsed.cant_base_mm * 1e-3,
+            file,
+        )
     }
 
     /// A single curve: `straight` [m], transition [m], arc of `radius` [m]
     /// and `arc_length` [m] with `cant` [m], transition, `straight` again.
-    pub fn curve(radius: f64, cant: f64, arc_length: f64, transition: f64, straight: f64, direction: Direction) -> Result<Self> {
+    pub fn curve(
+        radius: f64,
+        cant: f64,
+        arc_length: f64,
+        transition: f64,
+        straight: f64,
+        direction: Direction,
+    ) -> Result<Self> {
         let mut sections = vec![SectionSpec::Straight { length_m: straight }];
         if transition > 0.0 {
-            sections.push(SectionSpec::Transition { length_m: transition });
+            sections.push(SectionSpec::Transition {
+                length_m: transition,
+            });
         }
-        sections.push(SectionSpec::Arc { length_m: arc_length, radius_m: radius, direction, cant_mm: cant * 1e3, gauge_widening_mm: 0.0 });
+        sections.push(SectionSpec::Arc {
+            length_m: arc_length,
+            radius_m: radius,
+            direction,
+            cant_mm: cant * 1e3,
+            gauge_widening_mm: 0.0,
+        });
         if transition > 0.0 {
-            sections.push(SectionSpec::Transition { length_m: transition });
+            sections.push(SectionSpec::Transition {
+                length_m: transition,
+            });
         }
         sections.push(SectionSpec::Straight { length_m: straight });
         Self::from_sections(&format!("R{radius} m curve"), &sections, CANT_BASE, "curve")
@@ -212,7 +303,10 @@ impl Layout {
 
     /// Track geometry at distance `s` [m] from the start (clamped to the layout).
     pub fn at(&self, s: f64) -> TrackPoint {
-        let i = self.segments.partition_point(|seg| seg.start <= s).saturating_sub(1);
+        let i = self
+            .segments
+            .partition_point(|seg| seg.start <= s)
+            .saturating_sub(1);
         let seg = &self.segments[i];
         let f = ((s - seg.start) / seg.length).clamp(0.0, 1.0);
         let lerp = |(a, b): (f64, f64)| a + f * (b - a);
@@ -242,15 +336,28 @@ mod tests {
         assert!((l.at(160.0).curvature - 1.0 / 150.0).abs() < 1e-12);
         // Halfway along the first transition: half the curvature, ramping at 1/(150·0.25) per metre.
         let t = l.at(29.875);
-        assert!((t.curvature + 0.5 / 150.0).abs() < 1e-12 && (t.curvature_rate + 1.0 / (150.0 * 0.25)).abs() < 1e-9);
+        assert!(
+            (t.curvature + 0.5 / 150.0).abs() < 1e-12
+                && (t.curvature_rate + 1.0 / (150.0 * 0.25)).abs() < 1e-9
+        );
         assert_eq!(l.at(5.0).curvature, 0.0);
     }
 
     #[test]
     fn bad_layouts_name_the_field() {
-        let e = Layout::from_toml("[[section]]\nkind = \"arc\"\nlength_m = 10\nradius_m = -5\ndirection = \"left\"\n", "t.toml").unwrap_err().to_string();
-        assert!(e.contains("t.toml") && e.contains("section[0].radius_m"), "{e}");
-        let e = Layout::from_toml("[[section]]\nkind = \"bend\"\nlength_m = 10\n", "t.toml").unwrap_err().to_string();
+        let e = Layout::from_toml(
+            "[[section]]\nkind = \"arc\"\nlength_m = 10\nradius_m = -5\ndirection = \"left\"\n",
+            "t.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("t.toml") && e.contains("section[0].radius_m"),
+            "{e}"
+        );
+        let e = Layout::from_toml("[[section]]\nkind = \"bend\"\nlength_m = 10\n", "t.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("t.toml") && e.contains("bend"), "{e}");
         let e = Layout::from_toml("[[section]]\nkind = \"transition\"\nlength_m = 10\n[[section]]\nkind = \"transition\"\nlength_m = 10\n", "t.toml").unwrap_err().to_string();
         assert!(e.contains("two transitions"), "{e}");

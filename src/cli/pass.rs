@@ -1,0 +1,161 @@
+//! `railwear pass`: one vehicle through one curve, a JSON summary per wheel.
+
+use super::emit;
+use super::profile::builtin_rail;
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use railwear::contact::creep::{CreepMethod, PolachParameters};
+use railwear::contact::fastsim::FastsimParameters;
+use railwear::contact::friction::Friction;
+use railwear::contact::geometry::Track;
+use railwear::pass::{PassParameters, PassSetup};
+use railwear::track::{Direction, JointDips, Layout};
+use railwear::vehicle::Vehicle;
+use std::path::PathBuf;
+
+const VEHICLES_HELP: &str = "Built-in vehicles (datasets/vehicles/*.toml): two-axle-wagon (seed 001 Table 1, laden), \
+single-wheelset (one wheelset in a track-guided frame). Track shorthand: straight, transition, arc, transition, straight; \
+or a layout file with --track. Output keys carry their units (q_max_kn, wear_number_j_per_m, …).";
+
+/// Options of `railwear pass`.
+#[derive(Debug, Args)]
+#[command(after_help = VEHICLES_HELP)]
+pub struct PassArgs {
+    /// Built-in vehicle.
+    #[arg(
+        long,
+        default_value = "two-axle-wagon",
+        conflicts_with = "vehicle_file"
+    )]
+    vehicle: String,
+    /// Vehicle file (TOML, as in datasets/vehicles/).
+    #[arg(long)]
+    vehicle_file: Option<PathBuf>,
+    /// Track layout file (TOML `[[section]]`s); replaces the curve shorthand.
+    #[arg(long)]
+    track: Option<PathBuf>,
+    /// Arc radius [m].
+    #[arg(long, default_value_t = 300.0)]
+    radius_m: f64,
+    /// Cant of the arc [mm].
+    #[arg(long, default_value_t = 100.0)]
+    cant_mm: f64,
+    /// Arc length [m].
+    #[arg(long, default_value_t = 300.0)]
+    arc_m: f64,
+    /// Length of each transition [m].
+    #[arg(long, default_value_t = 40.0)]
+    transition_m: f64,
+    /// Length of the straights before and after [m].
+    #[arg(long, default_value_t = 50.0)]
+    straight_m: f64,
+    /// Direction of the curve.
+    #[arg(long, value_enum, default_value = "right")]
+    direction: Turn,
+    /// Speed [km/h].
+    #[arg(long, default_value_t = 60.0)]
+    speed_kmh: f64,
+    /// Friction coefficient of tread contact.
+    #[arg(long, default_value_t = 0.4)]
+    mu: f64,
+    /// Friction coefficient of flange / gauge-face contact (default: --mu).
+    #[arg(long)]
+    flange_mu: Option<f64>,
+    /// Creep law of the dynamics.
+    #[arg(long, value_enum, default_value = "she")]
+    creep: Law,
+    /// Rail-joint dips: vertical and lateral depth [mm], seed 000 geometry (25 m rails, 3 m / 6 m dips).
+    #[arg(long, value_delimiter = ',', num_args = 2)]
+    joints_mm: Option<Vec<f64>>,
+    /// Rail head.
+    #[arg(long, default_value = "uic60")]
+    rail: String,
+    /// Rail inclination 1:N.
+    #[arg(long, default_value_t = 40.0)]
+    inclination: f64,
+    /// Track gauge [mm].
+    #[arg(long, default_value_t = 1435.0)]
+    gauge_mm: f64,
+    /// JSON summary file (standard output if absent).
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// Time series CSV, one row per step.
+    #[arg(long)]
+    timeseries: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Turn {
+    /// Curving to the left.
+    Left,
+    /// Curving to the right.
+    Right,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Law {
+    /// Shen–Hedrick–Elkins.
+    She,
+    /// FASTSIM 20 × 20.
+    Fastsim,
+    /// Polach (kA = kS = 1).
+    Polach,
+    /// Seed 000 eq. (1).
+    Eq1,
+    /// Kalker's linear theory (no saturation).
+    Linear,
+}
+
+pub fn run(args: PassArgs) -> anyhow::Result<()> {
+    let vehicle = match &args.vehicle_file {
+        Some(f) => Vehicle::from_file(f)?,
+        None => Vehicle::built_in(&args.vehicle)?,
+    };
+    let layout = match &args.track {
+        Some(f) => {
+            let text =
+                std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
+            Layout::from_toml(&text, &f.display().to_string())?
+        }
+        None => {
+            let direction = match args.direction {
+                Turn::Left => Direction::Left,
+                Turn::Right => Direction::Right,
+            };
+            Layout::curve(
+                args.radius_m,
+                args.cant_mm * 1e-3,
+                args.arc_m,
+                args.transition_m,
+                args.straight_m,
+                direction,
+            )?
+        }
+    };
+    let rail = builtin_rail(&args.rail, Some(args.inclination).filter(|&n| n != 0.0))?;
+    let track = Track::symmetric(rail, args.gauge_mm * 1e-3);
+    let friction = Friction::new(args.mu, args.flange_mu.unwrap_or(args.mu))?;
+    let mut params = PassParameters::new(args.speed_kmh / 3.6, friction);
+    params.creep = match args.creep {
+        Law::She => CreepMethod::ShenHedrickElkins,
+        Law::Fastsim => CreepMethod::Fastsim(FastsimParameters {
+            nx: 20,
+            ny: 20,
+            ..FastsimParameters::default()
+        }),
+        Law::Polach => CreepMethod::Polach(PolachParameters::default()),
+        Law::Eq1 => CreepMethod::RootLaw,
+        Law::Linear => CreepMethod::Linear,
+    };
+    if let Some(j) = &args.joints_mm {
+        params.joints = Some(JointDips::seed000(j[0] * 1e-3, j[1] * 1e-3)?);
+    }
+    params.record_timeseries = args.timeseries.is_some();
+    let setup = PassSetup::new(&vehicle, &layout, &track)?;
+    let result = setup.run(&params)?;
+    if let Some(ts) = &args.timeseries {
+        emit(&result.timeseries_csv(), Some(ts))?;
+    }
+    let json = serde_json::to_string_pretty(&result.summary()).context("writing the summary")?;
+    emit(&(json + "\n"), args.output.as_deref())
+}

@@ -1,0 +1,311 @@
+//! The wheel–rail contact as a pass sees it: the contact table of the
+//! wheelset on its track with each patch's Hertzian size precomputed at
+//! unit load (a, b ∝ N^(1/3), approach ∝ N^(2/3) at fixed curvatures), the
+//! load shared between two patches by their Hertzian approach, and the
+//! creep forces of every patch from the wheelset's motion.
+
+use crate::contact::Side;
+use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
+use crate::contact::friction::Friction;
+use crate::contact::geometry::ContactPoint;
+use crate::contact::hertz::{Elastic, contact_modulus, hertz};
+use crate::contact::table::ContactTable;
+use crate::error::Result;
+
+/// Hertz's lateral curvature sum is kept above this share of the
+/// longitudinal one: a near-conformal tread contact then stays an ellipse
+/// of axis ratio below ~9, inside Kalker's table (a non-Hertzian patch
+/// would be more exact there).
+const MIN_CURVATURE_RATIO: f64 = 1.0 / 30.0;
+
+/// A contact point with its Hertzian patch at 1 N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchGeometry {
+    /// The rigid contact point.
+    pub point: ContactPoint,
+    /// Semi-axis in the rolling direction at 1 N [m].
+    pub a1: f64,
+    /// Lateral semi-axis at 1 N [m].
+    pub b1: f64,
+    /// Approach at 1 N [m].
+    pub approach1: f64,
+}
+
+impl PatchGeometry {
+    fn new(point: ContactPoint, e_star: f64) -> Result<Self> {
+        let big_a = 0.5 * (point.curv_wheel_long + point.curv_rail_long);
+        let big_b =
+            (0.5 * (point.curv_wheel_lat + point.curv_rail_lat)).max(MIN_CURVATURE_RATIO * big_a);
+        let h = hertz(big_a, big_b, 1.0, e_star)?;
+        Ok(Self {
+            point,
+            a1: h.a,
+            b1: h.b,
+            approach1: h.approach,
+        })
+    }
+
+    fn lerp(a: &Self, b: &Self, f: f64) -> Self {
+        let l = |p: f64, q: f64| p + f * (q - p);
+        let (pa, pb) = (&a.point, &b.point);
+        Self {
+            point: ContactPoint {
+                y_wheel: l(pa.y_wheel, pb.y_wheel),
+                y_rail: l(pa.y_rail, pb.y_rail),
+                y_track: l(pa.y_track, pb.y_track),
+                rolling_radius: l(pa.rolling_radius, pb.rolling_radius),
+                contact_angle: l(pa.contact_angle, pb.contact_angle),
+                curv_wheel_long: l(pa.curv_wheel_long, pb.curv_wheel_long),
+                curv_wheel_lat: l(pa.curv_wheel_lat, pb.curv_wheel_lat),
+                curv_rail_long: l(pa.curv_rail_long, pb.curv_rail_long),
+                curv_rail_lat: l(pa.curv_rail_lat, pb.curv_rail_lat),
+                gap: l(pa.gap, pb.gap),
+            },
+            a1: l(a.a1, b.a1),
+            b1: l(a.b1, b.b1),
+            approach1: l(a.approach1, b.approach1),
+        }
+    }
+}
+
+/// One or two patches of a wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelGeometry {
+    /// The touching point.
+    pub primary: PatchGeometry,
+    /// A second point within the two-point gap.
+    pub secondary: Option<PatchGeometry>,
+}
+
+/// The contact table with precomputed patches.
+#[derive(Debug, Clone)]
+pub struct ContactModel {
+    y0: f64,
+    step: f64,
+    rows: Vec<[WheelGeometry; 2]>,
+    /// Shear modulus of the pair [Pa].
+    pub g: f64,
+    /// Poisson's ratio of the pair [-].
+    pub nu: f64,
+}
+
+impl ContactModel {
+    /// Precomputes the patches of every row of `table` for wheel and rail steel `elastic`.
+    pub fn new(table: &ContactTable, elastic: Elastic) -> Result<Self> {
+        let e_star = contact_modulus(elastic, elastic);
+        let rows = table
+            .rows()
+            .iter()
+            .map(|r| {
+                let wheel = |side: Side| -> Result<WheelGeometry> {
+                    let c = r.side(side);
+                    Ok(WheelGeometry {
+                        primary: PatchGeometry::new(c.primary, e_star)?,
+                        secondary: c
+                            .secondary
+                            .map(|s| PatchGeometry::new(s, e_star))
+                            .transpose()?,
+                    })
+                };
+                Ok([wheel(Side::Left)?, wheel(Side::Right)?])
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let (y0, step) = table.grid();
+        Ok(Self {
+            y0,
+            step,
+            rows,
+            g: elastic.shear_modulus(),
+            nu: elastic.poisson,
+        })
+    }
+
+    /// Largest tabulated shift magnitude [m].
+    pub fn range(&self) -> (f64, f64) {
+        (self.y0, self.y0 + self.step * (self.rows.len() - 1) as f64)
+    }
+
+    /// The wheel's patches at relative shift `y` [m]: the primary patch
+    /// interpolated, a secondary taken from the nearer row that has one.
+    pub fn wheel(&self, y: f64, side: Side) -> WheelGeometry {
+        let idx = |s: Side| if s == Side::Left { 0 } else { 1 };
+        let u = ((y - self.y0) / self.step).clamp(0.0, (self.rows.len() - 1) as f64);
+        let k = (u.floor() as usize).min(self.rows.len().saturating_sub(2));
+        let f = u - k as f64;
+        let a = &self.rows[k][idx(side)];
+        let Some(next) = self.rows.get(k + 1) else {
+            return *a;
+        };
+        let b = &next[idx(side)];
+        let primary = PatchGeometry::lerp(&a.primary, &b.primary, f);
+        let secondary = match (a.secondary, b.secondary) {
+            (Some(p), Some(q)) => Some(PatchGeometry::lerp(&p, &q, f)),
+            (Some(p), None) if f < 0.5 => Some(p),
+            (None, Some(q)) if f >= 0.5 => Some(q),
+            _ => None,
+        };
+        WheelGeometry { primary, secondary }
+    }
+}
+
+/// The loads of a wheel's patches [N] (vertical, in the track plane's
+/// normal direction) sharing the wheel's vertical load `q`: both patches
+/// approach by the same elastic `d` above their own gap (Hertz: N = (d − gap)^1.5 / approach1^1.5).
+pub fn share_load(w: &WheelGeometry, q: f64) -> [f64; 2] {
+    let Some(s) = w.secondary else {
+        return [q, 0.0];
+    };
+    let p = &w.primary;
+    let load = |g: &PatchGeometry, d: f64| {
+        ((d - g.point.gap).max(0.0) / g.approach1).powf(1.5) * g.point.contact_angle.cos()
+    };
+    // The primary alone would approach by d0; the common d lies between d0·(share) and d0.
+    let d0 = p.approach1 * (q / p.point.contact_angle.cos()).powf(2.0 / 3.0);
+    let (mut lo, mut hi) = (0.0, d0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if load(p, mid) + load(&s, mid) > q {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let d = 0.5 * (lo + hi);
+    let (qp, qs) = (load(p, d), load(&s, d));
+    let scale = q / (qp + qs).max(f64::MIN_POSITIVE);
+    [qp * scale, qs * scale]
+}
+
+/// The motion of a wheelset relative to its rail, for the creepages.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelsetMotion {
+    /// Speed along the track [m/s].
+    pub speed: f64,
+    /// Lateral velocity relative to the rail [m/s].
+    pub lateral_rate: f64,
+    /// Yaw angle relative to the track tangent [rad].
+    pub yaw: f64,
+    /// Yaw rate relative to the track tangent [rad/s].
+    pub yaw_rate: f64,
+    /// Track curvature [1/m].
+    pub curvature: f64,
+    /// Nominal rolling radius: the wheelset spins at speed / radius [m].
+    pub nominal_radius: f64,
+    /// Lateral shift relative to the rail [m] (to find the contact's distance from the wheelset centre).
+    pub shift: f64,
+}
+
+/// One patch's state in track-frame terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchForces {
+    /// The patch.
+    pub patch: PatchGeometry,
+    /// Normal force [N].
+    pub normal: f64,
+    /// Semi-axes [m].
+    pub a: f64,
+    /// Lateral semi-axis [m].
+    pub b: f64,
+    /// Friction coefficient used [-].
+    pub mu: f64,
+    /// Creepages ξ, η [-] and spin φ [1/m] (Kalker's convention, contact frame).
+    pub creepage: [f64; 3],
+    /// Creep forces in the contact frame.
+    pub creep: CreepForces,
+    /// Lateral force on the wheel in the track plane [N].
+    pub lateral: f64,
+    /// Vertical force on the wheel, normal to the track plane [N].
+    pub vertical: f64,
+    /// Energy dissipated per distance rolled, −(Fx ξ + Fy η + Mz φ) [N = J/m].
+    pub t_gamma: f64,
+}
+
+impl PatchForces {
+    /// The tangential-contact input of this patch.
+    pub fn creep_input(&self, g: f64, nu: f64) -> CreepInput {
+        let [cksi, ceta, cphi] = self.creepage;
+        CreepInput {
+            a: self.a,
+            b: self.b,
+            fn_: self.normal,
+            mu: self.mu,
+            cksi,
+            ceta,
+            cphi,
+            g,
+            nu,
+        }
+    }
+}
+
+/// Creepages of a patch on side `side` (Garg & Dukkipati's nonlinear
+/// expressions, seed 003 eqs. 21–28, in the track frame of `crate::contact`):
+/// `ξ = 1 − σ l (κ + ψ̇/V) − r/r0`, `η = (ẏ/V − ψ)/cos δ`,
+/// `φ = −σ sin δ / r0 + cos δ (κ + ψ̇/V)`, with σ = ±1 for left/right and
+/// l the contact's lateral distance from the wheelset centre.
+pub fn creepages(p: &ContactPoint, side: Side, m: &WheelsetMotion) -> [f64; 3] {
+    let sigma = side.sign();
+    let l = sigma * (p.y_track - m.shift);
+    let yaw_rate = m.curvature + m.yaw_rate / m.speed;
+    let (s, c) = p.contact_angle.sin_cos();
+    [
+        1.0 - sigma * l * yaw_rate - p.rolling_radius / m.nominal_radius,
+        (m.lateral_rate / m.speed - m.yaw) / c,
+        -sigma * s / m.nominal_radius + c * yaw_rate,
+    ]
+}
+
+/// Forces of one patch carrying vertical load `q` [N]. The normal force
+/// follows from the vertical balance `q = N cos δ + σ Fy sin δ`, with Fy
+/// from the creep law at the normal force of the previous estimate (two
+/// rounds: the ratio Fy/N changes little between them).
+pub fn patch_forces(
+    patch: &PatchGeometry,
+    side: Side,
+    q: f64,
+    creepage: [f64; 3],
+    friction: &Friction,
+    method: &CreepMethod,
+    g: f64,
+    nu: f64,
+) -> PatchForces {
+    let sigma = side.sign();
+    let (s, c) = patch.point.contact_angle.sin_cos();
+    let mu = friction.at(patch.point.contact_angle);
+    let mut normal = q / c;
+    let mut out = PatchForces {
+        patch: *patch,
+        normal,
+        a: 0.0,
+        b: 0.0,
+        mu,
+        creepage,
+        creep: CreepForces::default(),
+        lateral: 0.0,
+        vertical: 0.0,
+        t_gamma: 0.0,
+    };
+    for _ in 0..2 {
+        let scale = normal.max(1.0).cbrt();
+        out.normal = normal.max(0.0);
+        out.a = patch.a1 * scale;
+        out.b = patch.b1 * scale;
+        out.creep = if out.normal > 0.0 {
+            method.evaluate(&out.creep_input(g, nu))
+        } else {
+            CreepForces::default()
+        };
+        let ratio = if out.normal > 0.0 {
+            out.creep.fy / out.normal
+        } else {
+            0.0
+        };
+        // A denominator near zero is the flange climbing (Nadal's limit); keep N finite.
+        normal = q / (c + sigma * ratio * s).max(0.05);
+    }
+    let f = &out.creep;
+    out.lateral = -sigma * out.normal * s + f.fy * c;
+    out.vertical = out.normal * c + sigma * f.fy * s;
+    out.t_gamma = -(f.fx * creepage[0] + f.fy * creepage[1] + f.mz * creepage[2]);
+    out
+}

@@ -1,0 +1,492 @@
+//! One vehicle running through one track section at constant speed: the
+//! lateral and yaw motion of every body, integrated in time in a frame
+//! that follows the track centre line, with the wheel–rail forces from the
+//! contact table, Hertz and a creep law, and FASTSIM sampled along the way
+//! for the wear distribution.
+//!
+//! Equations (track-following coordinates; y and ψ of each body relative
+//! to the track centre line and tangent at its own position s):
+//! `m (ÿ + V²κ − g θ) = ΣF_y` and `I (ψ̈ + V² dκ/ds) = ΣM_z`, with κ the
+//! curvature, θ the cant angle (see `crate::track::layout`), and the
+//! suspension acting on the relative displacement of the bodies it joins,
+//! `Δy = y_c − (y_p + dψ_p − κd²/2)`, `Δψ = ψ_c − ψ_p + κd` for a child at
+//! distance d ahead of its parent. Wheel loads are the static share with
+//! the quasi-static transfer of the cant deficiency, `ΔQ = m a_nc h / 2b0`.
+//! Wheelset roll and height follow the contact constraint (contact table);
+//! the wheelset spin is V/r0 (no traction or braking). Integration: classic
+//! fourth-order Runge–Kutta at a fixed step no longer than 1 ms and than
+//! one over the fastest creep-damping rate 2f22/(mV), inside RK4's
+//! stability limit (2.8/λ); every step is deterministic.
+
+pub mod contact;
+pub mod results;
+
+use crate::contact::Side;
+use crate::contact::creep::CreepMethod;
+use crate::contact::fastsim::{FastsimParameters, fastsim_field};
+use crate::contact::friction::Friction;
+use crate::contact::geometry::{SearchParameters, Track, Wheelset};
+use crate::contact::hertz::Elastic;
+use crate::contact::table::ContactTable;
+use crate::error::{Result, check_range};
+use crate::track::{JointDips, Layout};
+use crate::vehicle::Vehicle;
+use crate::{GRAVITY, profile};
+use contact::{ContactModel, PatchForces, WheelsetMotion, creepages, patch_forces, share_load};
+pub use results::{PassResult, TimeSample, WearSample};
+
+/// Lateral distance between the rails' contact points used for load transfer [m] (2b0 = 1.5 m).
+const LOAD_TRANSFER_BASE: f64 = 1.5;
+
+/// Parameters of one pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassParameters {
+    /// Vehicle speed [m/s].
+    pub speed: f64,
+    /// Friction of tread and flange contact.
+    pub friction: Friction,
+    /// Creep law of the dynamics.
+    pub creep: CreepMethod,
+    /// Time step [s]; `None` picks the largest stable one up to 1 ms.
+    pub time_step: Option<f64>,
+    /// Distance between FASTSIM wear samples [m]; 0.1 m resolves a 10 mm patch moving over a 1 m wave.
+    pub wear_interval: f64,
+    /// FASTSIM grid of the wear samples.
+    pub wear_grid: FastsimParameters,
+    /// Rail-joint dips (jointed track), or none (continuously welded rail).
+    pub joints: Option<JointDips>,
+    /// Lateral displacement of every body at the start [m] (a kick; 0 starts centred).
+    pub initial_shift: f64,
+    /// Keep a time series of every step.
+    pub record_timeseries: bool,
+}
+
+impl PassParameters {
+    /// Defaults for a speed [m/s] and friction: Shen–Hedrick–Elkins in the
+    /// dynamics, FASTSIM 20 × 20 wear samples every 0.1 m, welded rail.
+    pub fn new(speed: f64, friction: Friction) -> Self {
+        Self {
+            speed,
+            friction,
+            creep: CreepMethod::ShenHedrickElkins,
+            time_step: None,
+            wear_interval: 0.1,
+            wear_grid: FastsimParameters {
+                nx: 20,
+                ny: 20,
+                ..FastsimParameters::default()
+            },
+            joints: None,
+            initial_shift: 0.0,
+            record_timeseries: false,
+        }
+    }
+}
+
+/// Range of the contact table a pass uses [m]: beyond ±20 mm of relative
+/// shift the flange has climbed the rail.
+const TABLE_RANGE: f64 = 0.020;
+/// Step of the contact table [m].
+const TABLE_STEP: f64 = 1e-4;
+
+/// A vehicle on a track section, ready to run passes at various speeds and frictions.
+pub struct PassSetup<'a> {
+    vehicle: &'a Vehicle,
+    layout: &'a Layout,
+    contact: ContactModel,
+    /// Shift beyond which the wheel climbs (the table's largest contact angle) [m].
+    climb_shift: f64,
+    /// Nominal rolling radius: the wheelsets spin at V / r0 [m].
+    nominal_radius: f64,
+}
+
+/// What one wheel experiences at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelState {
+    /// Its patches (one or two).
+    pub patches: [Option<PatchForces>; 2],
+    /// Relative shift of the wheelset to this rail [m].
+    pub shift: f64,
+    /// Vertical load [N].
+    pub load: f64,
+}
+
+impl WheelState {
+    /// Lateral force on the wheel, track plane [N].
+    pub fn lateral(&self) -> f64 {
+        self.patches.iter().flatten().map(|p| p.lateral).sum()
+    }
+
+    /// Energy dissipated per distance [J/m].
+    pub fn t_gamma(&self) -> f64 {
+        self.patches.iter().flatten().map(|p| p.t_gamma).sum()
+    }
+}
+
+impl<'a> PassSetup<'a> {
+    /// Builds the contact model of the vehicle's wheels (its built-in profile) on `track`.
+    pub fn new(vehicle: &'a Vehicle, layout: &'a Layout, track: &Track) -> Result<Self> {
+        let wheel = match vehicle.wheel_profile.to_ascii_lowercase().as_str() {
+            "s1002" => profile::s1002::s1002(),
+            other => {
+                return Err(crate::Error::Input {
+                    file: vehicle.name.clone(),
+                    line: 0,
+                    field: "wheels.profile".into(),
+                    message: format!("unknown wheel profile `{other}`; expected `s1002`"),
+                });
+            }
+        };
+        let ws = Wheelset::symmetric(wheel, vehicle.flange_back_spacing, vehicle.wheel_radius);
+        Self::with_wheelset(vehicle, layout, track, &ws)
+    }
+
+    /// As `new`, with every wheelset of the vehicle given the wheels of `wheelset`
+    /// (measured or worn profiles; its radii replace the vehicle's).
+    pub fn with_wheelset(
+        vehicle: &'a Vehicle,
+        layout: &'a Layout,
+        track: &Track,
+        wheelset: &Wheelset,
+    ) -> Result<Self> {
+        let ws = wheelset;
+        let table = ContactTable::build(
+            ws,
+            track,
+            -TABLE_RANGE,
+            TABLE_RANGE,
+            TABLE_STEP,
+            SearchParameters::default(),
+        )?;
+        let climb_shift = table
+            .rows()
+            .iter()
+            .filter(|r| r.y > 0.0)
+            .max_by(|a, b| {
+                a.left
+                    .primary
+                    .contact_angle
+                    .total_cmp(&b.left.primary.contact_angle)
+            })
+            .map_or(TABLE_RANGE, |r| r.y);
+        Ok(Self {
+            vehicle,
+            layout,
+            contact: ContactModel::new(&table, Elastic::STEEL)?,
+            climb_shift,
+            nominal_radius: 0.5 * (ws.left_radius + ws.right_radius),
+        })
+    }
+
+    /// Relative shift beyond which the flange climbs the rail [m].
+    pub fn climb_shift(&self) -> f64 {
+        self.climb_shift
+    }
+
+    /// Runs one pass; the vehicle starts at rest laterally with its last
+    /// wheelset at the start of the layout and stops when its first wheelset reaches the end.
+    pub fn run(&self, params: &PassParameters) -> Result<PassResult> {
+        check_range(
+            "speed [m/s]",
+            params.speed,
+            0.5,
+            100.0,
+            "0.5 to 100 m/s (1.8 to 360 km/h)",
+        )?;
+        check_range(
+            "wear sample interval [m]",
+            params.wear_interval,
+            0.001,
+            100.0,
+            "1 mm to 100 m",
+        )?;
+        if let Some(j) = &params.joints {
+            j.validate()?;
+        }
+        let model = Model::new(self, params);
+        let dt = match params.time_step {
+            Some(dt) => check_range("time step [s]", dt, 1e-6, 0.01, "1 µs to 10 ms")?,
+            None => model.stable_step(),
+        };
+        let v = self.vehicle;
+        let x_min = v.bodies.iter().map(|b| b.x).fold(f64::INFINITY, f64::min);
+        let x_max = v
+            .bodies
+            .iter()
+            .map(|b| b.x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let s0 = -x_min;
+        let s_end = self.layout.length() - x_max;
+        let n_steps = ((s_end - s0) / (params.speed * dt)).ceil().max(1.0) as usize;
+        check_range(
+            "initial shift [m]",
+            params.initial_shift,
+            -0.01,
+            0.01,
+            "within ±10 mm",
+        )?;
+        let mut state = vec![0.0; 4 * v.bodies.len()];
+        for (i, body) in v.bodies.iter().enumerate() {
+            if !body.guided {
+                state[2 * i] = params.initial_shift;
+            }
+        }
+        let mut result = PassResult::new(v, self.layout, params, dt, self.climb_shift);
+        let mut next_sample = s0;
+        let mut wheels = vec![[None; 2]; v.wheelsets.len()];
+        for step in 0..n_steps {
+            let t = step as f64 * dt;
+            let k1 = model.derivative(t, &state, Some(&mut wheels));
+            let s = s0 + params.speed * t;
+            result.record(&state, &wheels, s, params.speed * dt);
+            if params.record_timeseries {
+                result.push_time_sample(&state, &wheels, s);
+            }
+            if s >= next_sample {
+                self.sample_wear(&wheels, s, params, &mut result);
+                next_sample += params.wear_interval;
+            }
+            let mid: Vec<f64> = state
+                .iter()
+                .zip(&k1)
+                .map(|(q, d)| q + 0.5 * dt * d)
+                .collect();
+            let k2 = model.derivative(t + 0.5 * dt, &mid, None);
+            let mid: Vec<f64> = state
+                .iter()
+                .zip(&k2)
+                .map(|(q, d)| q + 0.5 * dt * d)
+                .collect();
+            let k3 = model.derivative(t + 0.5 * dt, &mid, None);
+            let end: Vec<f64> = state.iter().zip(&k3).map(|(q, d)| q + dt * d).collect();
+            let k4 = model.derivative(t + dt, &end, None);
+            for i in 0..state.len() {
+                state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            if state.iter().any(|q| !q.is_finite()) {
+                return Err(crate::Error::NoContact(format!(
+                    "the motion diverged at s = {s:.2} m (time step {dt:.2e} s too large?)"
+                )));
+            }
+            // Beyond the contact table the wheel has left the rail: report, stop.
+            if wheels
+                .iter()
+                .flatten()
+                .flatten()
+                .any(|w| w.shift.abs() >= TABLE_RANGE)
+            {
+                result.derailed(format!(
+                    "a wheelset left the rail (relative shift beyond {:.0} mm) at s = {s:.1} m",
+                    TABLE_RANGE * 1e3
+                ));
+                break;
+            }
+        }
+        Ok(result)
+    }
+
+    /// FASTSIM on every patch: its frictional power across the patch, strip by strip.
+    fn sample_wear(
+        &self,
+        wheels: &[[Option<WheelState>; 2]],
+        s: f64,
+        params: &PassParameters,
+        result: &mut PassResult,
+    ) {
+        for (w, sides) in wheels.iter().enumerate() {
+            for (side, state) in Side::BOTH.iter().zip(sides) {
+                let Some(state) = state else { continue };
+                for (patch_index, patch) in state.patches.iter().enumerate() {
+                    let Some(p) = patch else { continue };
+                    let (_, elements) = fastsim_field(
+                        &p.creep_input(self.contact.g, self.contact.nu),
+                        &params.wear_grid,
+                        params.speed,
+                    );
+                    let ny = params.wear_grid.ny.max(1);
+                    let nx = params.wear_grid.nx.max(1);
+                    let strip_power: Vec<f64> = elements
+                        .chunks(nx)
+                        .take(ny)
+                        .map(|strip| strip.iter().map(|e| e.power_density * e.area).sum())
+                        .collect();
+                    result.wear_samples.push(WearSample {
+                        s,
+                        wheelset: w,
+                        side: *side,
+                        patch: patch_index,
+                        y_wheel: p.patch.point.y_wheel,
+                        y_rail: p.patch.point.y_rail,
+                        contact_angle: p.patch.point.contact_angle,
+                        b: p.b,
+                        strip_power,
+                        t_gamma: p.t_gamma,
+                    });
+                }
+            }
+        }
+    }
+}
+
+/// The equations of motion of one pass.
+struct Model<'s, 'a> {
+    setup: &'s PassSetup<'a>,
+    params: &'s PassParameters,
+    s0: f64,
+    static_load: f64,
+    sprung_share: f64,
+}
+
+impl<'s, 'a> Model<'s, 'a> {
+    fn new(setup: &'s PassSetup<'a>, params: &'s PassParameters) -> Self {
+        let v = setup.vehicle;
+        let x_min = v.bodies.iter().map(|b| b.x).fold(f64::INFINITY, f64::min);
+        let n = v.wheelsets.len() as f64;
+        let ws_mass: f64 = v.wheelsets.iter().map(|&i| v.bodies[i].mass).sum();
+        Self {
+            setup,
+            params,
+            s0: -x_min,
+            static_load: v.static_wheel_load(),
+            sprung_share: (v.mass() - ws_mass) / n,
+        }
+    }
+
+    /// The largest time step inside RK4's stability limit for the creep damping (≤ 1 ms).
+    fn stable_step(&self) -> f64 {
+        let centre = self.setup.contact.wheel(0.0, Side::Left).primary;
+        let load = self.static_load;
+        let (a, b) = (centre.a1 * load.cbrt(), centre.b1 * load.cbrt());
+        // f22 = G a b C22 with C22 ≈ 4 (Kalker, a/b near 1, ν = 0.3).
+        let f22 = self.setup.contact.g * a * b * 4.0;
+        let m = self
+            .setup
+            .vehicle
+            .wheelsets
+            .iter()
+            .map(|&i| self.setup.vehicle.bodies[i].mass)
+            .fold(f64::INFINITY, f64::min);
+        let rate = 2.0 * f22 / (m * self.params.speed);
+        (1.0 / rate).min(1e-3)
+    }
+
+    /// Time derivative of the state `[y, ψ, ẏ, ψ̇]` (per body, positions then velocities);
+    /// fills `wheels` with each wheel's contact when asked.
+    fn derivative(
+        &self,
+        t: f64,
+        q: &[f64],
+        mut wheels: Option<&mut Vec<[Option<WheelState>; 2]>>,
+    ) -> Vec<f64> {
+        let v = self.setup.vehicle;
+        let n = v.bodies.len();
+        let speed = self.params.speed;
+        let s_v = self.s0 + speed * t;
+        let (pos, vel) = q.split_at(2 * n);
+        let mut force = vec![0.0; 2 * n];
+        for c in &v.connections {
+            let (p, ch) = (c.parent, c.child);
+            let d = v.bodies[ch].x - v.bodies[p].x;
+            let mid = self
+                .setup
+                .layout
+                .at(s_v + 0.5 * (v.bodies[ch].x + v.bodies[p].x));
+            let dy = pos[2 * ch] - (pos[2 * p] + d * pos[2 * p + 1] - 0.5 * mid.curvature * d * d);
+            let dpsi = pos[2 * ch + 1] - pos[2 * p + 1] + mid.curvature * d;
+            let rate_kappa = speed * mid.curvature_rate;
+            let dy_rate = vel[2 * ch] - vel[2 * p] - d * vel[2 * p + 1] + 0.5 * d * d * rate_kappa;
+            let dpsi_rate = vel[2 * ch + 1] - vel[2 * p + 1] + d * rate_kappa;
+            let f = -(c.ky * dy + c.cy * dy_rate);
+            let m = -(c.k_yaw * dpsi + c.c_yaw * dpsi_rate);
+            force[2 * ch] += f;
+            force[2 * ch + 1] += m;
+            force[2 * p] -= f;
+            force[2 * p + 1] -= m + d * f;
+        }
+        for (w, &i) in v.wheelsets.iter().enumerate() {
+            let s = s_v + v.bodies[i].x;
+            let tp = self.setup.layout.at(s);
+            let a_nc = speed * speed * tp.curvature - GRAVITY * tp.cant_angle;
+            let transfer = self.sprung_share * a_nc * v.cg_height / (2.0 * LOAD_TRANSFER_BASE);
+            let (rail, rail_rate) = self.rail_lateral(s, tp.gauge_widening);
+            let mut states = [None, None];
+            for (k, side) in Side::BOTH.into_iter().enumerate() {
+                let shift = pos[2 * i] - rail[k];
+                let load = (self.static_load - side.sign() * transfer).max(0.0);
+                let motion = WheelsetMotion {
+                    speed,
+                    lateral_rate: vel[2 * i] - rail_rate[k],
+                    yaw: pos[2 * i + 1],
+                    yaw_rate: vel[2 * i + 1],
+                    curvature: tp.curvature,
+                    nominal_radius: self.setup.nominal_radius,
+                    shift,
+                };
+                let geometry = self.setup.contact.wheel(shift, side);
+                let loads = share_load(&geometry, load);
+                let mut patches = [None, None];
+                for (j, (g, &qj)) in std::iter::once(&geometry.primary)
+                    .chain(geometry.secondary.as_ref())
+                    .zip(&loads)
+                    .enumerate()
+                {
+                    if qj <= 0.0 {
+                        continue;
+                    }
+                    let creep = creepages(&g.point, side, &motion);
+                    let pf = patch_forces(
+                        g,
+                        side,
+                        qj,
+                        creep,
+                        &self.params.friction,
+                        &self.params.creep,
+                        self.setup.contact.g,
+                        self.setup.contact.nu,
+                    );
+                    let l = side.sign() * (g.point.y_track - shift);
+                    force[2 * i] += pf.lateral;
+                    force[2 * i + 1] +=
+                        -side.sign() * l * pf.creep.fx + pf.creep.mz * g.point.contact_angle.cos();
+                    patches[j] = Some(pf);
+                }
+                states[k] = Some(WheelState {
+                    patches,
+                    shift,
+                    load,
+                });
+            }
+            if let Some(ws) = wheels.as_deref_mut() {
+                ws[w] = states;
+            }
+        }
+        let mut d = vec![0.0; 4 * n];
+        for (i, body) in v.bodies.iter().enumerate().filter(|(_, b)| !b.guided) {
+            let tp = self.setup.layout.at(s_v + body.x);
+            d[2 * i] = vel[2 * i];
+            d[2 * i + 1] = vel[2 * i + 1];
+            d[2 * n + 2 * i] =
+                force[2 * i] / body.mass - (speed * speed * tp.curvature - GRAVITY * tp.cant_angle);
+            d[2 * n + 2 * i + 1] =
+                force[2 * i + 1] / body.yaw_inertia - speed * speed * tp.curvature_rate;
+        }
+        d
+    }
+
+    /// Lateral positions [m] of the left and right rails and their rates [m/s] at `s`.
+    fn rail_lateral(&self, s: f64, widening: f64) -> ([f64; 2], [f64; 2]) {
+        let half = 0.5 * widening;
+        let Some(j) = &self.params.joints else {
+            return ([half, -half], [0.0, 0.0]);
+        };
+        let h = 1e-3;
+        let (a, b, c) = (j.at(s), j.at(s - h), j.at(s + h));
+        let rate = |f: fn(&crate::track::irregularity::RailDeviation) -> f64| {
+            (f(&c) - f(&b)) / (2.0 * h) * self.params.speed
+        };
+        (
+            [a.lateral_left + half, a.lateral_right - half],
+            [rate(|d| d.lateral_left), rate(|d| d.lateral_right)],
+        )
+    }
+}

@@ -1,0 +1,391 @@
+//! What a pass reports: per wheel the loads, forces, creepages, T-gamma
+//! and wear number, angle of attack, lateral displacement and share of
+//! distance in flange contact; per axle the track-shift force ΣY against
+//! Prud'homme's limit; Y/Q against Nadal's limit (on the 2 m sliding mean
+//! of EN 14363) and a derailment flag; and the FASTSIM wear samples.
+
+use super::{PassParameters, WheelState};
+use crate::contact::Side;
+use crate::contact::friction::FLANGE_BLEND_END;
+use crate::track::Layout;
+use crate::vehicle::Vehicle;
+use serde::Serialize;
+use std::collections::VecDeque;
+
+/// Length of the sliding mean of Y/Q for the derailment check [m] (EN 14363).
+const YQ_WINDOW: f64 = 2.0;
+
+/// FASTSIM's frictional power across one patch at one place.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearSample {
+    /// Vehicle position along the track [m].
+    pub s: f64,
+    /// Wheelset index, leading first.
+    pub wheelset: usize,
+    /// Wheel.
+    pub side: Side,
+    /// 0 for the touching patch, 1 for a second one.
+    pub patch: usize,
+    /// Patch centre on the wheel profile [m] (wheel frame).
+    pub y_wheel: f64,
+    /// Patch centre on the rail profile [m] (rail frame).
+    pub y_rail: f64,
+    /// Contact angle [rad].
+    pub contact_angle: f64,
+    /// Lateral semi-axis [m]: the strips span −b…b across the patch.
+    pub b: f64,
+    /// Frictional power of each strip across the patch [W], from −b to +b.
+    pub strip_power: Vec<f64>,
+    /// The dynamics' T-gamma of the patch [N].
+    pub t_gamma: f64,
+}
+
+/// The state of the vehicle at one step (with `record_timeseries`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeSample {
+    /// Vehicle position along the track [m].
+    pub s: f64,
+    /// Per wheelset, leading first: lateral displacement [m] and yaw angle [rad].
+    pub wheelsets: Vec<(f64, f64)>,
+    /// Per wheelset, left then right: vertical load [N], lateral force on the wheel [N], T-gamma [N].
+    pub wheels: Vec<[(f64, f64, f64); 2]>,
+}
+
+/// Running statistics of one wheel.
+#[derive(Debug, Clone, Default)]
+struct WheelStats {
+    distance: f64,
+    q_sum: f64,
+    q_max: f64,
+    y_max: f64,
+    yq_max: f64,
+    yq_window: VecDeque<(f64, f64)>,
+    yq_window_sum: (f64, f64),
+    yq_mean_max: f64,
+    normal_max: f64,
+    creep_sum: [f64; 3],
+    t_gamma_sum: f64,
+    t_gamma_max: f64,
+    flange_distance: f64,
+}
+
+/// Summary of one wheel over the pass (JSON keys carry their units).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelReport {
+    /// Wheelset number, 1 = leading.
+    pub wheelset: usize,
+    /// `left` or `right`.
+    pub side: &'static str,
+    /// Largest vertical wheel load [kN].
+    pub q_max_kn: f64,
+    /// Mean vertical wheel load [kN].
+    pub q_mean_kn: f64,
+    /// Largest lateral force the wheel puts on the rail, outwards positive [kN].
+    pub y_max_kn: f64,
+    /// Largest Y/Q [-].
+    pub y_over_q_max: f64,
+    /// Largest 2 m sliding mean of Y/Q [-].
+    pub y_over_q_2m_max: f64,
+    /// Nadal's limit for the flange angle and flange friction [-].
+    pub nadal_limit: f64,
+    /// Largest patch normal force [kN].
+    pub normal_force_max_kn: f64,
+    /// Mean |ξ| of the touching patch [-].
+    pub cksi_abs_mean: f64,
+    /// Mean |η| of the touching patch [-].
+    pub ceta_abs_mean: f64,
+    /// Mean |φ| of the touching patch [1/m].
+    pub cphi_abs_mean_per_m: f64,
+    /// Largest T-gamma [N].
+    pub t_gamma_max_n: f64,
+    /// Wear number: energy dissipated per metre travelled, the distance mean of T-gamma [J/m].
+    pub wear_number_j_per_m: f64,
+    /// Share of the distance with a patch on the flange (contact angle above the friction blend) [-].
+    pub flange_contact_share: f64,
+}
+
+/// Summary of one wheelset.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxleReport {
+    /// Wheelset number, 1 = leading.
+    pub wheelset: usize,
+    /// Largest track-shift force |ΣY| [kN].
+    pub sum_y_max_kn: f64,
+    /// Prud'homme's limit 0.85 (10 + P/3) for the static axle load P [kN].
+    pub prudhomme_limit_kn: f64,
+    /// Largest angle of attack |ψ| [mrad].
+    pub attack_angle_max_mrad: f64,
+    /// Largest lateral displacement relative to the track centre line |y| [mm].
+    pub lateral_displacement_max_mm: f64,
+}
+
+/// The result of one pass.
+#[derive(Debug, Clone)]
+pub struct PassResult {
+    vehicle: String,
+    track: String,
+    speed: f64,
+    time_step: f64,
+    nadal_limit: f64,
+    climb_shift: f64,
+    axle_load: f64,
+    wheelset_bodies: Vec<usize>,
+    wheels: Vec<[WheelStats; 2]>,
+    axles: Vec<(f64, f64, f64)>,
+    derailment: Option<String>,
+    /// FASTSIM samples of every patch, every wear interval.
+    pub wear_samples: Vec<WearSample>,
+    /// Every step, when asked for.
+    pub timeseries: Vec<TimeSample>,
+}
+
+/// The JSON form of a pass result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PassSummary {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Track layout name.
+    pub track: String,
+    /// Speed [km/h].
+    pub speed_kmh: f64,
+    /// Distance travelled [m].
+    pub distance_m: f64,
+    /// Integration time step [s].
+    pub time_step_s: f64,
+    /// Whether a derailment criterion was exceeded.
+    pub derailment: bool,
+    /// Which one, and where.
+    pub derailment_reason: Option<String>,
+    /// One object per wheel, leading wheelset first, left then right.
+    pub wheels: Vec<WheelReport>,
+    /// One object per wheelset.
+    pub axles: Vec<AxleReport>,
+}
+
+impl PassResult {
+    pub(super) fn new(
+        vehicle: &Vehicle,
+        layout: &Layout,
+        params: &PassParameters,
+        time_step: f64,
+        climb_shift: f64,
+    ) -> Self {
+        // Nadal with the flange's largest contact angle (the S1002 flank, ~70°) and flange friction.
+        let (t, mu) = (70f64.to_radians().tan(), params.friction.flange);
+        let n = vehicle.wheelsets.len();
+        Self {
+            vehicle: vehicle.name.clone(),
+            track: layout.name().to_string(),
+            speed: params.speed,
+            time_step,
+            nadal_limit: (t - mu) / (1.0 + mu * t),
+            climb_shift,
+            axle_load: 2.0 * vehicle.static_wheel_load(),
+            wheelset_bodies: vehicle.wheelsets.clone(),
+            wheels: vec![Default::default(); n],
+            axles: vec![(0.0, 0.0, 0.0); n],
+            derailment: None,
+            wear_samples: Vec::new(),
+            timeseries: Vec::new(),
+        }
+    }
+
+    /// Appends the state of this step to the time series.
+    pub(super) fn push_time_sample(
+        &mut self,
+        state: &[f64],
+        wheels: &[[Option<WheelState>; 2]],
+        s: f64,
+    ) {
+        let wheelsets = self
+            .wheelset_bodies
+            .iter()
+            .map(|&b| (state[2 * b], state[2 * b + 1]))
+            .collect();
+        let wheels = wheels
+            .iter()
+            .map(|sides| {
+                sides.map(|w| w.map_or((0.0, 0.0, 0.0), |w| (w.load, w.lateral(), w.t_gamma())))
+            })
+            .collect();
+        self.timeseries.push(TimeSample {
+            s,
+            wheelsets,
+            wheels,
+        });
+    }
+
+    /// The time series as CSV: `s_m`, then per wheelset `wsN_y_mm,wsN_yaw_mrad`
+    /// and per wheel `wsN_{left,right}_{q_kn,y_kn,t_gamma_n}`.
+    pub fn timeseries_csv(&self) -> String {
+        let mut out = String::from("s_m");
+        for w in 1..=self.wheelset_bodies.len() {
+            out.push_str(&format!(",ws{w}_y_mm,ws{w}_yaw_mrad"));
+            for side in ["left", "right"] {
+                out.push_str(&format!(
+                    ",ws{w}_{side}_q_kn,ws{w}_{side}_y_kn,ws{w}_{side}_t_gamma_n"
+                ));
+            }
+        }
+        out.push('\n');
+        for t in &self.timeseries {
+            out.push_str(&format!("{:.4}", t.s));
+            for (&(y, psi), wheels) in t.wheelsets.iter().zip(&t.wheels) {
+                out.push_str(&format!(",{:.4},{:.4}", y * 1e3, psi * 1e3));
+                for (q, lat, tg) in wheels {
+                    out.push_str(&format!(",{:.3},{:.3},{:.2}", q / 1e3, lat / 1e3, tg));
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// Adds one step of length `ds` [m] at vehicle position `s` [m].
+    pub(super) fn record(
+        &mut self,
+        state: &[f64],
+        wheels: &[[Option<WheelState>; 2]],
+        s: f64,
+        ds: f64,
+    ) {
+        for (w, sides) in wheels.iter().enumerate() {
+            let body = self.wheelset_bodies[w];
+            let (y, psi) = (state[2 * body], state[2 * body + 1]);
+            let mut sum_y = 0.0;
+            for (k, side) in Side::BOTH.into_iter().enumerate() {
+                let Some(ws) = &sides[k] else { continue };
+                let st = &mut self.wheels[w][k];
+                let lateral = ws.lateral();
+                sum_y += lateral;
+                let y_out = -side.sign() * lateral;
+                let yq = if ws.load > 0.0 { y_out / ws.load } else { 0.0 };
+                st.distance += ds;
+                st.q_sum += ws.load * ds;
+                st.q_max = st.q_max.max(ws.load);
+                st.y_max = st.y_max.max(y_out);
+                st.yq_max = st.yq_max.max(yq);
+                st.yq_window.push_back((ds, yq * ds));
+                st.yq_window_sum.0 += ds;
+                st.yq_window_sum.1 += yq * ds;
+                while st.yq_window_sum.0 > YQ_WINDOW {
+                    let (d, v) = st
+                        .yq_window
+                        .pop_front()
+                        .expect("window holds the steps it sums");
+                    st.yq_window_sum.0 -= d;
+                    st.yq_window_sum.1 -= v;
+                }
+                if st.yq_window_sum.0 >= 0.99 * YQ_WINDOW {
+                    let mean = st.yq_window_sum.1 / st.yq_window_sum.0;
+                    st.yq_mean_max = st.yq_mean_max.max(mean);
+                    if mean > self.nadal_limit && self.derailment.is_none() {
+                        self.derailment = Some(format!(
+                            "wheelset {} {}: 2 m mean Y/Q {mean:.2} above Nadal's {:.2} at s = {s:.1} m",
+                            w + 1,
+                            side.name(),
+                            self.nadal_limit
+                        ));
+                    }
+                }
+                if let Some(p) = &ws.patches[0] {
+                    st.creep_sum[0] += p.creepage[0].abs() * ds;
+                    st.creep_sum[1] += p.creepage[1].abs() * ds;
+                    st.creep_sum[2] += p.creepage[2].abs() * ds;
+                }
+                st.normal_max = ws
+                    .patches
+                    .iter()
+                    .flatten()
+                    .map(|p| p.normal)
+                    .fold(st.normal_max, f64::max);
+                let tg = ws.t_gamma();
+                st.t_gamma_sum += tg * ds;
+                st.t_gamma_max = st.t_gamma_max.max(tg);
+                if ws
+                    .patches
+                    .iter()
+                    .flatten()
+                    .any(|p| p.patch.point.contact_angle > FLANGE_BLEND_END)
+                {
+                    st.flange_distance += ds;
+                }
+                if side.sign() * ws.shift > self.climb_shift && self.derailment.is_none() {
+                    self.derailment = Some(format!(
+                        "wheelset {} {}: flange climbing (shift {:.1} mm beyond {:.1} mm) at s = {s:.1} m",
+                        w + 1,
+                        side.name(),
+                        ws.shift * 1e3,
+                        self.climb_shift * 1e3
+                    ));
+                }
+            }
+            let axle = &mut self.axles[w];
+            axle.0 = axle.0.max(sum_y.abs());
+            axle.1 = axle.1.max(psi.abs());
+            axle.2 = axle.2.max(y.abs());
+        }
+    }
+
+    /// Marks the pass derailed (the first reason is kept).
+    pub(super) fn derailed(&mut self, reason: String) {
+        self.derailment.get_or_insert(reason);
+    }
+
+    /// Whether a derailment criterion was exceeded, and which.
+    pub fn derailment(&self) -> Option<&str> {
+        self.derailment.as_deref()
+    }
+
+    /// The JSON-ready summary.
+    pub fn summary(&self) -> PassSummary {
+        let p_kn = self.axle_load / 1e3;
+        let mut wheels = Vec::new();
+        for (w, sides) in self.wheels.iter().enumerate() {
+            for (k, side) in Side::BOTH.into_iter().enumerate() {
+                let st = &sides[k];
+                let d = st.distance.max(f64::MIN_POSITIVE);
+                wheels.push(WheelReport {
+                    wheelset: w + 1,
+                    side: side.name(),
+                    q_max_kn: st.q_max / 1e3,
+                    q_mean_kn: st.q_sum / d / 1e3,
+                    y_max_kn: st.y_max / 1e3,
+                    y_over_q_max: st.yq_max,
+                    y_over_q_2m_max: st.yq_mean_max,
+                    nadal_limit: self.nadal_limit,
+                    normal_force_max_kn: st.normal_max / 1e3,
+                    cksi_abs_mean: st.creep_sum[0] / d,
+                    ceta_abs_mean: st.creep_sum[1] / d,
+                    cphi_abs_mean_per_m: st.creep_sum[2] / d,
+                    t_gamma_max_n: st.t_gamma_max,
+                    wear_number_j_per_m: st.t_gamma_sum / d,
+                    flange_contact_share: st.flange_distance / d,
+                });
+            }
+        }
+        let axles = self
+            .axles
+            .iter()
+            .enumerate()
+            .map(|(w, &(sum_y, psi, y))| AxleReport {
+                wheelset: w + 1,
+                sum_y_max_kn: sum_y / 1e3,
+                prudhomme_limit_kn: 0.85 * (10.0 + p_kn / 3.0),
+                attack_angle_max_mrad: psi * 1e3,
+                lateral_displacement_max_mm: y * 1e3,
+            })
+            .collect();
+        PassSummary {
+            vehicle: self.vehicle.clone(),
+            track: self.track.clone(),
+            speed_kmh: self.speed * 3.6,
+            distance_m: self.wheels.first().map_or(0.0, |w| w[0].distance),
+            time_step_s: self.time_step,
+            derailment: self.derailment.is_some(),
+            derailment_reason: self.derailment.clone(),
+            wheels,
+            axles,
+        }
+    }
+}

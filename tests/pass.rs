@@ -1,0 +1,240 @@
+//! Curving passes against theory: the kinematic wavelength of a free cone
+//! wheelset, the pure-rolling shift in a large curve, the quasi-static
+//! lateral balance in an arc, the wear number against FASTSIM's
+//! frictional power, and a decaying kick.
+
+use railwear::GRAVITY;
+use railwear::contact::Side;
+use railwear::contact::creep::CreepMethod;
+use railwear::contact::fastsim::FastsimParameters;
+use railwear::contact::friction::Friction;
+use railwear::contact::geometry::{SearchParameters, Track, Wheelset};
+use railwear::contact::table::ContactTable;
+use railwear::pass::{PassParameters, PassSetup};
+use railwear::profile::rail::RailHead;
+use railwear::profile::{Profile, ProfileKind};
+use railwear::track::{Direction, Layout, SectionSpec};
+use railwear::vehicle::Vehicle;
+
+/// One wheelset under a body, joined by nothing: free in lateral and yaw.
+const FREE_WHEELSET: &str = r#"
+name = "free-wheelset"
+description = "a wheelset with no suspension"
+[wheels]
+profile = "s1002"
+radius_m = 0.46
+flange_back_mm = 1360
+[body]
+mass_kg = 8000
+yaw_inertia_kg_m2 = 8000
+cg_height_m = 0.0
+[wheelset]
+mass_kg = 1925
+yaw_inertia_kg_m2 = 950
+positions_m = [0.0]
+[primary]
+kx_n_per_m = 0
+ky_n_per_m = 0
+semi_spacing_m = 1.0
+"#;
+
+const GAMMA: f64 = 1.0 / 40.0;
+
+fn track() -> Track {
+    Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435)
+}
+
+fn cone_wheelset() -> Wheelset {
+    let pts: Vec<(f64, f64)> = (-60..=60)
+        .map(|i| (i as f64 * 1e-3, -GAMMA * i as f64 * 1e-3))
+        .collect();
+    Wheelset::symmetric(
+        Profile::new("cone 1:40", ProfileKind::Wheel, &pts).unwrap(),
+        1.36,
+        0.46,
+    )
+}
+
+/// Half the distance between the contact points of the centred cone wheelset [m].
+fn contact_half_distance(ws: &Wheelset) -> f64 {
+    let t = ContactTable::build(ws, &track(), 0.0, 0.0, 1e-4, SearchParameters::default()).unwrap();
+    t.rows()[0].left.primary.y_track
+}
+
+/// A free cone wheelset released 2 mm off centre on straight track
+/// oscillates with Klingel's wavelength λ = 2π√(r0 e/γ) (seed 002,
+/// eq. 18), within 2 %.
+#[test]
+fn free_cone_wheelset_has_klingel_wavelength() {
+    let v = Vehicle::from_toml(FREE_WHEELSET, "free.toml").unwrap();
+    let layout = Layout::from_sections(
+        "straight",
+        &[SectionSpec::Straight { length_m: 120.0 }],
+        1.5,
+        "test",
+    )
+    .unwrap();
+    let ws = cone_wheelset();
+    let e = contact_half_distance(&ws);
+    let setup = PassSetup::with_wheelset(&v, &layout, &track(), &ws).unwrap();
+    let mut p = PassParameters::new(5.0, Friction::constant(0.4).unwrap());
+    p.initial_shift = 0.002;
+    p.record_timeseries = true;
+    let r = setup.run(&p).unwrap();
+    // Upward zero crossings of the wheelset's lateral displacement.
+    let ts = &r.timeseries;
+    let crossings: Vec<f64> = ts
+        .windows(2)
+        .filter(|w| w[0].wheelsets[0].0 < 0.0 && w[1].wheelsets[0].0 >= 0.0)
+        .map(|w| {
+            let (a, b) = (w[0].wheelsets[0].0, w[1].wheelsets[0].0);
+            w[0].s + (w[1].s - w[0].s) * (-a) / (b - a)
+        })
+        .collect();
+    assert!(crossings.len() >= 4, "{} crossings", crossings.len());
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let klingel = 2.0 * std::f64::consts::PI * (0.46 * e / GAMMA).sqrt();
+    assert!(
+        (measured / klingel - 1.0).abs() < 0.02,
+        "λ {measured:.2} m vs Klingel {klingel:.2} m (e = {e:.4} m)"
+    );
+}
+
+/// In a 4000 m curve with balanced cant and a 150 m transition, the free
+/// cone wheelset runs out to where it rolls purely: Δr = 2γy = 2 r0 e/R,
+/// y = −r0 e/(γR) ≈ −3.5 mm; its mean shift over the arc's last 100 m is
+/// within 5 % of that.
+#[test]
+fn free_wheelset_rolls_purely_in_a_large_curve() {
+    let (radius, speed) = (4000.0, 10.0);
+    let cant = speed * speed * 1.5 / (GRAVITY * radius);
+    let v = Vehicle::from_toml(FREE_WHEELSET, "free.toml").unwrap();
+    let layout = Layout::curve(radius, cant, 250.0, 150.0, 10.0, Direction::Left).unwrap();
+    let ws = cone_wheelset();
+    let e = contact_half_distance(&ws);
+    let setup = PassSetup::with_wheelset(&v, &layout, &track(), &ws).unwrap();
+    let mut p = PassParameters::new(speed, Friction::constant(0.4).unwrap());
+    p.record_timeseries = true;
+    let r = setup.run(&p).unwrap();
+    let arc_end = 10.0 + 150.0 + 250.0;
+    let tail: Vec<f64> = r
+        .timeseries
+        .iter()
+        .filter(|t| t.s > arc_end - 100.0 && t.s < arc_end)
+        .map(|t| t.wheelsets[0].0)
+        .collect();
+    let mean = tail.iter().sum::<f64>() / tail.len() as f64;
+    let expected = -0.46 * e / (GAMMA * radius);
+    assert!(
+        (mean / expected - 1.0).abs() < 0.05,
+        "shift {:.3} mm vs pure rolling {:.3} mm",
+        mean * 1e3,
+        expected * 1e3
+    );
+}
+
+/// Two-axle wagon in a 300 m arc at 60 km/h with 50 mm cant: the lateral
+/// contact forces of all wheels balance the vehicle's uncompensated
+/// lateral acceleration, ΣY = M (V²/R − g sin θ), within 2 % (mean over
+/// the arc once settled).
+#[test]
+fn quasi_static_lateral_balance_in_the_arc() {
+    let (radius, cant, speed) = (300.0, 0.05, 60.0 / 3.6);
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let layout = Layout::curve(radius, cant, 150.0, 40.0, 30.0, Direction::Left).unwrap();
+    let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+    let mut p = PassParameters::new(speed, Friction::constant(0.4).unwrap());
+    p.record_timeseries = true;
+    let r = setup.run(&p).unwrap();
+    let (a, b) = (30.0 + 40.0 + 60.0, 30.0 + 40.0 + 150.0 - 10.0);
+    let sums: Vec<f64> = r
+        .timeseries
+        .iter()
+        .filter(|t| t.s > a && t.s < b)
+        .map(|t| t.wheels.iter().flatten().map(|w| w.1).sum::<f64>())
+        .collect();
+    let mean = sums.iter().sum::<f64>() / sums.len() as f64;
+    let expected = v.mass() * (speed * speed / radius - GRAVITY * (cant / 1.5).asin());
+    assert!(
+        (mean / expected - 1.0).abs() < 0.02,
+        "ΣY {:.2} kN vs {:.2} kN",
+        mean / 1e3,
+        expected / 1e3
+    );
+}
+
+/// With FASTSIM in the dynamics, the wear samples' frictional power over
+/// speed equals the patches' T-gamma Fx ξ + Fy η + Mz φ within 2 % summed
+/// over the pass (and is the T-gamma the wear number averages).
+#[test]
+fn wear_number_matches_fastsim_frictional_power() {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let layout = Layout::curve(200.0, 0.1, 20.0, 10.0, 5.0, Direction::Right).unwrap();
+    let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+    let mut p = PassParameters::new(30.0 / 3.6, Friction::constant(0.4).unwrap());
+    p.creep = CreepMethod::Fastsim(FastsimParameters {
+        nx: 20,
+        ny: 20,
+        ..FastsimParameters::default()
+    });
+    let r = setup.run(&p).unwrap();
+    let power: f64 = r
+        .wear_samples
+        .iter()
+        .map(|w| w.strip_power.iter().sum::<f64>())
+        .sum::<f64>()
+        / p.speed;
+    let t_gamma: f64 = r.wear_samples.iter().map(|w| w.t_gamma).sum();
+    assert!(
+        t_gamma > 0.0 && (power / t_gamma - 1.0).abs() < 0.02,
+        "FASTSIM {power:.1} vs T-gamma {t_gamma:.1}"
+    );
+    // The outer (left, for a right curve) wheel of the leading wheelset wears most.
+    let s = r.summary();
+    let outer = s
+        .wheels
+        .iter()
+        .find(|w| w.wheelset == 1 && w.side == Side::Left.name())
+        .unwrap();
+    assert!(
+        s.wheels
+            .iter()
+            .all(|w| w.wear_number_j_per_m <= outer.wear_number_j_per_m)
+    );
+}
+
+/// Below the critical speed a 3 mm kick dies away on straight track: the
+/// two-axle wagon at 20 km/h (its undamped lateral suspension, seed 001
+/// Table 1, lets S1002/60E1 1:40 settle into a small limit cycle from about
+/// 40 km/h) and the single wheelset in its guided frame at 120 km/h stay
+/// within 0.5 mm over the last 30 m of 150 m.
+#[test]
+fn lateral_kick_decays_on_straight_track() {
+    for (name, kmh) in [("two-axle-wagon", 20.0), ("single-wheelset", 120.0)] {
+        let v = Vehicle::built_in(name).unwrap();
+        let layout = Layout::from_sections(
+            "straight",
+            &[SectionSpec::Straight { length_m: 150.0 }],
+            1.5,
+            "test",
+        )
+        .unwrap();
+        let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+        let mut p = PassParameters::new(kmh / 3.6, Friction::constant(0.4).unwrap());
+        p.initial_shift = 0.003;
+        p.record_timeseries = true;
+        let r = setup.run(&p).unwrap();
+        let end = r.timeseries.last().unwrap().s;
+        let late = r
+            .timeseries
+            .iter()
+            .filter(|t| t.s > end - 30.0)
+            .flat_map(|t| t.wheelsets.iter().map(|w| w.0.abs()))
+            .fold(0.0, f64::max);
+        assert!(
+            late < 5e-4,
+            "{name} at {kmh} km/h: still {:.2} mm",
+            late * 1e3
+        );
+    }
+}
