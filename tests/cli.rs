@@ -308,3 +308,55 @@ fn bad_inputs_fail_clearly() {
     let e = fails(&["contact", "table", "--gauge-mm", "14350"]);
     assert!(e.contains("gauge"), "{e}");
 }
+
+/// `railwear pass`: JSON with one object per wheel and per axle, units in
+/// the keys; `--help` lists every built-in vehicle; bad input fails clearly.
+#[test]
+fn pass_summary_and_errors() {
+    let out = ok(&[
+        "pass",
+        "--radius-m",
+        "250",
+        "--cant-mm",
+        "100",
+        "--arc-m",
+        "40",
+        "--transition-m",
+        "10",
+        "--straight-m",
+        "10",
+        "--speed-kmh",
+        "40",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(json["wheels"].as_array().unwrap().len(), 4);
+    assert_eq!(json["axles"].as_array().unwrap().len(), 2);
+    for key in [
+        "q_max_kn",
+        "y_over_q_max",
+        "wear_number_j_per_m",
+        "t_gamma_max_n",
+        "nadal_limit",
+        "flange_contact_share",
+    ] {
+        assert!(json["wheels"][0][key].is_number(), "missing {key}");
+    }
+    assert!(json["axles"][0]["prudhomme_limit_kn"].as_f64().unwrap() > 60.0);
+    assert_eq!(json["derailment"], false);
+    let help = String::from_utf8(railwear(&["pass", "--help"]).stdout).unwrap();
+    for (name, _) in railwear::vehicle::BUILT_IN {
+        assert!(help.contains(name), "--help does not list {name}");
+    }
+    let e = fails(&["pass", "--vehicle", "tram"]);
+    assert!(e.contains("tram") && e.contains("two-axle-wagon"), "{e}");
+    let e = fails(&["pass", "--radius-m=-150"]);
+    assert!(e.contains("radius_m"), "{e}");
+    let e = fails(&["pass", "--mu", "0"]);
+    assert!(e.contains("mu"), "{e}");
+    let e = fails(&["pass", "--speed-kmh", "1000"]);
+    assert!(e.contains("speed"), "{e}");
+    let t = scratch("bad.toml");
+    std::fs::write(&t, "[[section]]\nkind = \"arc\"\nlength_m = \"long\"\n").unwrap();
+    let e = fails(&["pass", "--track", t.to_str().unwrap()]);
+    assert!(e.contains("bad.toml"), "{e}");
+}
