@@ -88,13 +88,15 @@ impl PassParameters {
 const TABLE_RANGE: f64 = 0.020;
 /// Step of the contact table [m].
 const TABLE_STEP: f64 = 1e-4;
+/// Fall of the contact angle below the flank's steepest that marks a climbed flange [rad] (15°).
+const CLIMB_ANGLE_DROP: f64 = 0.2618;
 
 /// A vehicle on a track section, ready to run passes at various speeds and frictions.
 pub struct PassSetup<'a> {
     vehicle: &'a Vehicle,
     layout: &'a Layout,
     contact: ContactModel,
-    /// Shift beyond which the wheel climbs (the table's largest contact angle) [m].
+    /// Shift beyond which the flange has climbed the rail [m].
     climb_shift: f64,
     /// Nominal rolling radius: the wheelsets spin at V / r0 [m].
     nominal_radius: f64,
@@ -158,8 +160,11 @@ impl<'a> PassSetup<'a> {
             TABLE_STEP,
             SearchParameters::default(),
         )?;
-        let climb_shift = table
-            .rows()
+        // Past the flank's steepest point the contact runs up the flange's
+        // tip arc and the wheel lifts; once the contact angle has fallen
+        // CLIMB_ANGLE_DROP below the steepest one, the flange has climbed.
+        let rows = table.rows();
+        let steepest = rows
             .iter()
             .filter(|r| r.y > 0.0)
             .max_by(|a, b| {
@@ -167,6 +172,12 @@ impl<'a> PassSetup<'a> {
                     .primary
                     .contact_angle
                     .total_cmp(&b.left.primary.contact_angle)
+            })
+            .map_or((0.0, 0.0), |r| (r.y, r.left.primary.contact_angle));
+        let climb_shift = rows
+            .iter()
+            .find(|r| {
+                r.y > steepest.0 && r.left.primary.contact_angle < steepest.1 - CLIMB_ANGLE_DROP
             })
             .map_or(TABLE_RANGE, |r| r.y);
         Ok(Self {

@@ -6,7 +6,7 @@
 
 use super::{PassParameters, WheelState};
 use crate::contact::Side;
-use crate::contact::friction::FLANGE_BLEND_END;
+use crate::contact::friction::{FLANGE_BLEND_END, FLANGE_BLEND_START};
 use crate::track::Layout;
 use crate::vehicle::Vehicle;
 use serde::Serialize;
@@ -65,6 +65,7 @@ struct WheelStats {
     normal_max: f64,
     creep_sum: [f64; 3],
     t_gamma_sum: f64,
+    t_gamma_flange_sum: f64,
     t_gamma_max: f64,
     flange_distance: f64,
 }
@@ -100,6 +101,9 @@ pub struct WheelReport {
     pub t_gamma_max_n: f64,
     /// Wear number: energy dissipated per metre travelled, the distance mean of T-gamma [J/m].
     pub wear_number_j_per_m: f64,
+    /// The part of it dissipated in flange / gauge-face patches (contact
+    /// angle above the start of the friction blend, 0.35 rad) [J/m].
+    pub flange_wear_number_j_per_m: f64,
     /// Share of the distance with a patch on the flange (contact angle above the friction blend) [-].
     pub flange_contact_share: f64,
 }
@@ -301,6 +305,14 @@ impl PassResult {
                     .fold(st.normal_max, f64::max);
                 let tg = ws.t_gamma();
                 st.t_gamma_sum += tg * ds;
+                st.t_gamma_flange_sum += ws
+                    .patches
+                    .iter()
+                    .flatten()
+                    .filter(|p| p.patch.point.contact_angle > FLANGE_BLEND_START)
+                    .map(|p| p.t_gamma)
+                    .sum::<f64>()
+                    * ds;
                 st.t_gamma_max = st.t_gamma_max.max(tg);
                 if ws
                     .patches
@@ -360,6 +372,7 @@ impl PassResult {
                     cphi_abs_mean_per_m: st.creep_sum[2] / d,
                     t_gamma_max_n: st.t_gamma_max,
                     wear_number_j_per_m: st.t_gamma_sum / d,
+                    flange_wear_number_j_per_m: st.t_gamma_flange_sum / d,
                     flange_contact_share: st.flange_distance / d,
                 });
             }
