@@ -9,7 +9,7 @@ use railwear::contact::fastsim::FastsimParameters;
 use railwear::contact::friction::Friction;
 use railwear::contact::geometry::Track;
 use railwear::pass::{PassParameters, PassSetup};
-use railwear::track::{Direction, JointDips, Layout};
+use railwear::track::{Direction, FraClass, JointDips, Layout};
 use railwear::vehicle::Vehicle;
 use std::path::PathBuf;
 
@@ -67,6 +67,12 @@ pub struct PassArgs {
     /// Rail-joint dips: vertical and lateral depth [mm], seed 000 geometry (25 m rails, 3 m / 6 m dips).
     #[arg(long, value_delimiter = ',', num_args = 2)]
     joints_mm: Option<Vec<f64>>,
+    /// Random alignment irregularities: low, medium, high (FRA classes 6, 5, 4) or fra1…fra6.
+    #[arg(long)]
+    irregularities: Option<String>,
+    /// Seed of the random irregularities.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
     /// Rail head.
     #[arg(long, default_value = "uic60")]
     rail: String,
@@ -151,7 +157,13 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
         params.joints = Some(JointDips::seed000(j[0] * 1e-3, j[1] * 1e-3)?);
     }
     params.record_timeseries = args.timeseries.is_some();
-    let setup = PassSetup::new(&vehicle, &layout, &track)?;
+    let mut setup = PassSetup::new(&vehicle, &layout, &track)?;
+    if let Some(level) = &args.irregularities {
+        let class = FraClass::from_name(level).with_context(|| {
+            format!("unknown irregularity level `{level}`; expected low, medium, high or fra1…fra6")
+        })?;
+        setup = setup.with_irregularities(class, args.seed)?;
+    }
     let result = setup.run(&params)?;
     if let Some(ts) = &args.timeseries {
         emit(&result.timeseries_csv(), Some(ts))?;

@@ -29,7 +29,7 @@ use crate::contact::geometry::{SearchParameters, Track, Wheelset};
 use crate::contact::hertz::Elastic;
 use crate::contact::table::ContactTable;
 use crate::error::{Result, check_range};
-use crate::track::{JointDips, Layout};
+use crate::track::{FraClass, JointDips, Layout, RandomAlignment};
 use crate::vehicle::Vehicle;
 use crate::{GRAVITY, profile};
 use contact::{ContactModel, PatchForces, WheelsetMotion, creepages, patch_forces, share_load};
@@ -100,6 +100,8 @@ pub struct PassSetup<'a> {
     climb_shift: f64,
     /// Nominal rolling radius: the wheelsets spin at V / r0 [m].
     nominal_radius: f64,
+    /// Random alignment of the rails, if any.
+    alignment: Option<RandomAlignment>,
 }
 
 /// What one wheel experiences at one instant.
@@ -186,7 +188,18 @@ impl<'a> PassSetup<'a> {
             contact: ContactModel::new(&table, Elastic::STEEL)?,
             climb_shift,
             nominal_radius: 0.5 * (ws.left_radius + ws.right_radius),
+            alignment: None,
         })
+    }
+
+    /// Adds a random alignment of FRA `class` over the layout, reproducible for `seed`.
+    pub fn with_irregularities(mut self, class: FraClass, seed: u64) -> Result<Self> {
+        self.alignment = Some(RandomAlignment::generate(
+            class,
+            self.layout.length() + 10.0,
+            seed,
+        )?);
+        Ok(self)
     }
 
     /// Relative shift beyond which the flange climbs the rail [m].
@@ -487,17 +500,22 @@ impl<'s, 'a> Model<'s, 'a> {
     /// Lateral positions [m] of the left and right rails and their rates [m/s] at `s`.
     fn rail_lateral(&self, s: f64, widening: f64) -> ([f64; 2], [f64; 2]) {
         let half = 0.5 * widening;
-        let Some(j) = &self.params.joints else {
-            return ([half, -half], [0.0, 0.0]);
-        };
-        let h = 1e-3;
-        let (a, b, c) = (j.at(s), j.at(s - h), j.at(s + h));
-        let rate = |f: fn(&crate::track::irregularity::RailDeviation) -> f64| {
-            (f(&c) - f(&b)) / (2.0 * h) * self.params.speed
-        };
-        (
-            [a.lateral_left + half, a.lateral_right - half],
-            [rate(|d| d.lateral_left), rate(|d| d.lateral_right)],
-        )
+        let speed = self.params.speed;
+        let (shift, slope) = self
+            .setup
+            .alignment
+            .as_ref()
+            .map_or((0.0, 0.0), |a| a.at(s));
+        let mut pos = [shift + half, shift - half];
+        let mut rate = [slope * speed, slope * speed];
+        if let Some(j) = &self.params.joints {
+            let h = 1e-3;
+            let (a, b, c) = (j.at(s), j.at(s - h), j.at(s + h));
+            pos[0] += a.lateral_left;
+            pos[1] += a.lateral_right;
+            rate[0] += (c.lateral_left - b.lateral_left) / (2.0 * h) * speed;
+            rate[1] += (c.lateral_right - b.lateral_right) / (2.0 * h) * speed;
+        }
+        (pos, rate)
     }
 }

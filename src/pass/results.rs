@@ -119,7 +119,7 @@ pub struct AxleReport {
     pub prudhomme_limit_kn: f64,
     /// Largest angle of attack |ψ| [mrad].
     pub attack_angle_max_mrad: f64,
-    /// Largest lateral displacement relative to the track centre line |y| [mm].
+    /// Largest lateral displacement relative to the rails (their mean position) [mm].
     pub lateral_displacement_max_mm: f64,
 }
 
@@ -255,7 +255,7 @@ impl PassResult {
     ) {
         for (w, sides) in wheels.iter().enumerate() {
             let body = self.wheelset_bodies[w];
-            let (y, psi) = (state[2 * body], state[2 * body + 1]);
+            let psi = state[2 * body + 1];
             let mut sum_y = 0.0;
             for (k, side) in Side::BOTH.into_iter().enumerate() {
                 let Some(ws) = &sides[k] else { continue };
@@ -332,10 +332,13 @@ impl PassResult {
                     ));
                 }
             }
+            // Displacement relative to the rails (their mean lateral position), as a track engineer measures it.
+            let relative = sides.iter().flatten().map(|s| s.shift).sum::<f64>()
+                / sides.iter().flatten().count().max(1) as f64;
             let axle = &mut self.axles[w];
             axle.0 = axle.0.max(sum_y.abs());
             axle.1 = axle.1.max(psi.abs());
-            axle.2 = axle.2.max(y.abs());
+            axle.2 = axle.2.max(relative.abs());
         }
     }
 

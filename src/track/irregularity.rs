@@ -154,3 +154,188 @@ mod tests {
         assert!(JointDips::seed000(0.1, 0.0).is_err());
     }
 }
+
+/// Track quality classes of the US Federal Railroad Administration, whose
+/// PSDs of alignment (lateral) irregularity are
+/// `S(Ω) = k A Ω_c² / (Ω² (Ω² + Ω_c²))` with k = 0.25, Ω_c = 0.8245 rad/m
+/// and A per class (V.K. Garg & R.V. Dukkipati, *Dynamics of Railway
+/// Vehicle Systems*, 1984, Table 11.1; A in cm²·rad/m). Class 6 is the best
+/// track. Over 1–70 m the alignment's standard deviation is 2.8 mm for
+/// class 6, 4.2 mm for class 5 and 8.4 mm for class 4; seed 001's
+/// medium-quality track has 3.0 mm (its Table 3). The levels `low`,
+/// `medium` and `high` are classes 6, 5 and 4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FraClass(pub u8);
+
+/// Alignment roughness A_a of FRA classes 1–6 [cm²·rad/m].
+const FRA_ALIGNMENT_A: [f64; 6] = [3.3634, 1.2107, 0.4128, 0.3027, 0.0762, 0.0339];
+/// Cut-off wavenumber of the FRA spectra [rad/m].
+const FRA_OMEGA_C: f64 = 0.8245;
+
+impl FraClass {
+    /// The class for a level name: `fra1`…`fra6`, or `low` (6), `medium` (5), `high` (4).
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name.to_ascii_lowercase().as_str() {
+            "low" => Some(Self(6)),
+            "medium" => Some(Self(5)),
+            "high" => Some(Self(4)),
+            n => n
+                .strip_prefix("fra")
+                .and_then(|c| c.parse().ok())
+                .filter(|c| (1..=6).contains(c))
+                .map(Self),
+        }
+    }
+
+    /// One-sided PSD of alignment [m²/(rad/m)] at wavenumber `omega` [rad/m].
+    pub fn alignment_psd(self, omega: f64) -> f64 {
+        let a = FRA_ALIGNMENT_A[(self.0.clamp(1, 6) - 1) as usize] * 1e-4;
+        0.25 * a * FRA_OMEGA_C * FRA_OMEGA_C
+            / (omega * omega * (omega * omega + FRA_OMEGA_C * FRA_OMEGA_C))
+    }
+
+    /// Variance of alignment between wavelengths `lambda_min` and `lambda_max` [m²] (the PSD's integral).
+    pub fn alignment_variance(self, lambda_min: f64, lambda_max: f64) -> f64 {
+        let (w1, w2) = (
+            2.0 * std::f64::consts::PI / lambda_max,
+            2.0 * std::f64::consts::PI / lambda_min,
+        );
+        let c = FRA_OMEGA_C;
+        let primitive = |w: f64| -1.0 / (w * c * c) - (w / c).atan() / (c * c * c);
+        let a = FRA_ALIGNMENT_A[(self.0.clamp(1, 6) - 1) as usize] * 1e-4;
+        0.25 * a * c * c * (primitive(w2) - primitive(w1))
+    }
+}
+
+/// Shortest and longest wavelengths of the random irregularity [m]: the
+/// EN 13848 D1 and D2 bands (3–70 m) and the short waves down to 1 m.
+pub const RANDOM_WAVELENGTHS: (f64, f64) = (1.0, 70.0);
+
+/// A seeded random alignment of both rails: a sum of cosines with random
+/// phases whose amplitudes follow the FRA spectrum, tabulated every 0.25 m
+/// and interpolated (cubic Hermite) so that the lateral rate is continuous.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RandomAlignment {
+    step: f64,
+    values: Vec<f64>,
+}
+
+/// Number of harmonics of the random alignment: fine enough that the
+/// spectrum is sampled every 0.0065 rad/m.
+const HARMONICS: usize = 960;
+/// Grid of the tabulated alignment [m].
+const GRID: f64 = 0.25;
+
+impl RandomAlignment {
+    /// Alignment over `length` [m] for `class`, reproducible for a `seed`.
+    pub fn generate(class: FraClass, length: f64, seed: u64) -> Result<Self> {
+        use rand_chacha::rand_core::{Rng, SeedableRng};
+        check_range("irregularity length [m]", length, 1.0, 1e5, "1 m to 100 km")?;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut uniform = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let (lmin, lmax) = RANDOM_WAVELENGTHS;
+        let (w1, w2) = (
+            2.0 * std::f64::consts::PI / lmax,
+            2.0 * std::f64::consts::PI / lmin,
+        );
+        let dw = (w2 - w1) / HARMONICS as f64;
+        // One wavenumber per band, jittered inside it so the sum does not repeat.
+        let harmonics: Vec<(f64, f64, f64)> = (0..HARMONICS)
+            .map(|k| {
+                let w = w1 + (k as f64 + uniform()) * dw;
+                let amplitude = (2.0 * class.alignment_psd(w) * dw).sqrt();
+                (w, amplitude, 2.0 * std::f64::consts::PI * uniform())
+            })
+            .collect();
+        let n = (length / GRID).ceil() as usize + 2;
+        let values = (0..n)
+            .map(|i| {
+                let s = i as f64 * GRID;
+                harmonics
+                    .iter()
+                    .map(|&(w, a, phase)| a * (w * s + phase).cos())
+                    .sum()
+            })
+            .collect();
+        Ok(Self { step: GRID, values })
+    }
+
+    /// Lateral displacement of both rails [m] and its slope along the track [-] at `s` [m].
+    pub fn at(&self, s: f64) -> (f64, f64) {
+        let n = self.values.len();
+        let u = (s / self.step).clamp(0.0, (n - 2) as f64);
+        let i = (u.floor() as usize).min(n - 2);
+        let f = u - i as f64;
+        let v = |k: isize| self.values[k.clamp(0, n as isize - 1) as usize];
+        let i = i as isize;
+        let (p0, p1) = (v(i), v(i + 1));
+        // Catmull–Rom tangents.
+        let (m0, m1) = (0.5 * (v(i + 1) - v(i - 1)), 0.5 * (v(i + 2) - v(i)));
+        let (f2, f3) = (f * f, f * f * f);
+        let value = (2.0 * f3 - 3.0 * f2 + 1.0) * p0
+            + (f3 - 2.0 * f2 + f) * m0
+            + (-2.0 * f3 + 3.0 * f2) * p1
+            + (f3 - f2) * m1;
+        let slope = ((6.0 * f2 - 6.0 * f) * p0
+            + (3.0 * f2 - 4.0 * f + 1.0) * m0
+            + (-6.0 * f2 + 6.0 * f) * p1
+            + (3.0 * f2 - 2.0 * f) * m1)
+            / self.step;
+        (value, slope)
+    }
+
+    /// Standard deviation of the tabulated alignment [m].
+    pub fn std_dev(&self) -> f64 {
+        let n = self.values.len() as f64;
+        let mean = self.values.iter().sum::<f64>() / n;
+        (self.values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod random_tests {
+    use super::*;
+
+    /// The generated alignment has the spectrum's variance: over 20 km of
+    /// the medium level (FRA class 5) its standard deviation is within 5 % of
+    /// √∫S dΩ over 1–70 m (4.2 mm); the same seed gives the same track,
+    /// another seed another.
+    #[test]
+    fn variance_matches_the_psd() {
+        let class = FraClass::from_name("medium").unwrap();
+        let track = RandomAlignment::generate(class, 20_000.0, 1).unwrap();
+        let expected = class.alignment_variance(1.0, 70.0).sqrt();
+        assert!(
+            (expected * 1e3 - 4.2).abs() < 0.05,
+            "class 5 σ {} mm",
+            expected * 1e3
+        );
+        assert!(
+            (track.std_dev() / expected - 1.0).abs() < 0.05,
+            "σ {} vs {}",
+            track.std_dev(),
+            expected
+        );
+        assert_eq!(
+            RandomAlignment::generate(class, 100.0, 1).unwrap().at(37.3),
+            RandomAlignment::generate(class, 100.0, 1).unwrap().at(37.3)
+        );
+        assert_ne!(
+            RandomAlignment::generate(class, 100.0, 2).unwrap().at(37.3),
+            track.at(37.3)
+        );
+        assert_eq!(FraClass::from_name("fra6"), Some(FraClass(6)));
+        assert_eq!(FraClass::from_name("fra7"), None);
+    }
+
+    /// The interpolated slope is the derivative of the interpolated value.
+    #[test]
+    fn slope_is_the_derivative() {
+        let t = RandomAlignment::generate(FraClass(4), 50.0, 3).unwrap();
+        for s in [1.1, 7.77, 20.0, 33.3] {
+            let h = 1e-5;
+            let numeric = (t.at(s + h).0 - t.at(s - h).0) / (2.0 * h);
+            assert!((numeric - t.at(s).1).abs() < 1e-6 * (1.0 + numeric.abs()) + 1e-9);
+        }
+    }
+}

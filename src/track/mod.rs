@@ -5,5 +5,5 @@
 pub mod irregularity;
 pub mod layout;
 
-pub use irregularity::JointDips;
+pub use irregularity::{FraClass, JointDips, RandomAlignment};
 pub use layout::{Direction, Layout, SectionSpec, TrackPoint};
