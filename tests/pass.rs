@@ -238,3 +238,51 @@ fn lateral_kick_decays_on_straight_track() {
         );
     }
 }
+
+/// Friction management in a 250 m arc (the two-axle wagon at 50 km/h,
+/// μ 0.4): lubricating the high rail's gauge face (μ 0.1) cuts the outer
+/// leading wheel's flange wear number at least 2× and leaves the inner
+/// wheel within 15 %; a top-of-rail friction modifier (μ 0.1) cuts the
+/// inner leading wheel's (tread) wear number at least 2×.
+#[test]
+fn friction_management_in_the_arc() {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let run = |extra: &str| {
+        let text = format!(
+            "[[section]]\nkind = \"straight\"\nlength_m = 10\n[[section]]\nkind = \"transition\"\nlength_m = 20\n[[section]]\nkind = \"arc\"\nlength_m = 60\nradius_m = 250\ndirection = \"left\"\ncant_mm = 100\n{extra}\n[[section]]\nkind = \"transition\"\nlength_m = 20\n[[section]]\nkind = \"straight\"\nlength_m = 10\n"
+        );
+        let layout = Layout::from_toml(&text, "fm.toml").unwrap();
+        let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+        let s = setup
+            .run(&PassParameters::new(
+                50.0 / 3.6,
+                Friction::constant(0.4).unwrap(),
+            ))
+            .unwrap()
+            .summary();
+        let wheel = |side: Side| {
+            s.wheels
+                .iter()
+                .find(|w| w.wheelset == 1 && w.side == side.name())
+                .unwrap()
+                .clone()
+        };
+        (wheel(Side::Right), wheel(Side::Left))
+    };
+    let (outer, inner) = run("");
+    let (outer_gf, inner_gf) = run("gauge_face_mu = 0.1");
+    let (_, inner_tor) = run("top_of_rail_mu = 0.1");
+    assert!(
+        outer.flange_wear_number_j_per_m > 2.0 * outer_gf.flange_wear_number_j_per_m,
+        "{} vs {}",
+        outer.flange_wear_number_j_per_m,
+        outer_gf.flange_wear_number_j_per_m
+    );
+    assert!((inner_gf.wear_number_j_per_m / inner.wear_number_j_per_m - 1.0).abs() < 0.15);
+    assert!(
+        inner.wear_number_j_per_m > 2.0 * inner_tor.wear_number_j_per_m,
+        "{} vs {}",
+        inner.wear_number_j_per_m,
+        inner_tor.wear_number_j_per_m
+    );
+}

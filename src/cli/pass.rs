@@ -6,7 +6,7 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use railwear::contact::creep::{CreepMethod, PolachParameters};
 use railwear::contact::fastsim::FastsimParameters;
-use railwear::contact::friction::Friction;
+use railwear::contact::friction::{Friction, RailCondition};
 use railwear::contact::geometry::Track;
 use railwear::pass::{PassParameters, PassSetup};
 use railwear::track::{Direction, FraClass, JointDips, Layout};
@@ -55,9 +55,12 @@ pub struct PassArgs {
     /// Speed [km/h].
     #[arg(long, default_value_t = 60.0)]
     speed_kmh: f64,
-    /// Friction coefficient of tread contact.
-    #[arg(long, default_value_t = 0.4)]
-    mu: f64,
+    /// Rail state, setting the tread friction when --mu is not given: dry 0.4, wet 0.2, modified 0.05.
+    #[arg(long, value_enum, default_value = "dry")]
+    condition: Condition,
+    /// Friction coefficient of tread contact (default: from --condition).
+    #[arg(long)]
+    mu: Option<f64>,
     /// Friction coefficient of flange / gauge-face contact (default: --mu).
     #[arg(long)]
     flange_mu: Option<f64>,
@@ -96,6 +99,16 @@ enum Turn {
     Left,
     /// Curving to the right.
     Right,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Condition {
+    /// Dry rail, μ 0.4.
+    Dry,
+    /// Wet rail, μ 0.2.
+    Wet,
+    /// Friction-modified rail, μ 0.05.
+    Modified,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -140,7 +153,13 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
     };
     let rail = builtin_rail(&args.rail, Some(args.inclination).filter(|&n| n != 0.0))?;
     let track = Track::symmetric(rail, args.gauge_mm * 1e-3);
-    let friction = Friction::new(args.mu, args.flange_mu.unwrap_or(args.mu))?;
+    let condition = match args.condition {
+        Condition::Dry => RailCondition::Dry,
+        Condition::Wet => RailCondition::Wet,
+        Condition::Modified => RailCondition::Modified,
+    };
+    let mu = args.mu.unwrap_or(condition.mu());
+    let friction = Friction::new(mu, args.flange_mu.unwrap_or(mu))?;
     let mut params = PassParameters::new(args.speed_kmh / 3.6, friction);
     params.creep = match args.creep {
         Law::She => CreepMethod::ShenHedrickElkins,

@@ -27,6 +27,28 @@ pub struct Friction {
     pub flange: f64,
 }
 
+/// Rail surface states and the coefficient of friction each stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RailCondition {
+    /// Dry rail: μ = 0.4 (the tread value of seed 001, eq. 11).
+    Dry,
+    /// Wet rail: μ = 0.2, the middle of the 0.1–0.3 usually quoted for wet steel on steel.
+    Wet,
+    /// Rail treated with a friction modifier: μ = 0.05 (seed 000).
+    Modified,
+}
+
+impl RailCondition {
+    /// The coefficient of friction of this state [-].
+    pub fn mu(self) -> f64 {
+        match self {
+            Self::Dry => 0.4,
+            Self::Wet => 0.2,
+            Self::Modified => 0.05,
+        }
+    }
+}
+
 impl Friction {
     /// The same coefficient everywhere.
     pub fn constant(mu: f64) -> Result<Self> {
@@ -50,6 +72,15 @@ impl Friction {
             "a coefficient in (0, 1]",
         )?;
         Ok(Self { tread, flange })
+    }
+
+    /// This friction where the track lowers it: a top-of-rail friction
+    /// modifier caps the tread coefficient, gauge-face lubrication the flange one.
+    pub fn limited(self, top_of_rail: Option<f64>, gauge_face: Option<f64>) -> Self {
+        Self {
+            tread: top_of_rail.map_or(self.tread, |mu| self.tread.min(mu)),
+            flange: gauge_face.map_or(self.flange, |mu| self.flange.min(mu)),
+        }
     }
 
     /// μ at a contact of angle `contact_angle` [rad] (smoothstep blend).
@@ -80,5 +111,20 @@ mod tests {
             prev = mu;
         }
         assert!(Friction::constant(0.0).is_err());
+    }
+
+    /// Track friction management only lowers the wheel's coefficients.
+    #[test]
+    fn track_limits() {
+        let f = Friction::new(0.4, 0.3).unwrap();
+        assert_eq!(
+            f.limited(Some(0.05), None),
+            Friction {
+                tread: 0.05,
+                flange: 0.3
+            }
+        );
+        assert_eq!(f.limited(None, Some(0.5)), f);
+        assert_eq!(RailCondition::Modified.mu(), 0.05);
     }
 }

@@ -446,6 +446,13 @@ impl<'s, 'a> Model<'s, 'a> {
                     nominal_radius: self.setup.nominal_radius,
                     shift,
                 };
+                // The high rail (outer) is the right one in a left curve.
+                let high = (tp.curvature > 0.0 && side == Side::Right)
+                    || (tp.curvature < 0.0 && side == Side::Left);
+                let friction = self.params.friction.limited(
+                    tp.top_of_rail_mu,
+                    if high { tp.gauge_face_mu } else { None },
+                );
                 let geometry = self.setup.contact.wheel(shift, side);
                 let loads = share_load(&geometry, load);
                 let mut patches = [None, None];
@@ -463,7 +470,7 @@ impl<'s, 'a> Model<'s, 'a> {
                         side,
                         qj,
                         creep,
-                        &self.params.friction,
+                        &friction,
                         &self.params.creep,
                         self.setup.contact.g,
                         self.setup.contact.nu,

@@ -59,6 +59,12 @@ pub enum SectionSpec {
         /// Gauge widening [mm].
         #[serde(default)]
         gauge_widening_mm: f64,
+        /// Friction of both rails' tops with a top-of-rail friction modifier in this arc [-].
+        #[serde(default)]
+        top_of_rail_mu: Option<f64>,
+        /// Friction of the high (outer) rail's gauge face, lubricated in this arc [-].
+        #[serde(default)]
+        gauge_face_mu: Option<f64>,
     },
 }
 
@@ -92,6 +98,10 @@ pub struct TrackPoint {
     pub cant_angle: f64,
     /// Gauge widening [m].
     pub gauge_widening: f64,
+    /// Friction of the rail tops where a friction modifier is applied [-].
+    pub top_of_rail_mu: Option<f64>,
+    /// Friction of the high rail's gauge face where it is lubricated [-].
+    pub gauge_face_mu: Option<f64>,
 }
 
 /// A section with its end values, ready to evaluate.
@@ -102,6 +112,8 @@ struct Segment {
     curvature: (f64, f64),
     cant_angle: (f64, f64),
     widening: (f64, f64),
+    top_of_rail_mu: Option<f64>,
+    gauge_face_mu: Option<f64>,
 }
 
 /// A track layout along its centre line.
@@ -178,13 +190,29 @@ impl Layout {
                     format!("{length}; expected a positive length in metres"),
                 ));
             }
+            let (mut top_of_rail_mu, mut gauge_face_mu) = (None, None);
             if let SectionSpec::Arc {
                 radius_m,
                 cant_mm,
                 gauge_widening_mm,
+                top_of_rail_mu: tor,
+                gauge_face_mu: gf,
                 ..
             } = *s
             {
+                for (field, mu) in [("top_of_rail_mu", tor), ("gauge_face_mu", gf)] {
+                    if let Some(mu) = mu
+                        && !(0.01..=1.0).contains(&mu)
+                    {
+                        return Err(bad(
+                            source,
+                            i,
+                            field,
+                            format!("{mu}; expected a friction coefficient between 0.01 and 1"),
+                        ));
+                    }
+                }
+                (top_of_rail_mu, gauge_face_mu) = (tor, gf);
                 if !(10.0..1e6).contains(&radius_m) {
                     return Err(bad(
                         source,
@@ -231,6 +259,8 @@ impl Layout {
                 curvature: (a.0, b.0),
                 cant_angle: (a.1, b.1),
                 widening: (a.2, b.2),
+                top_of_rail_mu,
+                gauge_face_mu,
             });
             start += length;
         }
@@ -281,6 +311,8 @@ impl Layout {
             direction,
             cant_mm: cant * 1e3,
             gauge_widening_mm: 0.0,
+            top_of_rail_mu: None,
+            gauge_face_mu: None,
         });
         if transition > 0.0 {
             sections.push(SectionSpec::Transition {
@@ -315,6 +347,8 @@ impl Layout {
             curvature_rate: (seg.curvature.1 - seg.curvature.0) / seg.length,
             cant_angle: lerp(seg.cant_angle),
             gauge_widening: lerp(seg.widening),
+            top_of_rail_mu: seg.top_of_rail_mu,
+            gauge_face_mu: seg.gauge_face_mu,
         }
     }
 }
