@@ -262,7 +262,15 @@ impl<'a> PassSetup<'a> {
             let t = step as f64 * dt;
             let k1 = model.derivative(t, &state, Some(&mut wheels));
             let s = s0 + params.speed * t;
-            result.record(&state, &wheels, s, params.speed * dt);
+            let in_arc: Vec<bool> = v
+                .wheelsets
+                .iter()
+                .map(|&i| {
+                    let tp = self.layout.at(s + v.bodies[i].x);
+                    tp.curvature != 0.0 && tp.curvature_rate == 0.0
+                })
+                .collect();
+            result.record(&state, &wheels, &in_arc, s, params.speed * dt);
             if params.record_timeseries {
                 result.push_time_sample(&state, &wheels, s);
             }

@@ -66,6 +66,8 @@ struct WheelStats {
     creep_sum: [f64; 3],
     t_gamma_sum: f64,
     t_gamma_flange_sum: f64,
+    arc_distance: f64,
+    arc_t_gamma_sum: f64,
     t_gamma_max: f64,
     flange_distance: f64,
 }
@@ -101,7 +103,9 @@ pub struct WheelReport {
     pub t_gamma_max_n: f64,
     /// Wear number: energy dissipated per metre travelled, the distance mean of T-gamma [J/m].
     pub wear_number_j_per_m: f64,
-    /// The part of it dissipated in flange / gauge-face patches (contact
+    /// Wear number over the circular arcs only (steady curving), if the layout has any [J/m].
+    pub arc_wear_number_j_per_m: Option<f64>,
+    /// The part of the wear number dissipated in flange / gauge-face patches (contact
     /// angle above the start of the friction blend, 0.35 rad) [J/m].
     pub flange_wear_number_j_per_m: f64,
     /// Share of the distance with a patch on the flange (contact angle above the friction blend) [-].
@@ -245,11 +249,13 @@ impl PassResult {
         out
     }
 
-    /// Adds one step of length `ds` [m] at vehicle position `s` [m].
+    /// Adds one step of length `ds` [m] at vehicle position `s` [m];
+    /// `in_arc[w]` tells whether wheelset w is in a circular arc.
     pub(super) fn record(
         &mut self,
         state: &[f64],
         wheels: &[[Option<WheelState>; 2]],
+        in_arc: &[bool],
         s: f64,
         ds: f64,
     ) {
@@ -305,6 +311,10 @@ impl PassResult {
                     .fold(st.normal_max, f64::max);
                 let tg = ws.t_gamma();
                 st.t_gamma_sum += tg * ds;
+                if in_arc[w] {
+                    st.arc_distance += ds;
+                    st.arc_t_gamma_sum += tg * ds;
+                }
                 st.t_gamma_flange_sum += ws
                     .patches
                     .iter()
@@ -376,6 +386,8 @@ impl PassResult {
                     t_gamma_max_n: st.t_gamma_max,
                     wear_number_j_per_m: st.t_gamma_sum / d,
                     flange_wear_number_j_per_m: st.t_gamma_flange_sum / d,
+                    arc_wear_number_j_per_m: (st.arc_distance > 0.0)
+                        .then(|| st.arc_t_gamma_sum / st.arc_distance),
                     flange_contact_share: st.flange_distance / d,
                 });
             }

@@ -9,7 +9,7 @@ use serde::Deserialize;
 use std::path::Path;
 
 /// The built-in vehicle files, by name.
-pub const BUILT_IN: [(&str, &str); 2] = [
+pub const BUILT_IN: [(&str, &str); 6] = [
     (
         "two-axle-wagon",
         include_str!("../../datasets/vehicles/two-axle-wagon.toml"),
@@ -17,6 +17,22 @@ pub const BUILT_IN: [(&str, &str); 2] = [
     (
         "single-wheelset",
         include_str!("../../datasets/vehicles/single-wheelset.toml"),
+    ),
+    (
+        "y25-swing-bolster-empty",
+        include_str!("../../datasets/vehicles/y25-swing-bolster-empty.toml"),
+    ),
+    (
+        "y25-swing-bolster-loaded",
+        include_str!("../../datasets/vehicles/y25-swing-bolster-loaded.toml"),
+    ),
+    (
+        "y25-no-swing-bolster-empty",
+        include_str!("../../datasets/vehicles/y25-no-swing-bolster-empty.toml"),
+    ),
+    (
+        "y25-no-swing-bolster-loaded",
+        include_str!("../../datasets/vehicles/y25-no-swing-bolster-loaded.toml"),
     ),
 ];
 

@@ -1,0 +1,113 @@
+//! Curving passes against the seed papers' published results, each with
+//! a band and the seed named. The vehicles are the built-in files; where
+//! a file assumes a value the paper does not give, it says so.
+
+use railwear::contact::Side;
+use railwear::contact::friction::Friction;
+use railwear::contact::geometry::Track;
+use railwear::pass::{PassParameters, PassSetup};
+use railwear::profile::rail::RailHead;
+use railwear::track::{Direction, Layout};
+use railwear::vehicle::Vehicle;
+
+fn track() -> Track {
+    Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435)
+}
+
+/// Arc wear number [J/m] and flange wear number [J/m] of the outer wheel
+/// of the leading wheelset, curving right (outer = left).
+fn outer_leading(vehicle: &str, layout: &Layout, speed_kmh: f64, friction: Friction) -> (f64, f64) {
+    let v = Vehicle::built_in(vehicle).unwrap();
+    let setup = PassSetup::new(&v, layout, &track()).unwrap();
+    let s = setup
+        .run(&PassParameters::new(speed_kmh / 3.6, friction))
+        .unwrap()
+        .summary();
+    assert!(!s.derailment, "{vehicle}: {:?}", s.derailment_reason);
+    let w = s
+        .wheels
+        .iter()
+        .find(|w| w.wheelset == 1 && w.side == Side::Left.name())
+        .unwrap();
+    (
+        w.arc_wear_number_j_per_m.unwrap(),
+        w.flange_wear_number_j_per_m,
+    )
+}
+
+/// Seed 004, Table 2: the loaded Y25 wagon with swing bolsters at
+/// R 150 m (150 mm cant), 15 m/s, μ 0.4, wears the outer leading wheel at
+/// 353 J/m (band 150–700); without swing bolster (primary stiffened) it
+/// wears more (474 J/m), and empty wagons less than loaded ones (184, 254 J/m).
+#[test]
+fn seed004_y25_wear_numbers() {
+    let layout = Layout::curve(150.0, 0.15, 100.0, 50.0, 50.0, Direction::Right).unwrap();
+    let mu = Friction::constant(0.4).unwrap();
+    let wn = |v: &str| outer_leading(v, &layout, 54.0, mu).0;
+    let (sb_loaded, sb_empty) = (
+        wn("y25-swing-bolster-loaded"),
+        wn("y25-swing-bolster-empty"),
+    );
+    let (nsb_loaded, nsb_empty) = (
+        wn("y25-no-swing-bolster-loaded"),
+        wn("y25-no-swing-bolster-empty"),
+    );
+    assert!(
+        (150.0..=700.0).contains(&sb_loaded),
+        "swing bolster, loaded: {sb_loaded:.0} J/m"
+    );
+    assert!(
+        nsb_loaded > sb_loaded && nsb_empty > sb_empty,
+        "no swing bolster {nsb_loaded:.0}/{nsb_empty:.0} vs {sb_loaded:.0}/{sb_empty:.0}"
+    );
+    assert!(sb_empty < sb_loaded && nsb_empty < nsb_loaded);
+}
+
+/// Seed 000: a friction modifier on the flange / gauge-face contact,
+/// μ 0.25 → 0.05, cuts the flange wheel's wear number in a small-radius
+/// curve 3.5–4.5× (test band 2.5–6×): the four-axle Y25 wagon, loaded, in
+/// R 150 m with 100 mm cant at 30 km/h.
+#[test]
+fn seed000_flange_friction_modifier() {
+    let layout = Layout::curve(150.0, 0.1, 100.0, 30.0, 20.0, Direction::Right).unwrap();
+    let dry = outer_leading(
+        "y25-swing-bolster-loaded",
+        &layout,
+        30.0,
+        Friction::constant(0.25).unwrap(),
+    )
+    .0;
+    let modified = outer_leading(
+        "y25-swing-bolster-loaded",
+        &layout,
+        30.0,
+        Friction::new(0.25, 0.05).unwrap(),
+    )
+    .0;
+    let ratio = dry / modified;
+    assert!(
+        (2.5..=6.0).contains(&ratio),
+        "dry {dry:.0} J/m, modified {modified:.0} J/m: {ratio:.2}×"
+    );
+}
+
+/// Seed 003: the smaller the curve radius, the more flange wear — R 50 m
+/// above R 100 m above R 200 m (the loaded Y25 wagon at 20 km/h, no cant).
+#[test]
+fn seed003_smaller_radius_more_flange_wear() {
+    let wear = |r: f64| {
+        let layout = Layout::curve(r, 0.0, 60.0, 20.0, 20.0, Direction::Right).unwrap();
+        outer_leading(
+            "y25-swing-bolster-loaded",
+            &layout,
+            20.0,
+            Friction::constant(0.4).unwrap(),
+        )
+        .1
+    };
+    let (w50, w100, w200) = (wear(50.0), wear(100.0), wear(200.0));
+    assert!(
+        w50 > w100 && w100 > w200,
+        "R50 {w50:.0}, R100 {w100:.0}, R200 {w200:.0} J/m"
+    );
+}
