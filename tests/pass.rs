@@ -286,3 +286,26 @@ fn friction_management_in_the_arc() {
         inner_tor.wear_number_j_per_m
     );
 }
+
+/// The automatic time step is converged: halving it changes the leading
+/// wheelset's wear numbers and peak Y/Q by less than 1 % (two-axle wagon,
+/// R 300 m, 60 km/h).
+#[test]
+fn time_step_is_converged() {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let layout = Layout::curve(300.0, 0.1, 60.0, 20.0, 10.0, Direction::Right).unwrap();
+    let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+    let mut p = PassParameters::new(60.0 / 3.6, Friction::constant(0.4).unwrap());
+    let coarse = setup.run(&p).unwrap().summary();
+    p.time_step = Some(0.5 * coarse.time_step_s);
+    let fine = setup.run(&p).unwrap().summary();
+    for (c, f) in coarse.wheels.iter().zip(&fine.wheels).take(2) {
+        assert!(
+            (c.wear_number_j_per_m / f.wear_number_j_per_m - 1.0).abs() < 0.01,
+            "{} vs {}",
+            c.wear_number_j_per_m,
+            f.wear_number_j_per_m
+        );
+        assert!((c.y_over_q_max - f.y_over_q_max).abs() < 0.01 * f.y_over_q_max.max(0.1));
+    }
+}

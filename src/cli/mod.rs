@@ -1,5 +1,6 @@
 //! Argument definitions and dispatch of the CLI's commands.
 
+mod bench;
 mod contact;
 mod pass;
 mod profile;
@@ -26,6 +27,8 @@ enum Command {
     Contact(contact::ContactCommand),
     /// One vehicle through one curve: wheel loads, forces, wear numbers, safety margins (JSON).
     Pass(pass::PassArgs),
+    /// Throughput of a workload (passes per second, contact evaluations per second).
+    Bench(bench::BenchArgs),
 }
 
 /// Runs one parsed command line.
@@ -34,6 +37,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Profile(cmd) => profile::run(cmd),
         Command::Contact(cmd) => contact::run(cmd),
         Command::Pass(args) => pass::run(args),
+        Command::Bench(args) => bench::run(args),
     }
 }
 

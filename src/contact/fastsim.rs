@@ -232,6 +232,24 @@ pub fn fastsim(input: &CreepInput, params: &FastsimParameters) -> CreepForces {
     solve(input, params, 0.0, |_| {})
 }
 
+/// Resultant forces and the frictional power of each strip [W] (strips
+/// from y = −b to +b) at rolling speed `speed` [m/s]: the lateral
+/// distribution of dissipation a wear model maps onto the profile.
+pub fn fastsim_strip_power(
+    input: &CreepInput,
+    params: &FastsimParameters,
+    speed: f64,
+) -> (CreepForces, Vec<f64>) {
+    let (nx, ny) = (params.nx.max(1), params.ny.max(1));
+    let mut strips = vec![0.0; ny];
+    let mut k = 0;
+    let forces = solve(input, params, speed, |e| {
+        strips[k / nx] += e.power_density * e.area;
+        k += 1;
+    });
+    (forces, strips)
+}
+
 /// Resultant forces and the per-element tractions, slip velocities and
 /// frictional power densities at rolling speed `speed` [m/s].
 pub fn fastsim_field(

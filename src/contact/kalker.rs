@@ -162,24 +162,48 @@ pub struct KalkerCoefficients {
     pub c33: f64,
 }
 
-/// Value at ν from the three columns ν = 0, 0.25, 0.5: quadratic in 1/C.
-fn in_nu(col: [f64; 3], nu: f64) -> f64 {
-    let r = col.map(|c| 1.0 / c);
-    // Lagrange basis on the nodes 0, 0.25, 0.5.
-    let l0 = (nu - 0.25) * (nu - 0.5) / 0.125;
-    let l1 = nu * (nu - 0.5) / -0.0625;
-    let l2 = nu * (nu - 0.25) / 0.125;
-    1.0 / (r[0] * l0 + r[1] * l1 + r[2] * l2)
+/// The reciprocals 1/Cij of a table, computed once at compile time.
+const fn reciprocals(rows: &[Row; 10]) -> [Row; 10] {
+    let mut out = [[[0.0; 3]; 4]; 10];
+    let mut k = 0;
+    while k < 10 {
+        let mut j = 0;
+        while j < 4 {
+            let mut n = 0;
+            while n < 3 {
+                out[k][j][n] = 1.0 / rows[k][j][n];
+                n += 1;
+            }
+            j += 1;
+        }
+        k += 1;
+    }
+    out
 }
 
-/// Interpolates a table (rows at ratio 0.1 … 1.0) at `ratio`.
-fn in_table(rows: &[Row; 10], ratio: f64, nu: f64) -> [f64; 4] {
+const A_OVER_B_RECIPROCAL: [Row; 10] = reciprocals(&A_OVER_B);
+const B_OVER_A_RECIPROCAL: [Row; 10] = reciprocals(&B_OVER_A);
+
+/// Value at ν from the reciprocals of the three columns ν = 0, 0.25, 0.5
+/// (`weights`: their Lagrange basis at ν): quadratic in 1/C.
+fn in_nu(reciprocal: [f64; 3], weights: [f64; 3]) -> f64 {
+    1.0 / (reciprocal[0] * weights[0] + reciprocal[1] * weights[1] + reciprocal[2] * weights[2])
+}
+
+/// Interpolates a table (rows at ratio 0.1 … 1.0, given by their reciprocals) at `ratio`.
+fn in_table(reciprocal_rows: &[Row; 10], ratio: f64, nu: f64) -> [f64; 4] {
     let u = (ratio.clamp(0.1, 1.0) - 0.1) / 0.1;
     let k = (u.floor() as usize).min(8);
     let f = u - k as f64;
+    // Lagrange basis on the nodes 0, 0.25, 0.5.
+    let weights = [
+        (nu - 0.25) * (nu - 0.5) / 0.125,
+        nu * (nu - 0.5) / -0.0625,
+        nu * (nu - 0.25) / 0.125,
+    ];
     std::array::from_fn(|j| {
-        let lo = in_nu(rows[k][j], nu);
-        let hi = in_nu(rows[k + 1][j], nu);
+        let lo = in_nu(reciprocal_rows[k][j], weights);
+        let hi = in_nu(reciprocal_rows[k + 1][j], weights);
         lo + f * (hi - lo)
     })
 }
@@ -189,9 +213,9 @@ impl KalkerCoefficients {
     pub fn new(a: f64, b: f64, nu: f64) -> Self {
         let nu = nu.clamp(0.0, 0.5);
         let [c11, c22, c23, c33] = if a <= b {
-            in_table(&A_OVER_B, a / b, nu)
+            in_table(&A_OVER_B_RECIPROCAL, a / b, nu)
         } else {
-            in_table(&B_OVER_A, b / a, nu)
+            in_table(&B_OVER_A_RECIPROCAL, b / a, nu)
         };
         Self { c11, c22, c23, c33 }
     }

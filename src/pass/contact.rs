@@ -159,18 +159,25 @@ pub fn share_load(w: &WheelGeometry, q: f64) -> [f64; 2] {
     let load = |g: &PatchGeometry, d: f64| {
         ((d - g.point.gap).max(0.0) / g.approach1).powf(1.5) * g.point.contact_angle.cos()
     };
-    // The primary alone would approach by d0; the common d lies between d0·(share) and d0.
-    let d0 = p.approach1 * (q / p.point.contact_angle.cos()).powf(2.0 / 3.0);
-    let (mut lo, mut hi) = (0.0, d0);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if load(p, mid) + load(&s, mid) > q {
-            hi = mid;
-        } else {
-            lo = mid;
+    // Newton on the common approach d from the primary-alone value d0,
+    // above the root: the load is convex and increasing in d, so the
+    // iterates fall monotonically onto it.
+    let c = |g: &PatchGeometry| g.point.contact_angle.cos() / g.approach1.powf(1.5);
+    let (cp, cs) = (c(p), c(&s));
+    let mut d = p.approach1 * (q / p.point.contact_angle.cos()).powf(2.0 / 3.0);
+    for _ in 0..30 {
+        let (ep, es) = ((d - p.point.gap).max(0.0), (d - s.point.gap).max(0.0));
+        let f = cp * ep.powf(1.5) + cs * es.powf(1.5) - q;
+        let df = 1.5 * (cp * ep.sqrt() + cs * es.sqrt());
+        if df <= 0.0 {
+            break;
+        }
+        let step = f / df;
+        d -= step;
+        if step.abs() < 1e-12 * d.abs().max(1e-9) {
+            break;
         }
     }
-    let d = 0.5 * (lo + hi);
     let (qp, qs) = (load(p, d), load(&s, d));
     let scale = q / (qp + qs).max(f64::MIN_POSITIVE);
     [qp * scale, qs * scale]

@@ -14,16 +14,17 @@
 //! the quasi-static transfer of the cant deficiency, `ΔQ = m a_nc h / 2b0`.
 //! Wheelset roll and height follow the contact constraint (contact table);
 //! the wheelset spin is V/r0 (no traction or braking). Integration: classic
-//! fourth-order Runge–Kutta at a fixed step no longer than 1 ms and than
-//! one over the fastest creep-damping rate 2f22/(mV), inside RK4's
-//! stability limit (2.8/λ); every step is deterministic.
+//! fourth-order Runge–Kutta at a fixed step of 1.5 over the fastest
+//! creep-damping rate 2f22/(mV), inside RK4's stability limit (2.8/λ),
+//! and at most 2 ms; every step is deterministic.
 
 pub mod contact;
 pub mod results;
+pub mod standard;
 
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
-use crate::contact::fastsim::{FastsimParameters, fastsim_field};
+use crate::contact::fastsim::{FastsimParameters, fastsim_strip_power};
 use crate::contact::friction::Friction;
 use crate::contact::geometry::{SearchParameters, Track, Wheelset};
 use crate::contact::hertz::Elastic;
@@ -34,6 +35,12 @@ use crate::vehicle::Vehicle;
 use crate::{GRAVITY, profile};
 use contact::{ContactModel, PatchForces, WheelsetMotion, creepages, patch_forces, share_load};
 pub use results::{PassResult, TimeSample, WearSample};
+
+/// Largest time step [s]: the stiffest flange contact of the contact table
+/// (about 1000 rad/s for a 2 t wheelset) stays inside RK4's limit of 2.8/ω.
+const MAX_STEP: f64 = 2e-3;
+/// Time step as a share of RK4's real-axis limit over the creep-damping rate: 1.5 of 2.8.
+const STEP_FACTOR: f64 = 1.5;
 
 /// Lateral distance between the rails' contact points used for load transfer [m] (2b0 = 1.5 m).
 const LOAD_TRANSFER_BASE: f64 = 1.5;
@@ -47,7 +54,7 @@ pub struct PassParameters {
     pub friction: Friction,
     /// Creep law of the dynamics.
     pub creep: CreepMethod,
-    /// Time step [s]; `None` picks the largest stable one up to 1 ms.
+    /// Time step [s]; `None` picks a stable one (see the module doc).
     pub time_step: Option<f64>,
     /// Distance between FASTSIM wear samples [m]; 0.1 m resolves a 10 mm patch moving over a 1 m wave.
     pub wear_interval: f64,
@@ -314,6 +321,7 @@ impl<'a> PassSetup<'a> {
                 break;
             }
         }
+        result.contact_evaluations = model.evaluations.get();
         Ok(result)
     }
 
@@ -330,18 +338,11 @@ impl<'a> PassSetup<'a> {
                 let Some(state) = state else { continue };
                 for (patch_index, patch) in state.patches.iter().enumerate() {
                     let Some(p) = patch else { continue };
-                    let (_, elements) = fastsim_field(
+                    let (_, strip_power) = fastsim_strip_power(
                         &p.creep_input(self.contact.g, self.contact.nu),
                         &params.wear_grid,
                         params.speed,
                     );
-                    let ny = params.wear_grid.ny.max(1);
-                    let nx = params.wear_grid.nx.max(1);
-                    let strip_power: Vec<f64> = elements
-                        .chunks(nx)
-                        .take(ny)
-                        .map(|strip| strip.iter().map(|e| e.power_density * e.area).sum())
-                        .collect();
                     result.wear_samples.push(WearSample {
                         s,
                         wheelset: w,
@@ -364,6 +365,8 @@ impl<'a> PassSetup<'a> {
 struct Model<'s, 'a> {
     setup: &'s PassSetup<'a>,
     params: &'s PassParameters,
+    /// Patch evaluations so far (normal and creep problem of one patch).
+    evaluations: std::cell::Cell<u64>,
     s0: f64,
     static_load: f64,
     sprung_share: f64,
@@ -378,13 +381,14 @@ impl<'s, 'a> Model<'s, 'a> {
         Self {
             setup,
             params,
+            evaluations: std::cell::Cell::new(0),
             s0: -x_min,
             static_load: v.static_wheel_load(),
             sprung_share: (v.mass() - ws_mass) / n,
         }
     }
 
-    /// The largest time step inside RK4's stability limit for the creep damping (≤ 1 ms).
+    /// The time step: inside RK4's stability limit for the creep damping, at most MAX_STEP.
     fn stable_step(&self) -> f64 {
         let centre = self.setup.contact.wheel(0.0, Side::Left).primary;
         let load = self.static_load;
@@ -399,7 +403,7 @@ impl<'s, 'a> Model<'s, 'a> {
             .map(|&i| self.setup.vehicle.bodies[i].mass)
             .fold(f64::INFINITY, f64::min);
         let rate = 2.0 * f22 / (m * self.params.speed);
-        (1.0 / rate).min(1e-3)
+        (STEP_FACTOR / rate).min(MAX_STEP)
     }
 
     /// Time derivative of the state `[y, ψ, ẏ, ψ̇]` (per body, positions then velocities);
@@ -473,6 +477,7 @@ impl<'s, 'a> Model<'s, 'a> {
                         continue;
                     }
                     let creep = creepages(&g.point, side, &motion);
+                    self.evaluations.set(self.evaluations.get() + 1);
                     let pf = patch_forces(
                         g,
                         side,

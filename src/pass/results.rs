@@ -145,6 +145,8 @@ pub struct PassResult {
     pub wear_samples: Vec<WearSample>,
     /// Every step, when asked for.
     pub timeseries: Vec<TimeSample>,
+    /// Patch evaluations (normal and tangential problem of one patch) in the dynamics.
+    pub contact_evaluations: u64,
 }
 
 /// The JSON form of a pass result.
@@ -195,6 +197,7 @@ impl PassResult {
             derailment: None,
             wear_samples: Vec::new(),
             timeseries: Vec::new(),
+            contact_evaluations: 0,
         }
     }
 
