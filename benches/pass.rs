@@ -10,7 +10,9 @@ fn standard_pass(c: &mut Criterion) {
     let mut g = c.benchmark_group("pass");
     g.sample_size(10);
     g.throughput(Throughput::Elements(1));
-    g.bench_function("cpu_standard_pass_1", |b| b.iter(|| setup.run(&standard.params).unwrap()));
+    g.bench_function("cpu_standard_pass_1", |b| {
+        b.iter(|| setup.run(&standard.params).unwrap())
+    });
     g.finish();
 }
 

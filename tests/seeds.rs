@@ -111,3 +111,51 @@ fn seed003_smaller_radius_more_flange_wear() {
         "R50 {w50:.0}, R100 {w100:.0}, R200 {w200:.0} J/m"
     );
 }
+
+/// Seed 001 (self-lubricating flange coating, μ 0.4 tread / 0.1 flange,
+/// eq. 11) on its S-curves (Table 2) with the laden two-axle wagon
+/// (Table 1). Scenario 1, R 150 m at 30 km/h: the leading wheelset's
+/// flange wear number falls at least 3× (paper: wheel wear up to ~10×
+/// lower). Here the tread's saturated lateral creep at the rigid 5.2 m
+/// wheelbase's 20 mrad angle of attack is untouched by the coating, so the
+/// wheels' total falls only ~1.6×; that gap to the paper is open.
+/// Scenario 2, R 1200 m at 80 km/h: the coating lowers the wear numbers too.
+#[test]
+fn seed001_flange_coating() {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let run = |file: &str, kmh: f64, friction: Friction| {
+        let text = std::fs::read_to_string(format!(
+            "{}/datasets/tracks/{file}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        let layout = Layout::from_toml(&text, file).unwrap();
+        let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+        setup
+            .run(&PassParameters::new(kmh / 3.6, friction))
+            .unwrap()
+            .summary()
+    };
+    let (dry, coated) = (
+        Friction::constant(0.4).unwrap(),
+        Friction::new(0.4, 0.1).unwrap(),
+    );
+    let leading = |s: &railwear::pass::results::PassSummary,
+                   f: fn(&railwear::pass::results::WheelReport) -> f64|
+     -> f64 { s.wheels.iter().filter(|w| w.wheelset == 1).map(f).sum() };
+    let (a, b) = (
+        run("seed001_scenario1.toml", 30.0, dry),
+        run("seed001_scenario1.toml", 30.0, coated),
+    );
+    let ratio = leading(&a, |w| w.flange_wear_number_j_per_m)
+        / leading(&b, |w| w.flange_wear_number_j_per_m);
+    assert!(
+        ratio >= 3.0,
+        "scenario 1 flange wear falls only {ratio:.2}×"
+    );
+    let (a, b) = (
+        run("seed001_scenario2.toml", 80.0, dry),
+        run("seed001_scenario2.toml", 80.0, coated),
+    );
+    assert!(leading(&b, |w| w.wear_number_j_per_m) < leading(&a, |w| w.wear_number_j_per_m));
+}
