@@ -15,7 +15,8 @@ use std::path::PathBuf;
 
 const VEHICLES_HELP: &str = "Built-in vehicles (datasets/vehicles/*.toml): two-axle-wagon (seed 001 Table 1, laden), \
 single-wheelset (one wheelset in a track-guided frame), y25-swing-bolster-empty, y25-swing-bolster-loaded, \
-y25-no-swing-bolster-empty, y25-no-swing-bolster-loaded (Y25-type bogie wagon, seed 004 sec. 4.4). Track shorthand: straight, transition, arc, transition, straight; \
+y25-no-swing-bolster-empty, y25-no-swing-bolster-loaded (Y25-type bogie wagon, seed 004 sec. 4.4), \
+light-rail-motor-car (seed 003, Tables 2-4). Track shorthand: straight, transition, arc, transition, straight; \
 or a layout file with --track. Output keys carry their units (q_max_kn, wear_number_j_per_m, …).";
 
 /// Options of `railwear pass`.

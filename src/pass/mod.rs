@@ -90,9 +90,10 @@ impl PassParameters {
     }
 }
 
-/// Range of the contact table a pass uses [m]: beyond ±20 mm of relative
-/// shift the flange has climbed the rail.
-const TABLE_RANGE: f64 = 0.020;
+/// Range of the contact table a pass uses [m]: ±30 mm of relative shift
+/// covers a wheel running inwards on a widened gauge; a flange has
+/// climbed its rail long before.
+const TABLE_RANGE: f64 = 0.030;
 /// Step of the contact table [m].
 const TABLE_STEP: f64 = 1e-4;
 /// Fall of the contact angle below the flank's steepest that marks a climbed flange [rad] (15°).

@@ -9,7 +9,7 @@ use serde::Deserialize;
 use std::path::Path;
 
 /// The built-in vehicle files, by name.
-pub const BUILT_IN: [(&str, &str); 6] = [
+pub const BUILT_IN: [(&str, &str); 7] = [
     (
         "two-axle-wagon",
         include_str!("../../datasets/vehicles/two-axle-wagon.toml"),
@@ -33,6 +33,10 @@ pub const BUILT_IN: [(&str, &str); 6] = [
     (
         "y25-no-swing-bolster-loaded",
         include_str!("../../datasets/vehicles/y25-no-swing-bolster-loaded.toml"),
+    ),
+    (
+        "light-rail-motor-car",
+        include_str!("../../datasets/vehicles/light-rail-motor-car.toml"),
     ),
 ];
 
