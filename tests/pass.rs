@@ -309,3 +309,38 @@ fn time_step_is_converged() {
         assert!((c.y_over_q_max - f.y_over_q_max).abs() < 0.01 * f.y_over_q_max.max(0.1));
     }
 }
+
+/// Determinism: a batch of passes gives bit-identical summaries on one
+/// thread and on several (each pass is integrated alone, in a fixed order).
+#[test]
+fn passes_are_deterministic_across_threads() {
+    use rayon::prelude::*;
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let layout = Layout::curve(400.0, 0.08, 30.0, 10.0, 5.0, Direction::Left).unwrap();
+    let setup = PassSetup::new(&v, &layout, &track())
+        .unwrap()
+        .with_irregularities(railwear::track::FraClass(5), 7)
+        .unwrap();
+    let speeds: Vec<f64> = (0..4).map(|k| 10.0 + 2.5 * k as f64).collect();
+    let batch = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            speeds
+                .par_iter()
+                .map(|&v| {
+                    format!(
+                        "{:?}",
+                        setup
+                            .run(&PassParameters::new(v, Friction::constant(0.4).unwrap()))
+                            .unwrap()
+                            .summary()
+                    )
+                })
+                .collect::<Vec<_>>()
+        })
+    };
+    assert_eq!(batch(1), batch(3));
+}

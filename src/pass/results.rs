@@ -57,6 +57,8 @@ struct WheelStats {
     distance: f64,
     q_sum: f64,
     q_max: f64,
+    y_sum: f64,
+    yq_sum: f64,
     y_max: f64,
     yq_max: f64,
     yq_window: VecDeque<(f64, f64)>,
@@ -85,6 +87,10 @@ pub struct WheelReport {
     pub q_mean_kn: f64,
     /// Largest lateral force the wheel puts on the rail, outwards positive [kN].
     pub y_max_kn: f64,
+    /// Mean lateral force on the rail, outwards positive [kN].
+    pub y_mean_kn: f64,
+    /// Mean Y/Q [-] (seed 001 compares this).
+    pub y_over_q_mean: f64,
     /// Largest Y/Q [-].
     pub y_over_q_max: f64,
     /// Largest 2 m sliding mean of Y/Q [-].
@@ -277,6 +283,8 @@ impl PassResult {
                 st.q_sum += ws.load * ds;
                 st.q_max = st.q_max.max(ws.load);
                 st.y_max = st.y_max.max(y_out);
+                st.y_sum += y_out * ds;
+                st.yq_sum += yq * ds;
                 st.yq_max = st.yq_max.max(yq);
                 st.yq_window.push_back((ds, yq * ds));
                 st.yq_window_sum.0 += ds;
@@ -379,6 +387,8 @@ impl PassResult {
                     q_max_kn: st.q_max / 1e3,
                     q_mean_kn: st.q_sum / d / 1e3,
                     y_max_kn: st.y_max / 1e3,
+                    y_mean_kn: st.y_sum / d / 1e3,
+                    y_over_q_mean: st.yq_sum / d,
                     y_over_q_max: st.yq_max,
                     y_over_q_2m_max: st.yq_mean_max,
                     nadal_limit: self.nadal_limit,
