@@ -159,3 +159,26 @@ fn seed001_flange_coating() {
     );
     assert!(leading(&b, |w| w.wear_number_j_per_m) < leading(&a, |w| w.wear_number_j_per_m));
 }
+
+/// Seed 000: continuously welded instead of jointed track in a small-radius
+/// curve cuts the lateral loads by 15–56 % (its joints: dips 8 mm deep over
+/// 3 m vertically and 4 mm over 6 m laterally, eq. 13). The loaded Y25
+/// wagon in R 250 m with 80 mm cant at 60 km/h: the outer leading wheel's
+/// largest lateral force falls within that band.
+#[test]
+fn seed000_jointless_track_lowers_lateral_loads() {
+    let v = Vehicle::built_in("y25-swing-bolster-loaded").unwrap();
+    let layout = Layout::curve(250.0, 0.08, 150.0, 30.0, 20.0, Direction::Right).unwrap();
+    let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+    let mut p = PassParameters::new(60.0 / 3.6, Friction::constant(0.4).unwrap());
+    let y_max = |p: &PassParameters| setup.run(p).unwrap().summary().wheels[0].y_max_kn;
+    let welded = y_max(&p);
+    p.joints = Some(railwear::track::JointDips::seed000(0.008, 0.004).unwrap());
+    let jointed = y_max(&p);
+    let cut = 1.0 - welded / jointed;
+    assert!(
+        (0.15..=0.56).contains(&cut),
+        "welded {welded:.1} kN vs jointed {jointed:.1} kN: {:.0} % lower",
+        cut * 100.0
+    );
+}

@@ -70,7 +70,7 @@ pub struct PassArgs {
     #[arg(long, value_enum, default_value = "she")]
     creep: Law,
     /// Rail-joint dips: vertical and lateral depth [mm], seed 000 geometry (25 m rails, 3 m / 6 m dips).
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',')]
     joints_mm: Option<Vec<f64>>,
     /// Random alignment irregularities: low, medium, high (FRA classes 6, 5, 4) or fra1…fra6.
     #[arg(long)]
@@ -175,6 +175,11 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
         Law::Linear => CreepMethod::Linear,
     };
     if let Some(j) = &args.joints_mm {
+        anyhow::ensure!(
+            j.len() == 2,
+            "--joints-mm takes two depths, vertical and lateral, as `4,2` (got {} values)",
+            j.len()
+        );
         params.joints = Some(JointDips::seed000(j[0] * 1e-3, j[1] * 1e-3)?);
     }
     params.record_timeseries = args.timeseries.is_some();

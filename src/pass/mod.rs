@@ -234,6 +234,14 @@ impl<'a> PassSetup<'a> {
         )?;
         if let Some(j) = &params.joints {
             j.validate()?;
+            if j.vertical_depth > 0.0 && self.vehicle.primary_kz == 0.0 {
+                return Err(crate::Error::Input {
+                    file: self.vehicle.name.clone(),
+                    line: 0,
+                    field: "primary.kz_n_per_m".into(),
+                    message: "vertical joint dips need the primary vertical stiffness; the vehicle file gives none".into(),
+                });
+            }
         }
         let model = Model::new(self, params);
         let dt = match params.time_step {
@@ -446,10 +454,18 @@ impl<'s, 'a> Model<'s, 'a> {
             let a_nc = speed * speed * tp.curvature - GRAVITY * tp.cant_angle;
             let transfer = self.sprung_share * a_nc * v.cg_height / (2.0 * LOAD_TRANSFER_BASE);
             let (rail, rail_rate) = self.rail_lateral(s, tp.gauge_widening);
+            // Vertical joint dips: the body stays level above the dip, so the
+            // primary spring unloads the wheel by kz·z, and the wheelset's
+            // half-mass following the rail adds (m/2)·V²·z''.
+            let dip_load = self.params.joints.map_or([0.0; 2], |j| {
+                let (z, zz) = j.vertical(s);
+                let half = 0.5 * v.bodies[i].mass;
+                [0, 1].map(|k| v.primary_kz * z[k] + half * speed * speed * zz[k])
+            });
             let mut states = [None, None];
             for (k, side) in Side::BOTH.into_iter().enumerate() {
                 let shift = pos[2 * i] - rail[k];
-                let load = (self.static_load - side.sign() * transfer).max(0.0);
+                let load = (self.static_load - side.sign() * transfer + dip_load[k]).max(0.0);
                 let motion = WheelsetMotion {
                     speed,
                     lateral_rate: vel[2 * i] - rail_rate[k],

@@ -113,6 +113,32 @@ impl JointDips {
         }
     }
 
+    /// Vertical deviation [m] of the left and right rails and its second
+    /// derivative along the track [1/m] at `s` [m].
+    pub fn vertical(&self, s: f64) -> ([f64; 2], [f64; 2]) {
+        let k = 2.0 * std::f64::consts::PI / self.vertical_length;
+        let one = |x: f64| -> (f64, f64) {
+            if x < self.vertical_length {
+                (
+                    -0.5 * self.vertical_depth * (1.0 - (k * x).cos()),
+                    -0.5 * self.vertical_depth * k * k * (k * x).cos(),
+                )
+            } else {
+                (0.0, 0.0)
+            }
+        };
+        let (l, r) = (
+            one(s.rem_euclid(self.spacing)),
+            one((s - if self.staggered {
+                0.5 * self.spacing
+            } else {
+                0.0
+            })
+            .rem_euclid(self.spacing)),
+        );
+        ([l.0, r.0], [l.1, r.1])
+    }
+
     /// Rail deviations at distance `s` [m] along the track.
     pub fn at(&self, s: f64) -> RailDeviation {
         let past = |offset: f64| (s - offset).rem_euclid(self.spacing);
@@ -152,6 +178,13 @@ mod tests {
         );
         assert_eq!(d.at(10.0), RailDeviation::default());
         assert!(JointDips::seed000(0.1, 0.0).is_err());
+        // The vertical curvature is the second derivative of the dip.
+        let (z, zz) = d.vertical(25.0 + 1.2);
+        let h = 1e-4;
+        let numeric = (d.vertical(25.0 + 1.2 + h).0[0] - 2.0 * z[0]
+            + d.vertical(25.0 + 1.2 - h).0[0])
+            / (h * h);
+        assert!((numeric - zz[0]).abs() < 1e-5 && (z[0] - d.at(26.2).vertical_left).abs() < 1e-15);
     }
 }
 

@@ -98,6 +98,8 @@ struct SuspensionSpec {
     kx_n_per_m: f64,
     ky_n_per_m: f64,
     #[serde(default)]
+    kz_n_per_m: f64,
+    #[serde(default)]
     cx_ns_per_m: f64,
     #[serde(default)]
     cy_ns_per_m: f64,
@@ -157,6 +159,8 @@ pub struct Vehicle {
     pub connections: Vec<Connection>,
     /// Height of the car body's centre of gravity above the rail [m].
     pub cg_height: f64,
+    /// Vertical stiffness of one primary unit (axlebox) [N/m]; 0 where the file gives none.
+    pub primary_kz: f64,
 }
 
 fn field_error(file: &str, field: &str, message: String) -> Error {
@@ -344,6 +348,7 @@ impl Vehicle {
             wheelsets,
             connections,
             cg_height: positive(file, "body.cg_height_m", v.body.cg_height_m, 0.0, 5.0)?,
+            primary_kz: positive(file, "primary.kz_n_per_m", v.primary.kz_n_per_m, 0.0, 1e10)?,
         })
     }
 
