@@ -14,9 +14,15 @@ fn track() -> Track {
     Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435)
 }
 
-/// Arc wear number [J/m] and flange wear number [J/m] of the outer wheel
-/// of the leading wheelset, curving right (outer = left).
-fn outer_leading(vehicle: &str, layout: &Layout, speed_kmh: f64, friction: Friction) -> (f64, f64) {
+/// The outer wheel of the leading wheelset, curving right (outer = left):
+/// its arc wear number [J/m] (with spin), its flange wear number [J/m],
+/// and its arc wear number without the spin term, as seeds 001 and 004 define it.
+fn outer_leading(
+    vehicle: &str,
+    layout: &Layout,
+    speed_kmh: f64,
+    friction: Friction,
+) -> (f64, f64, f64) {
     let v = Vehicle::built_in(vehicle).unwrap();
     let setup = PassSetup::new(&v, layout, &track()).unwrap();
     let s = setup
@@ -32,6 +38,7 @@ fn outer_leading(vehicle: &str, layout: &Layout, speed_kmh: f64, friction: Frict
     (
         w.arc_wear_number_j_per_m.unwrap(),
         w.flange_wear_number_j_per_m,
+        w.arc_wear_number_without_spin_j_per_m.unwrap(),
     )
 }
 
@@ -39,11 +46,12 @@ fn outer_leading(vehicle: &str, layout: &Layout, speed_kmh: f64, friction: Frict
 /// R 150 m (150 mm cant), 15 m/s, μ 0.4, wears the outer leading wheel at
 /// 353 J/m (band 150–700); without swing bolster (primary stiffened) it
 /// wears more (474 J/m), and empty wagons less than loaded ones (184, 254 J/m).
+/// The wear number is the paper's, Tx γx + Ty γy, without spin.
 #[test]
 fn seed004_y25_wear_numbers() {
     let layout = Layout::curve(150.0, 0.15, 100.0, 50.0, 50.0, Direction::Right).unwrap();
     let mu = Friction::constant(0.4).unwrap();
-    let wn = |v: &str| outer_leading(v, &layout, 54.0, mu).0;
+    let wn = |v: &str| outer_leading(v, &layout, 54.0, mu).2;
     let (sb_loaded, sb_empty) = (
         wn("y25-swing-bolster-loaded"),
         wn("y25-swing-bolster-empty"),

@@ -242,10 +242,13 @@ pub fn fastsim_strip_power(
 ) -> (CreepForces, Vec<f64>) {
     let (nx, ny) = (params.nx.max(1), params.ny.max(1));
     let mut strips = vec![0.0; ny];
-    let mut k = 0;
+    let (mut strip, mut element) = (0, 0);
     let forces = solve(input, params, speed, |e| {
-        strips[k / nx] += e.power_density * e.area;
-        k += 1;
+        strips[strip] += e.power_density * e.area;
+        element += 1;
+        if element == nx {
+            (strip, element) = (strip + 1, 0);
+        }
     });
     (forces, strips)
 }

@@ -225,6 +225,8 @@ pub struct PatchForces {
     pub vertical: f64,
     /// Energy dissipated per distance rolled, −(Fx ξ + Fy η + Mz φ) [N = J/m].
     pub t_gamma: f64,
+    /// The seeds' wear number of the patch, −(Fx ξ + Fy η) without the spin term (seeds 001, 004) [N].
+    pub t_gamma_without_spin: f64,
 }
 
 impl PatchForces {
@@ -291,6 +293,7 @@ pub fn patch_forces(
         lateral: 0.0,
         vertical: 0.0,
         t_gamma: 0.0,
+        t_gamma_without_spin: 0.0,
     };
     for _ in 0..2 {
         let scale = normal.max(1.0).cbrt();
@@ -313,6 +316,7 @@ pub fn patch_forces(
     let f = &out.creep;
     out.lateral = -sigma * out.normal * s + f.fy * c;
     out.vertical = out.normal * c + sigma * f.fy * s;
-    out.t_gamma = -(f.fx * creepage[0] + f.fy * creepage[1] + f.mz * creepage[2]);
+    out.t_gamma_without_spin = -(f.fx * creepage[0] + f.fy * creepage[1]);
+    out.t_gamma = out.t_gamma_without_spin - f.mz * creepage[2];
     out
 }

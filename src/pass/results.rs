@@ -70,6 +70,7 @@ struct WheelStats {
     t_gamma_flange_sum: f64,
     arc_distance: f64,
     arc_t_gamma_sum: f64,
+    arc_t_gamma_no_spin_sum: f64,
     t_gamma_max: f64,
     flange_distance: f64,
 }
@@ -111,6 +112,8 @@ pub struct WheelReport {
     pub wear_number_j_per_m: f64,
     /// Wear number over the circular arcs only (steady curving), if the layout has any [J/m].
     pub arc_wear_number_j_per_m: Option<f64>,
+    /// The same without the spin term, Fx ξ + Fy η, as seeds 001 and 004 define it [J/m].
+    pub arc_wear_number_without_spin_j_per_m: Option<f64>,
     /// The part of the wear number dissipated in flange / gauge-face patches (contact
     /// angle above the start of the friction blend, 0.35 rad) [J/m].
     pub flange_wear_number_j_per_m: f64,
@@ -325,6 +328,13 @@ impl PassResult {
                 if in_arc[w] {
                     st.arc_distance += ds;
                     st.arc_t_gamma_sum += tg * ds;
+                    st.arc_t_gamma_no_spin_sum += ws
+                        .patches
+                        .iter()
+                        .flatten()
+                        .map(|p| p.t_gamma_without_spin)
+                        .sum::<f64>()
+                        * ds;
                 }
                 st.t_gamma_flange_sum += ws
                     .patches
@@ -401,6 +411,8 @@ impl PassResult {
                     flange_wear_number_j_per_m: st.t_gamma_flange_sum / d,
                     arc_wear_number_j_per_m: (st.arc_distance > 0.0)
                         .then(|| st.arc_t_gamma_sum / st.arc_distance),
+                    arc_wear_number_without_spin_j_per_m: (st.arc_distance > 0.0)
+                        .then(|| st.arc_t_gamma_no_spin_sum / st.arc_distance),
                     flange_contact_share: st.flange_distance / d,
                 });
             }
