@@ -152,6 +152,7 @@ fn solve(
         let y = -b + (j as f64 + 0.5) * dy;
         let half = a * (1.0 - (y / b).powi(2)).sqrt();
         let dx = 2.0 * half / nx as f64;
+        let inv_dx = 1.0 / dx;
         let area = dx * dy;
         total_area += area * nx as f64;
         let wx = input.cksi - input.cphi * y;
@@ -160,6 +161,8 @@ fn solve(
         for i in 0..nx {
             let x = half - (i as f64 + 0.5) * dx;
             let step = x_prev - x;
+            // The first step from the leading edge is half an element.
+            let l_per_step = l * if i == 0 { 2.0 * inv_dx } else { inv_dx };
             let wy = input.ceta + input.cphi * 0.5 * (x + x_prev);
             let hx = px - step * wx * inv_l;
             let hy = py - step * wy * inv_l;
@@ -180,7 +183,7 @@ fn solve(
             };
             // Local slip per distance rolled; zero in stick.
             let (sx, sy) = if slipping {
-                (wx + l * (nxt - px) / step, wy + l * (nyt - py) / step)
+                (wx + l_per_step * (nxt - px), wy + l_per_step * (nyt - py))
             } else {
                 (0.0, 0.0)
             };
@@ -195,7 +198,7 @@ fn solve(
             if i + 1 == nx {
                 // The traction left at the last centre drops to zero at the
                 // trailing edge: its elastic energy is dissipated there too.
-                dissipation += 0.5 * l * (nxt * nxt + nyt * nyt) / step;
+                dissipation += 0.5 * l_per_step * (nxt * nxt + nyt * nyt);
             }
             px = nxt;
             py = nyt;
