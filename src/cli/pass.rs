@@ -66,6 +66,10 @@ pub struct PassArgs {
     /// Friction coefficient of flange / gauge-face contact (default: --mu).
     #[arg(long)]
     flange_mu: Option<f64>,
+    /// What selects the flange coefficient: each patch's contact angle, or
+    /// the wheelset's shift beyond ±6 mm for all its contacts (seed 001 eq. 11 as written).
+    #[arg(long, value_enum, default_value = "angle")]
+    flange_switch: Switch,
     /// Creep law of the dynamics.
     #[arg(long, value_enum, default_value = "she")]
     creep: Law,
@@ -101,6 +105,14 @@ enum Turn {
     Left,
     /// Curving to the right.
     Right,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Switch {
+    /// By contact angle.
+    Angle,
+    /// By wheelset shift (seed 001).
+    Shift,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -161,7 +173,10 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
         Condition::Modified => RailCondition::Modified,
     };
     let mu = args.mu.unwrap_or(condition.mu());
-    let friction = Friction::new(mu, args.flange_mu.unwrap_or(mu))?;
+    let mut friction = Friction::new(mu, args.flange_mu.unwrap_or(mu))?;
+    if let Switch::Shift = args.flange_switch {
+        friction = friction.switched_by_shift();
+    }
     let mut params = PassParameters::new(args.speed_kmh / 3.6, friction);
     params.creep = match args.creep {
         Law::She => CreepMethod::ShenHedrickElkins,

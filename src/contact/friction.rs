@@ -18,6 +18,23 @@ pub const FLANGE_BLEND_START: f64 = 0.35;
 /// Contact angle where flange friction is reached [rad].
 pub const FLANGE_BLEND_END: f64 = 0.45;
 
+/// Wheelset shift beyond which seed 001's eq. 11 applies the flange coefficient [m].
+pub const SEED001_SWITCH_SHIFT: f64 = 0.006;
+/// Width of the smooth step around that shift [m].
+pub const SEED001_SWITCH_WIDTH: f64 = 0.001;
+
+/// What decides between tread and flange friction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlangeSwitch {
+    /// Each patch by its contact angle (the default): tread and flange
+    /// patches of a two-point contact get their own coefficients.
+    ContactAngle,
+    /// The wheelset's lateral shift relative to the rails, as seed 001
+    /// eq. 11 writes it: beyond ±6 mm every contact of the wheelset takes
+    /// the flange coefficient (smoothed over ±0.5 mm).
+    WheelsetShift,
+}
+
 /// Friction coefficients of one wheel–rail pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Friction {
@@ -25,6 +42,8 @@ pub struct Friction {
     pub tread: f64,
     /// Coefficient of friction of flange (rail gauge face) contact [-].
     pub flange: f64,
+    /// What selects the flange coefficient.
+    pub switch: FlangeSwitch,
 }
 
 /// Rail surface states and the coefficient of friction each stands for.
@@ -71,7 +90,11 @@ impl Friction {
             1.0,
             "a coefficient in (0, 1]",
         )?;
-        Ok(Self { tread, flange })
+        Ok(Self {
+            tread,
+            flange,
+            switch: FlangeSwitch::ContactAngle,
+        })
     }
 
     /// This friction where the track lowers it: a top-of-rail friction
@@ -80,14 +103,38 @@ impl Friction {
         Self {
             tread: top_of_rail.map_or(self.tread, |mu| self.tread.min(mu)),
             flange: gauge_face.map_or(self.flange, |mu| self.flange.min(mu)),
+            switch: self.switch,
         }
     }
 
-    /// μ at a contact of angle `contact_angle` [rad] (smoothstep blend).
-    pub fn at(&self, contact_angle: f64) -> f64 {
-        let u = ((contact_angle - FLANGE_BLEND_START) / (FLANGE_BLEND_END - FLANGE_BLEND_START))
-            .clamp(0.0, 1.0);
-        let w = u * u * (3.0 - 2.0 * u);
+    /// The same coefficients switched as seed 001 eq. 11 does (by wheelset shift).
+    pub fn switched_by_shift(self) -> Self {
+        Self {
+            switch: FlangeSwitch::WheelsetShift,
+            ..self
+        }
+    }
+
+    /// μ at a contact of angle `contact_angle` [rad] on a wheelset shifted
+    /// `wheelset_shift` [m] relative to the rails (smoothstep blends).
+    pub fn at(&self, contact_angle: f64, wheelset_shift: f64) -> f64 {
+        let smoothstep = |x: f64, lo: f64, hi: f64| {
+            let u = ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
+            u * u * (3.0 - 2.0 * u)
+        };
+        let w = match self.switch {
+            FlangeSwitch::ContactAngle => {
+                smoothstep(contact_angle, FLANGE_BLEND_START, FLANGE_BLEND_END)
+            }
+            FlangeSwitch::WheelsetShift => {
+                let half = 0.5 * SEED001_SWITCH_WIDTH;
+                smoothstep(
+                    wheelset_shift.abs(),
+                    SEED001_SWITCH_SHIFT - half,
+                    SEED001_SWITCH_SHIFT + half,
+                )
+            }
+        };
         self.tread + w * (self.flange - self.tread)
     }
 }
@@ -101,12 +148,12 @@ mod tests {
     #[test]
     fn coating_blend() {
         let f = Friction::new(0.4, 0.1).unwrap();
-        assert_eq!(f.at(0.025), 0.4);
-        assert!((f.at(70f64.to_radians()) - 0.1).abs() < 1e-15);
-        assert!((f.at(0.4) - 0.25).abs() < 1e-12);
+        assert_eq!(f.at(0.025, 0.0), 0.4);
+        assert!((f.at(70f64.to_radians(), 0.0) - 0.1).abs() < 1e-15);
+        assert!((f.at(0.4, 0.0) - 0.25).abs() < 1e-12);
         let mut prev = 1.0;
         for k in 0..=100 {
-            let mu = f.at(0.3 + 0.002 * k as f64);
+            let mu = f.at(0.3 + 0.002 * k as f64, 0.0);
             assert!(mu <= prev);
             prev = mu;
         }

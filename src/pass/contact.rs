@@ -6,7 +6,6 @@
 
 use crate::contact::Side;
 use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
-use crate::contact::friction::Friction;
 use crate::contact::geometry::ContactPoint;
 use crate::contact::hertz::{Elastic, contact_modulus, hertz};
 use crate::contact::table::ContactTable;
@@ -264,7 +263,7 @@ pub fn creepages(p: &ContactPoint, side: Side, m: &WheelsetMotion) -> [f64; 3] {
     ]
 }
 
-/// Forces of one patch carrying vertical load `q` [N]. The normal force
+/// Forces of one patch carrying vertical load `q` [N] at friction `mu` [-]. The normal force
 /// follows from the vertical balance `q = N cos δ + σ Fy sin δ`, with Fy
 /// from the creep law at the normal force of the previous estimate (two
 /// rounds: the ratio Fy/N changes little between them).
@@ -273,14 +272,13 @@ pub fn patch_forces(
     side: Side,
     q: f64,
     creepage: [f64; 3],
-    friction: &Friction,
+    mu: f64,
     method: &CreepMethod,
     g: f64,
     nu: f64,
 ) -> PatchForces {
     let sigma = side.sign();
     let (s, c) = patch.point.contact_angle.sin_cos();
-    let mu = friction.at(patch.point.contact_angle);
     let mut normal = q / c;
     let mut out = PatchForces {
         patch: *patch,

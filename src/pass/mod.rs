@@ -462,6 +462,7 @@ impl<'s, 'a> Model<'s, 'a> {
                 let half = 0.5 * v.bodies[i].mass;
                 [0, 1].map(|k| v.primary_kz * z[k] + half * speed * speed * zz[k])
             });
+            let wheelset_shift = pos[2 * i] - 0.5 * (rail[0] + rail[1]);
             let mut states = [None, None];
             for (k, side) in Side::BOTH.into_iter().enumerate() {
                 let shift = pos[2 * i] - rail[k];
@@ -500,7 +501,7 @@ impl<'s, 'a> Model<'s, 'a> {
                         side,
                         qj,
                         creep,
-                        &friction,
+                        friction.at(g.point.contact_angle, wheelset_shift),
                         &self.params.creep,
                         self.setup.contact.g,
                         self.setup.contact.nu,
