@@ -164,12 +164,12 @@ mod tests {
     #[test]
     fn track_limits() {
         let f = Friction::new(0.4, 0.3).unwrap();
-        assert_eq!(
-            f.limited(Some(0.05), None),
-            Friction {
-                tread: 0.05,
-                flange: 0.3
-            }
+        assert_eq!(f.limited(Some(0.05), None), Friction { tread: 0.05, ..f });
+        // Seed 001's literal switch: by wheelset shift, whatever the patch.
+        let s = Friction::new(0.4, 0.1).unwrap().switched_by_shift();
+        assert_eq!(s.at(1.2, 0.004), 0.4);
+        assert!(
+            (s.at(0.02, 0.007) - 0.1).abs() < 1e-15 && (s.at(0.02, -0.006) - 0.25).abs() < 1e-12
         );
         assert_eq!(f.limited(None, Some(0.5)), f);
         assert_eq!(RailCondition::Modified.mu(), 0.05);
