@@ -7,7 +7,7 @@ use railwear::contact::conicity::{KinematicWheelset, equivalent_conicity};
 use railwear::contact::geometry::{ContactSearch, SearchParameters, Track, Wheelset};
 use railwear::contact::table::ContactTable;
 use railwear::profile::rail::RailHead;
-use railwear::profile::{Profile, ProfileKind, s1002};
+use railwear::profile::s1002;
 
 fn standard(inclination: f64) -> (Wheelset, Track) {
     let w = s1002::s1002();
@@ -133,10 +133,7 @@ fn flange_contact_starts_between_5_and_7_mm() {
 #[test]
 fn cone_wheelset_has_its_taper_as_conicity() {
     let gamma = 1.0 / 40.0;
-    let pts: Vec<(f64, f64)> = (-60..=60)
-        .map(|i| (i as f64 * 1e-3, -gamma * i as f64 * 1e-3))
-        .collect();
-    let cone = Profile::new("cone 1:40", ProfileKind::Wheel, &pts).unwrap();
+    let cone = railwear::profile::conical(gamma).unwrap();
     let (mut ws, tr) = standard(40.0);
     ws.left = cone.clone();
     ws.right = cone;
@@ -159,10 +156,7 @@ fn cone_wheelset_has_its_taper_as_conicity() {
 #[test]
 fn unequal_radii_shift_the_running_centre() {
     let gamma = 1.0 / 40.0;
-    let pts: Vec<(f64, f64)> = (-60..=60)
-        .map(|i| (i as f64 * 1e-3, -gamma * i as f64 * 1e-3))
-        .collect();
-    let cone = Profile::new("cone 1:40", ProfileKind::Wheel, &pts).unwrap();
+    let cone = railwear::profile::conical(gamma).unwrap();
     let (_, tr) = standard(40.0);
     let ws = Wheelset {
         left: cone.clone(),

@@ -12,7 +12,6 @@ use railwear::contact::geometry::{SearchParameters, Track, Wheelset};
 use railwear::contact::table::ContactTable;
 use railwear::pass::{PassParameters, PassSetup};
 use railwear::profile::rail::RailHead;
-use railwear::profile::{Profile, ProfileKind};
 use railwear::track::{Direction, Layout, SectionSpec};
 use railwear::vehicle::Vehicle;
 
@@ -45,14 +44,7 @@ fn track() -> Track {
 }
 
 fn cone_wheelset() -> Wheelset {
-    let pts: Vec<(f64, f64)> = (-60..=60)
-        .map(|i| (i as f64 * 1e-3, -GAMMA * i as f64 * 1e-3))
-        .collect();
-    Wheelset::symmetric(
-        Profile::new("cone 1:40", ProfileKind::Wheel, &pts).unwrap(),
-        1.36,
-        0.46,
-    )
+    Wheelset::symmetric(railwear::profile::conical(GAMMA).unwrap(), 1.36, 0.46)
 }
 
 /// Half the distance between the contact points of the centred cone wheelset [m].

@@ -258,6 +258,24 @@ impl Profile {
     }
 }
 
+/// A conical wheel of taper `taper` (1/20, 1/40, …) without a flange:
+/// radius falling linearly towards the field side over ±60 mm of the tread
+/// datum. The textbook wheel of Klingel's theory (and seed 003's
+/// validation wheel, conical 1:20); contact stays on the tread.
+pub fn conical(taper: f64) -> Result<Profile> {
+    crate::error::check_range(
+        "taper [-]",
+        taper,
+        1e-4,
+        0.5,
+        "a taper between 1:10000 and 1:2",
+    )?;
+    let pts: Vec<(f64, f64)> = (-60..=60)
+        .map(|i| (i as f64 * 1e-3, -taper * i as f64 * 1e-3))
+        .collect();
+    Profile::new(format!("cone {taper}"), ProfileKind::Wheel, &pts)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
