@@ -86,14 +86,13 @@ pub struct CreepForces {
 
 /// Kalker's linear theory (no slip, no saturation).
 pub fn linear(input: &CreepInput) -> CreepForces {
+    linear_with(input, &input.kalker())
+}
+
+/// Kalker's linear theory with the patch's coefficients given.
+fn linear_with(input: &CreepInput, c: &KalkerCoefficients) -> CreepForces {
     let (fx, fy, mz) = linear_forces(
-        &input.kalker(),
-        input.a,
-        input.b,
-        input.g,
-        input.cksi,
-        input.ceta,
-        input.cphi,
+        c, input.a, input.b, input.g, input.cksi, input.ceta, input.cphi,
     );
     CreepForces {
         fx,
@@ -123,9 +122,13 @@ fn scaled(lin: CreepForces, factor: f64, slip_fraction: f64) -> CreepForces {
 /// to `μN (u − u²/3 + u³/27)` with `u = F'/μN` for `u < 3`, and to `μN`
 /// beyond; Fx, Fy and Mz are all scaled by the same ratio.
 pub fn shen_hedrick_elkins(input: &CreepInput) -> CreepForces {
-    let lin = linear(input);
+    shen_hedrick_elkins_with(input, &input.kalker())
+}
+
+fn shen_hedrick_elkins_with(input: &CreepInput, c: &KalkerCoefficients) -> CreepForces {
+    let lin = linear_with(input, c);
     let bound = input.traction_bound();
-    let f_lin = lin.fx.hypot(lin.fy);
+    let f_lin = (lin.fx * lin.fx + lin.fy * lin.fy).sqrt();
     if f_lin == 0.0 {
         return lin;
     }
@@ -142,9 +145,13 @@ pub fn shen_hedrick_elkins(input: &CreepInput) -> CreepForces {
 /// The root law of seed 000, eq. (1): `F = F'·[(F'/μN)² + 1]^(−1/2)`,
 /// with `F' = f·ε` the linear-theory resultant; all components scaled alike.
 pub fn root_law(input: &CreepInput) -> CreepForces {
-    let lin = linear(input);
+    root_law_with(input, &input.kalker())
+}
+
+fn root_law_with(input: &CreepInput, c: &KalkerCoefficients) -> CreepForces {
+    let lin = linear_with(input, c);
     let bound = input.traction_bound();
-    let f_lin = lin.fx.hypot(lin.fy);
+    let f_lin = (lin.fx * lin.fx + lin.fy * lin.fy).sqrt();
     if f_lin == 0.0 {
         return lin;
     }
@@ -177,7 +184,14 @@ impl Default for PolachParameters {
 /// Polach gives no spin moment: Mz is the linear-theory moment scaled by
 /// the saturation of the resultant, as in Shen–Hedrick–Elkins.
 pub fn polach(input: &CreepInput, params: PolachParameters) -> CreepForces {
-    let c = input.kalker();
+    polach_with(input, params, &input.kalker())
+}
+
+fn polach_with(
+    input: &CreepInput,
+    params: PolachParameters,
+    c: &KalkerCoefficients,
+) -> CreepForces {
     let (a, b, g) = (input.a, input.b, input.g);
     let bound = input.traction_bound();
     let (sx, sy, phi) = (input.cksi, input.ceta, input.cphi);
@@ -209,7 +223,7 @@ pub fn polach(input: &CreepInput, params: PolachParameters) -> CreepForces {
     let fy_spin = 9.0 / 16.0 * a * bound * k_m * k_s * phi / s_c;
     let fx = -f * sx / s_c;
     let fy = -f * sy / s_c + fy_spin;
-    let lin = linear(input);
+    let lin = linear_with(input, c);
     let f_lin = lin.fx.hypot(lin.fy);
     let mz = if f_lin > 0.0 {
         lin.mz * (fx.hypot(fy) / f_lin).min(1.0)
@@ -242,12 +256,18 @@ pub enum CreepMethod {
 impl CreepMethod {
     /// Solves one tangential problem.
     pub fn evaluate(&self, input: &CreepInput) -> CreepForces {
+        self.evaluate_with(input, &input.kalker())
+    }
+
+    /// Solves one tangential problem whose Kalker coefficients are known
+    /// (a pass precomputes them per contact-table row).
+    pub fn evaluate_with(&self, input: &CreepInput, c: &KalkerCoefficients) -> CreepForces {
         match self {
-            Self::Linear => linear(input),
-            Self::ShenHedrickElkins => shen_hedrick_elkins(input),
-            Self::Polach(p) => polach(input, *p),
-            Self::RootLaw => root_law(input),
-            Self::Fastsim(p) => super::fastsim::fastsim(input, p),
+            Self::Linear => linear_with(input, c),
+            Self::ShenHedrickElkins => shen_hedrick_elkins_with(input, c),
+            Self::Polach(p) => polach_with(input, *p, c),
+            Self::RootLaw => root_law_with(input, c),
+            Self::Fastsim(p) => super::fastsim::fastsim_with(input, c, p),
         }
     }
 }

@@ -32,6 +32,7 @@
 //! the frictional power density that the wear distribution uses.
 
 use super::creep::{CreepForces, CreepInput};
+use super::kalker::KalkerCoefficients;
 use std::f64::consts::PI;
 
 /// The traction bound's shape over the patch.
@@ -91,8 +92,7 @@ pub struct FastsimElement {
 }
 
 /// Kalker's weighted flexibility L [m/Pa] for the creepages of `input`, or `None` when all creepages vanish.
-fn flexibility(input: &CreepInput) -> Option<f64> {
-    let c = input.kalker();
+fn flexibility(input: &CreepInput, c: &KalkerCoefficients) -> Option<f64> {
     let (a, b, g) = (input.a, input.b, input.g);
     let sq = (a * b).sqrt();
     let l1 = 8.0 * a / (3.0 * g * c.c11);
@@ -107,11 +107,12 @@ fn flexibility(input: &CreepInput) -> Option<f64> {
 /// The solve, calling `visit` for each element (strip by strip, leading edge first).
 fn solve(
     input: &CreepInput,
+    c: &KalkerCoefficients,
     params: &FastsimParameters,
     speed: f64,
     mut visit: impl FnMut(&FastsimElement),
 ) -> CreepForces {
-    let Some(l) = flexibility(input) else {
+    let Some(l) = flexibility(input, c) else {
         return CreepForces::default();
     };
     let (a, b) = (input.a, input.b);
@@ -232,7 +233,16 @@ fn solve(
 
 /// Resultant forces by FASTSIM.
 pub fn fastsim(input: &CreepInput, params: &FastsimParameters) -> CreepForces {
-    solve(input, params, 0.0, |_| {})
+    fastsim_with(input, &input.kalker(), params)
+}
+
+/// Resultant forces by FASTSIM with the patch's Kalker coefficients given.
+pub fn fastsim_with(
+    input: &CreepInput,
+    c: &KalkerCoefficients,
+    params: &FastsimParameters,
+) -> CreepForces {
+    solve(input, c, params, 0.0, |_| {})
 }
 
 /// Resultant forces and the frictional power of each strip [W] (strips
@@ -246,7 +256,7 @@ pub fn fastsim_strip_power(
     let (nx, ny) = (params.nx.max(1), params.ny.max(1));
     let mut strips = vec![0.0; ny];
     let (mut strip, mut element) = (0, 0);
-    let forces = solve(input, params, speed, |e| {
+    let forces = solve(input, &input.kalker(), params, speed, |e| {
         strips[strip] += e.power_density * e.area;
         element += 1;
         if element == nx {
@@ -264,6 +274,6 @@ pub fn fastsim_field(
     speed: f64,
 ) -> (CreepForces, Vec<FastsimElement>) {
     let mut elements = Vec::with_capacity(params.nx.max(1) * params.ny.max(1));
-    let forces = solve(input, params, speed, |e| elements.push(*e));
+    let forces = solve(input, &input.kalker(), params, speed, |e| elements.push(*e));
     (forces, elements)
 }

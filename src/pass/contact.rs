@@ -8,6 +8,7 @@ use crate::contact::Side;
 use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
 use crate::contact::geometry::ContactPoint;
 use crate::contact::hertz::{Elastic, contact_modulus, hertz};
+use crate::contact::kalker::KalkerCoefficients;
 use crate::contact::table::ContactTable;
 use crate::error::Result;
 
@@ -28,10 +29,12 @@ pub struct PatchGeometry {
     pub b1: f64,
     /// Approach at 1 N [m].
     pub approach1: f64,
+    /// Kalker's coefficients of the patch (its axis ratio does not change with load).
+    pub kalker: KalkerCoefficients,
 }
 
 impl PatchGeometry {
-    fn new(point: ContactPoint, e_star: f64) -> Result<Self> {
+    fn new(point: ContactPoint, e_star: f64, nu: f64) -> Result<Self> {
         let big_a = 0.5 * (point.curv_wheel_long + point.curv_rail_long);
         let big_b =
             (0.5 * (point.curv_wheel_lat + point.curv_rail_lat)).max(MIN_CURVATURE_RATIO * big_a);
@@ -41,6 +44,7 @@ impl PatchGeometry {
             a1: h.a,
             b1: h.b,
             approach1: h.approach,
+            kalker: KalkerCoefficients::new(h.a, h.b, nu),
         })
     }
 
@@ -63,6 +67,12 @@ impl PatchGeometry {
             a1: l(a.a1, b.a1),
             b1: l(a.b1, b.b1),
             approach1: l(a.approach1, b.approach1),
+            kalker: KalkerCoefficients {
+                c11: l(a.kalker.c11, b.kalker.c11),
+                c22: l(a.kalker.c22, b.kalker.c22),
+                c23: l(a.kalker.c23, b.kalker.c23),
+                c33: l(a.kalker.c33, b.kalker.c33),
+            },
         }
     }
 }
@@ -99,10 +109,10 @@ impl ContactModel {
                 let wheel = |side: Side| -> Result<WheelGeometry> {
                     let c = r.side(side);
                     Ok(WheelGeometry {
-                        primary: PatchGeometry::new(c.primary, e_star)?,
+                        primary: PatchGeometry::new(c.primary, e_star, elastic.poisson)?,
                         secondary: c
                             .secondary
-                            .map(|s| PatchGeometry::new(s, e_star))
+                            .map(|s| PatchGeometry::new(s, e_star, elastic.poisson))
                             .transpose()?,
                     })
                 };
@@ -293,13 +303,20 @@ pub fn patch_forces(
         t_gamma: 0.0,
         t_gamma_without_spin: 0.0,
     };
-    for _ in 0..2 {
-        let scale = normal.max(1.0).cbrt();
+    // The patch size scales with N^(1/3): the exact cube root first, then
+    // a Newton step from it for the corrected load (which differs by ~10 %).
+    let mut scale = normal.max(1.0).cbrt();
+    for round in 0..2 {
+        if round > 0 {
+            let n = normal.max(1.0);
+            scale -= (scale * scale * scale - n) / (3.0 * scale * scale);
+            scale -= (scale * scale * scale - n) / (3.0 * scale * scale);
+        }
         out.normal = normal.max(0.0);
         out.a = patch.a1 * scale;
         out.b = patch.b1 * scale;
         out.creep = if out.normal > 0.0 {
-            method.evaluate(&out.creep_input(g, nu))
+            method.evaluate_with(&out.creep_input(g, nu), &patch.kalker)
         } else {
             CreepForces::default()
         };
