@@ -68,9 +68,14 @@ impl Default for FastsimParameters {
     }
 }
 
+/// Strips solved side by side (see `solve`).
+const LANES: usize = 4;
+
 /// The state of one element after the solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastsimElement {
+    /// Index of its strip, 0 at y = −b.
+    pub strip: usize,
     /// Element centre in the rolling direction [m] (leading edge at +a).
     pub x: f64,
     /// Element centre laterally [m].
@@ -104,7 +109,8 @@ fn flexibility(input: &CreepInput, c: &KalkerCoefficients) -> Option<f64> {
     })
 }
 
-/// The solve, calling `visit` for each element (strip by strip, leading edge first).
+/// The solve, calling `visit` for each element: strips in groups of
+/// LANES, and within a group element by element from the leading edge.
 fn solve(
     input: &CreepInput,
     c: &KalkerCoefficients,
@@ -149,78 +155,90 @@ fn solve(
     let peak = input.mu * input.fn_ / shape_integral;
     let (inv_l, inv_a2, inv_b2) = (1.0 / l, 1.0 / (a * a), 1.0 / (b * b));
     let (mut fx, mut fy, mut mz, mut slip_area, mut total_area) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for j in 0..ny {
-        let y = -b + (j as f64 + 0.5) * dy;
-        let half = a * (1.0 - (y / b).powi(2)).sqrt();
-        let dx = 2.0 * half / nx as f64;
-        let inv_dx = 1.0 / dx;
-        let area = dx * dy;
-        total_area += area * nx as f64;
-        let wx = input.cksi - input.cphi * y;
-        let (mut px, mut py) = (0.0, 0.0);
+    // LANES strips advance side by side: each strip's traction recursion is
+    // a chain of dependent operations, and independent chains overlap.
+    for first in (0..ny).step_by(LANES) {
+        let active = (ny - first).min(LANES);
+        // Lanes past the last strip repeat it and are not reported.
+        let strip = |k: usize| (first + k).min(ny - 1);
+        let y: [f64; LANES] = std::array::from_fn(|k| -b + (strip(k) as f64 + 0.5) * dy);
+        let half: [f64; LANES] = std::array::from_fn(|k| a * (1.0 - (y[k] / b).powi(2)).sqrt());
+        let dx: [f64; LANES] = std::array::from_fn(|k| 2.0 * half[k] / nx as f64);
+        let inv_dx: [f64; LANES] = std::array::from_fn(|k| 1.0 / dx[k]);
+        let area: [f64; LANES] = std::array::from_fn(|k| dx[k] * dy);
+        let wx: [f64; LANES] = std::array::from_fn(|k| input.cksi - input.cphi * y[k]);
+        total_area += area[..active].iter().sum::<f64>() * nx as f64;
+        let (mut px, mut py) = ([0.0; LANES], [0.0; LANES]);
         let mut x_prev = half;
         for i in 0..nx {
-            let x = half - (i as f64 + 0.5) * dx;
-            let step = x_prev - x;
-            // The first step from the leading edge is half an element.
-            let l_per_step = l * if i == 0 { 2.0 * inv_dx } else { inv_dx };
-            let wy = input.ceta + input.cphi * 0.5 * (x + x_prev);
-            let hx = px - step * wx * inv_l;
-            let hy = py - step * wy * inv_l;
-            let rho = 1.0 - x * x * inv_a2 - y * y * inv_b2;
-            let bound = peak
-                * match params.bound {
-                    TractionBound::Parabolic => rho.max(0.0),
-                    TractionBound::Elliptic => rho.max(0.0).sqrt(),
+            for k in 0..LANES {
+                let x = half[k] - (i as f64 + 0.5) * dx[k];
+                let step = x_prev[k] - x;
+                // The first step from the leading edge is half an element.
+                let l_per_step = l * if i == 0 { 2.0 * inv_dx[k] } else { inv_dx[k] };
+                let wy = input.ceta + input.cphi * 0.5 * (x + x_prev[k]);
+                let hx = px[k] - step * wx[k] * inv_l;
+                let hy = py[k] - step * wy * inv_l;
+                let rho = 1.0 - x * x * inv_a2 - y[k] * y[k] * inv_b2;
+                let bound = peak
+                    * match params.bound {
+                        TractionBound::Parabolic => rho.max(0.0),
+                        TractionBound::Elliptic => rho.max(0.0).sqrt(),
+                    };
+                // Compare squares so the stick path needs no square root.
+                let h2 = hx * hx + hy * hy;
+                let slipping = h2 > bound * bound;
+                // In slip the traction is cut back along itself to the bound;
+                // the local slip s = L(p − p_H)/Δx then has the magnitude
+                // L(|p_H| − bound)/Δx, opposite to the traction.
+                let (nxt, nyt, sx, sy, mut dissipation) = if slipping {
+                    let h = h2.sqrt();
+                    let scale = bound / h;
+                    let (nxt, nyt) = (hx * scale, hy * scale);
+                    // Dissipation with the traction averaged over the step: the
+                    // elastic energy ½L|p|² released in slip is then accounted
+                    // exactly and the elements' power sums to the creep-force power.
+                    let p_old = (px[k] * px[k] + py[k] * py[k]).sqrt();
+                    (
+                        nxt,
+                        nyt,
+                        l_per_step * (nxt - hx),
+                        l_per_step * (nyt - hy),
+                        0.5 * (p_old + bound) * l_per_step * (h - bound),
+                    )
+                } else {
+                    (hx, hy, 0.0, 0.0, 0.0)
                 };
-            // Compare squares so the stick path needs no square root.
-            let h2 = hx * hx + hy * hy;
-            let slipping = h2 > bound * bound;
-            let (nxt, nyt) = if slipping {
-                let scale = bound / h2.sqrt();
-                (hx * scale, hy * scale)
-            } else {
-                (hx, hy)
-            };
-            // Local slip per distance rolled; zero in stick.
-            let (sx, sy) = if slipping {
-                (wx + l_per_step * (nxt - px), wy + l_per_step * (nyt - py))
-            } else {
-                (0.0, 0.0)
-            };
-            // Dissipation with the traction averaged over the step: the
-            // elastic energy ½L|p|² released in slip is then accounted exactly
-            // and the elements' power sums to the creep-force power.
-            let mut dissipation = if slipping {
-                0.5 * ((px * px + py * py).sqrt() + bound) * (sx * sx + sy * sy).sqrt()
-            } else {
-                0.0
-            };
-            if i + 1 == nx {
-                // The traction left at the last centre drops to zero at the
-                // trailing edge: its elastic energy is dissipated there too.
-                dissipation += 0.5 * l_per_step * (nxt * nxt + nyt * nyt);
+                if i + 1 == nx {
+                    // The traction left at the last centre drops to zero at the
+                    // trailing edge: its elastic energy is dissipated there too.
+                    dissipation += 0.5 * l_per_step * (nxt * nxt + nyt * nyt);
+                }
+                px[k] = nxt;
+                py[k] = nyt;
+                x_prev[k] = x;
+                if k >= active {
+                    continue;
+                }
+                fx += nxt * area[k];
+                fy += nyt * area[k];
+                mz += (x * nyt - y[k] * nxt) * area[k];
+                if slipping {
+                    slip_area += area[k];
+                }
+                visit(&FastsimElement {
+                    strip: first + k,
+                    x,
+                    y: y[k],
+                    area: area[k],
+                    px: nxt,
+                    py: nyt,
+                    slip_vx: sx * speed,
+                    slip_vy: sy * speed,
+                    power_density: dissipation * speed,
+                    slipping,
+                });
             }
-            px = nxt;
-            py = nyt;
-            x_prev = x;
-            fx += px * area;
-            fy += py * area;
-            mz += (x * py - y * px) * area;
-            if slipping {
-                slip_area += area;
-            }
-            visit(&FastsimElement {
-                x,
-                y,
-                area,
-                px,
-                py,
-                slip_vx: sx * speed,
-                slip_vy: sy * speed,
-                power_density: dissipation * speed,
-                slipping,
-            });
         }
     }
     CreepForces {
@@ -253,15 +271,10 @@ pub fn fastsim_strip_power(
     params: &FastsimParameters,
     speed: f64,
 ) -> (CreepForces, Vec<f64>) {
-    let (nx, ny) = (params.nx.max(1), params.ny.max(1));
+    let ny = params.ny.max(1);
     let mut strips = vec![0.0; ny];
-    let (mut strip, mut element) = (0, 0);
     let forces = solve(input, &input.kalker(), params, speed, |e| {
-        strips[strip] += e.power_density * e.area;
-        element += 1;
-        if element == nx {
-            (strip, element) = (strip + 1, 0);
-        }
+        strips[e.strip] += e.power_density * e.area
     });
     (forces, strips)
 }
