@@ -36,6 +36,9 @@ use crate::{GRAVITY, profile};
 use contact::{ContactModel, PatchForces, WheelsetMotion, creepages, patch_forces, share_load};
 pub use results::{PassResult, TimeSample, WearSample};
 
+/// Most time steps one pass may take (about a minute of computing).
+const MAX_STEPS: usize = 20_000_000;
+
 /// Largest time step [s]: the stiffest flange contact of the contact table
 /// (about 1000 rad/s for a 2 t wheelset) stays inside RK4's limit of 2.8/ω.
 const MAX_STEP: f64 = 2e-3;
@@ -258,6 +261,13 @@ impl<'a> PassSetup<'a> {
         let s0 = -x_min;
         let s_end = self.layout.length() - x_max;
         let n_steps = ((s_end - s0) / (params.speed * dt)).ceil().max(1.0) as usize;
+        if n_steps > MAX_STEPS {
+            return Err(crate::Error::Parameter {
+                name: "speed [m/s]",
+                value: params.speed,
+                expected: "a speed at which the pass takes at most 20 million time steps (the creep damping shortens the step as the speed falls; shorten the layout or raise the speed)",
+            });
+        }
         check_range(
             "initial shift [m]",
             params.initial_shift,
