@@ -284,18 +284,25 @@ impl<'a> PassSetup<'a> {
         let mut result = PassResult::new(v, self.layout, params, dt, self.climb_shift);
         let mut next_sample = s0;
         let mut wheels = vec![[None; 2]; v.wheelsets.len()];
+        let len = state.len();
+        // Stage derivatives, the stage state and the force accumulator, reused every step.
+        let (mut k1, mut k2, mut k3, mut k4, mut stage) = (
+            vec![0.0; len],
+            vec![0.0; len],
+            vec![0.0; len],
+            vec![0.0; len],
+            vec![0.0; len],
+        );
+        let mut force = vec![0.0; len / 2];
+        let mut in_arc = vec![false; v.wheelsets.len()];
         for step in 0..n_steps {
             let t = step as f64 * dt;
-            let k1 = model.derivative(t, &state, Some(&mut wheels));
+            model.derivative(t, &state, &mut k1, &mut force, Some(&mut wheels));
             let s = s0 + params.speed * t;
-            let in_arc: Vec<bool> = v
-                .wheelsets
-                .iter()
-                .map(|&i| {
-                    let tp = self.layout.at(s + v.bodies[i].x);
-                    tp.curvature != 0.0 && tp.curvature_rate == 0.0
-                })
-                .collect();
+            for (flag, &i) in in_arc.iter_mut().zip(&v.wheelsets) {
+                let tp = self.layout.at(s + v.bodies[i].x);
+                *flag = tp.curvature != 0.0 && tp.curvature_rate == 0.0;
+            }
             result.record(&state, &wheels, &in_arc, s, params.speed * dt);
             if params.record_timeseries {
                 result.push_time_sample(&state, &wheels, s);
@@ -304,21 +311,18 @@ impl<'a> PassSetup<'a> {
                 self.sample_wear(&wheels, s, params, &mut result);
                 next_sample += params.wear_interval;
             }
-            let mid: Vec<f64> = state
-                .iter()
-                .zip(&k1)
-                .map(|(q, d)| q + 0.5 * dt * d)
-                .collect();
-            let k2 = model.derivative(t + 0.5 * dt, &mid, None);
-            let mid: Vec<f64> = state
-                .iter()
-                .zip(&k2)
-                .map(|(q, d)| q + 0.5 * dt * d)
-                .collect();
-            let k3 = model.derivative(t + 0.5 * dt, &mid, None);
-            let end: Vec<f64> = state.iter().zip(&k3).map(|(q, d)| q + dt * d).collect();
-            let k4 = model.derivative(t + dt, &end, None);
-            for i in 0..state.len() {
+            let advance = |stage: &mut [f64], k: &[f64], h: f64| {
+                for ((x, q), d) in stage.iter_mut().zip(&state).zip(k) {
+                    *x = q + h * d;
+                }
+            };
+            advance(&mut stage, &k1, 0.5 * dt);
+            model.derivative(t + 0.5 * dt, &stage, &mut k2, &mut force, None);
+            advance(&mut stage, &k2, 0.5 * dt);
+            model.derivative(t + 0.5 * dt, &stage, &mut k3, &mut force, None);
+            advance(&mut stage, &k3, dt);
+            model.derivative(t + dt, &stage, &mut k4, &mut force, None);
+            for i in 0..len {
                 state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
             if state.iter().any(|q| !q.is_finite()) {
@@ -431,14 +435,16 @@ impl<'s, 'a> Model<'s, 'a> {
         &self,
         t: f64,
         q: &[f64],
+        d: &mut [f64],
+        force: &mut [f64],
         mut wheels: Option<&mut Vec<[Option<WheelState>; 2]>>,
-    ) -> Vec<f64> {
+    ) {
         let v = self.setup.vehicle;
         let n = v.bodies.len();
         let speed = self.params.speed;
         let s_v = self.s0 + speed * t;
         let (pos, vel) = q.split_at(2 * n);
-        let mut force = vec![0.0; 2 * n];
+        force.fill(0.0);
         for c in &v.connections {
             let (p, ch) = (c.parent, c.child);
             let d = v.bodies[ch].x - v.bodies[p].x;
@@ -532,7 +538,7 @@ impl<'s, 'a> Model<'s, 'a> {
                 ws[w] = states;
             }
         }
-        let mut d = vec![0.0; 4 * n];
+        d.fill(0.0);
         for (i, body) in v.bodies.iter().enumerate().filter(|(_, b)| !b.guided) {
             let tp = self.setup.layout.at(s_v + body.x);
             d[2 * i] = vel[2 * i];
@@ -542,7 +548,6 @@ impl<'s, 'a> Model<'s, 'a> {
             d[2 * n + 2 * i + 1] =
                 force[2 * i + 1] / body.yaw_inertia - speed * speed * tp.curvature_rate;
         }
-        d
     }
 
     /// Lateral positions [m] of the left and right rails and their rates [m/s] at `s`.
