@@ -113,6 +113,25 @@ pub struct ContactPoint {
     pub gap: f64,
 }
 
+impl ContactPoint {
+    /// The point a share `f` (0…1) of the way from `self` to `other`, every field linearly.
+    pub fn lerp(&self, other: &Self, f: f64) -> Self {
+        let l = |p: f64, q: f64| p + f * (q - p);
+        Self {
+            y_wheel: l(self.y_wheel, other.y_wheel),
+            y_rail: l(self.y_rail, other.y_rail),
+            y_track: l(self.y_track, other.y_track),
+            rolling_radius: l(self.rolling_radius, other.rolling_radius),
+            contact_angle: l(self.contact_angle, other.contact_angle),
+            curv_wheel_long: l(self.curv_wheel_long, other.curv_wheel_long),
+            curv_wheel_lat: l(self.curv_wheel_lat, other.curv_wheel_lat),
+            curv_rail_long: l(self.curv_rail_long, other.curv_rail_long),
+            curv_rail_lat: l(self.curv_rail_lat, other.curv_rail_lat),
+            gap: l(self.gap, other.gap),
+        }
+    }
+}
+
 /// The contact of one wheel: the touching point and, in two-point contact, a second one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelContact {

@@ -8,6 +8,14 @@ use super::geometry::{
 };
 use crate::error::{Error, Result};
 
+/// The row below shift `y` [m] and the share of the way to the next one,
+/// for `n` rows from `y0` every `step` (clamped to the table).
+pub fn row_position(y0: f64, step: f64, n: usize, y: f64) -> (usize, f64) {
+    let u = ((y - y0) / step).clamp(0.0, n.saturating_sub(1) as f64);
+    let k = (u.floor() as usize).min(n.saturating_sub(2));
+    (k, u - k as f64)
+}
+
 /// Contacts of a wheelset on a track at evenly spaced lateral shifts.
 #[derive(Debug, Clone)]
 pub struct ContactTable {
@@ -67,26 +75,11 @@ impl ContactTable {
     /// Across a jump of the contact point (tread to flange) the values are
     /// blended over one table step.
     pub fn primary_at(&self, y: f64, side: Side) -> ContactPoint {
-        let u = ((y - self.y0) / self.step).clamp(0.0, (self.rows.len() - 1) as f64);
-        let k = (u.floor() as usize).min(self.rows.len().saturating_sub(2));
-        let f = u - k as f64;
+        let (k, f) = row_position(self.y0, self.step, self.rows.len(), y);
         let a = &self.rows[k].side(side).primary;
-        let Some(next) = self.rows.get(k + 1) else {
-            return *a;
-        };
-        let b = &next.side(side).primary;
-        let l = |p: f64, q: f64| p + f * (q - p);
-        ContactPoint {
-            y_wheel: l(a.y_wheel, b.y_wheel),
-            y_rail: l(a.y_rail, b.y_rail),
-            y_track: l(a.y_track, b.y_track),
-            rolling_radius: l(a.rolling_radius, b.rolling_radius),
-            contact_angle: l(a.contact_angle, b.contact_angle),
-            curv_wheel_long: l(a.curv_wheel_long, b.curv_wheel_long),
-            curv_wheel_lat: l(a.curv_wheel_lat, b.curv_wheel_lat),
-            curv_rail_long: l(a.curv_rail_long, b.curv_rail_long),
-            curv_rail_lat: l(a.curv_rail_lat, b.curv_rail_lat),
-            gap: 0.0,
+        match self.rows.get(k + 1) {
+            Some(next) => a.lerp(&next.side(side).primary, f),
+            None => *a,
         }
     }
 

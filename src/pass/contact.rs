@@ -9,7 +9,7 @@ use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
 use crate::contact::geometry::ContactPoint;
 use crate::contact::hertz::{Elastic, contact_modulus, hertz};
 use crate::contact::kalker::KalkerCoefficients;
-use crate::contact::table::ContactTable;
+use crate::contact::table::{ContactTable, row_position};
 use crate::error::Result;
 
 /// Hertz's lateral curvature sum is kept above this share of the
@@ -50,28 +50,17 @@ impl PatchGeometry {
 
     fn lerp(a: &Self, b: &Self, f: f64) -> Self {
         let l = |p: f64, q: f64| p + f * (q - p);
-        let (pa, pb) = (&a.point, &b.point);
+        let (ka, kb) = (&a.kalker, &b.kalker);
         Self {
-            point: ContactPoint {
-                y_wheel: l(pa.y_wheel, pb.y_wheel),
-                y_rail: l(pa.y_rail, pb.y_rail),
-                y_track: l(pa.y_track, pb.y_track),
-                rolling_radius: l(pa.rolling_radius, pb.rolling_radius),
-                contact_angle: l(pa.contact_angle, pb.contact_angle),
-                curv_wheel_long: l(pa.curv_wheel_long, pb.curv_wheel_long),
-                curv_wheel_lat: l(pa.curv_wheel_lat, pb.curv_wheel_lat),
-                curv_rail_long: l(pa.curv_rail_long, pb.curv_rail_long),
-                curv_rail_lat: l(pa.curv_rail_lat, pb.curv_rail_lat),
-                gap: l(pa.gap, pb.gap),
-            },
+            point: a.point.lerp(&b.point, f),
             a1: l(a.a1, b.a1),
             b1: l(a.b1, b.b1),
             approach1: l(a.approach1, b.approach1),
             kalker: KalkerCoefficients {
-                c11: l(a.kalker.c11, b.kalker.c11),
-                c22: l(a.kalker.c22, b.kalker.c22),
-                c23: l(a.kalker.c23, b.kalker.c23),
-                c33: l(a.kalker.c33, b.kalker.c33),
+                c11: l(ka.c11, kb.c11),
+                c22: l(ka.c22, kb.c22),
+                c23: l(ka.c23, kb.c23),
+                c33: l(ka.c33, kb.c33),
             },
         }
     }
@@ -138,9 +127,7 @@ impl ContactModel {
     /// interpolated, a secondary taken from the nearer row that has one.
     pub fn wheel(&self, y: f64, side: Side) -> WheelGeometry {
         let idx = |s: Side| if s == Side::Left { 0 } else { 1 };
-        let u = ((y - self.y0) / self.step).clamp(0.0, (self.rows.len() - 1) as f64);
-        let k = (u.floor() as usize).min(self.rows.len().saturating_sub(2));
-        let f = u - k as f64;
+        let (k, f) = row_position(self.y0, self.step, self.rows.len(), y);
         let a = &self.rows[k][idx(side)];
         let Some(next) = self.rows.get(k + 1) else {
             return *a;

@@ -326,7 +326,7 @@ impl<'a> PassSetup<'a> {
                 state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
             if state.iter().any(|q| !q.is_finite()) {
-                return Err(crate::Error::NoContact(format!(
+                return Err(crate::Error::Simulation(format!(
                     "the motion diverged at s = {s:.2} m (time step {dt:.2e} s too large?)"
                 )));
             }
