@@ -343,6 +343,38 @@ fn pass_summary_and_errors() {
     }
     assert!(json["axles"][0]["prudhomme_limit_kn"].as_f64().unwrap() > 60.0);
     assert_eq!(json["derailment"], false);
+    // The time series: one row per step, units in the header.
+    let ts = scratch("ts.csv");
+    ok(&[
+        "pass",
+        "--radius-m",
+        "250",
+        "--arc-m",
+        "20",
+        "--transition-m",
+        "5",
+        "--straight-m",
+        "5",
+        "--timeseries",
+        ts.to_str().unwrap(),
+        "--output",
+        scratch("s.json").to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&ts).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.starts_with(
+            "s_m,ws1_y_mm,ws1_yaw_mrad,ws1_left_q_kn,ws1_left_y_kn,ws1_left_t_gamma_n"
+        ) && header.contains("ws2_right_t_gamma_n"),
+        "{header}"
+    );
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert!(
+        rows.len() > 1000
+            && rows
+                .iter()
+                .all(|r| r.split(',').count() == header.split(',').count())
+    );
     let help = String::from_utf8(railwear(&["pass", "--help"]).stdout).unwrap();
     for (name, _) in railwear::vehicle::BUILT_IN {
         assert!(help.contains(name), "--help does not list {name}");
