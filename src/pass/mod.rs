@@ -11,7 +11,11 @@
 //! suspension acting on the relative displacement of the bodies it joins,
 //! `Δy = y_c − (y_p + dψ_p − κd²/2)`, `Δψ = ψ_c − ψ_p + κd` for a child at
 //! distance d ahead of its parent. Wheel loads are the static share with
-//! the quasi-static transfer of the cant deficiency, `ΔQ = m a_nc h / 2b0`.
+//! the quasi-static transfer of the cant deficiency, `ΔQ = m a_nc h / 2b0`,
+//! and, over vertical joint dips z(s), `kz z + (m/2) V² z''` (the body
+//! stays level above a 3 m dip). Lateral irregularities (random alignment,
+//! lateral joint dips, gauge widening) move each rail, and each wheel meets
+//! its own rail at its own relative shift in the contact table.
 //! Wheelset roll and height follow the contact constraint (contact table);
 //! the wheelset spin is V/r0 (no traction or braking). Integration: classic
 //! fourth-order Runge–Kutta at a fixed step of 1.5 over the fastest
