@@ -322,3 +322,64 @@ pub fn patch_forces(
     out.t_gamma = out.t_gamma_without_spin - f.mz * creepage[2];
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::geometry::{SearchParameters, Track, Wheelset};
+    use crate::profile::{rail::RailHead, s1002};
+
+    /// Two-patch load sharing: equal patches at equal gaps share equally;
+    /// a second patch whose gap exceeds the first patch's approach gets
+    /// nothing; the shares always add up to the wheel load.
+    #[test]
+    fn load_sharing_by_elastic_approach() {
+        let ws = Wheelset::symmetric(s1002::s1002(), 1.36, 0.46);
+        let tr = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+        let table =
+            ContactTable::build(&ws, &tr, 0.0, 0.0, 1e-4, SearchParameters::default()).unwrap();
+        let model = ContactModel::new(&table, Elastic::STEEL).unwrap();
+        let p = model.wheel(0.0, Side::Left).primary;
+        let q = 100e3;
+        let twin = WheelGeometry {
+            primary: p,
+            secondary: Some(p),
+        };
+        let [a, b] = share_load(&twin, q);
+        assert!(
+            (a - 0.5 * q).abs() < 1e-6 * q && (b - 0.5 * q).abs() < 1e-6 * q,
+            "{a} {b}"
+        );
+        let d_alone = p.approach1 * (q / p.point.contact_angle.cos()).powf(2.0 / 3.0);
+        let far = PatchGeometry {
+            point: ContactPoint {
+                gap: 1.5 * d_alone,
+                ..p.point
+            },
+            ..p
+        };
+        let [a, b] = share_load(
+            &WheelGeometry {
+                primary: p,
+                secondary: Some(far),
+            },
+            q,
+        );
+        assert!((a - q).abs() < 1e-9 * q && b == 0.0);
+        let near = PatchGeometry {
+            point: ContactPoint {
+                gap: 0.3 * d_alone,
+                ..p.point
+            },
+            ..p
+        };
+        let [a, b] = share_load(
+            &WheelGeometry {
+                primary: p,
+                secondary: Some(near),
+            },
+            q,
+        );
+        assert!(a > b && b > 0.0 && (a + b - q).abs() < 1e-9 * q);
+    }
+}
