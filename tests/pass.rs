@@ -336,3 +336,34 @@ fn passes_are_deterministic_across_threads() {
     };
     assert_eq!(batch(1), batch(3));
 }
+
+/// The 2 m sliding mean of Y/Q is taken at every speed (also when one
+/// step covers several centimetres) and never exceeds the largest
+/// instantaneous Y/Q.
+#[test]
+fn sliding_mean_of_y_over_q() {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let layout = Layout::curve(600.0, 0.1, 40.0, 20.0, 10.0, Direction::Right).unwrap();
+    let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+    for kmh in [40.0, 100.0] {
+        let s = setup
+            .run(&PassParameters::new(
+                kmh / 3.6,
+                Friction::constant(0.4).unwrap(),
+            ))
+            .unwrap()
+            .summary();
+        for w in &s.wheels {
+            assert!(
+                w.y_over_q_2m_max <= w.y_over_q_max + 1e-12,
+                "{kmh} km/h: {w:?}"
+            );
+            if w.y_over_q_max > 0.1 {
+                assert!(
+                    w.y_over_q_2m_max > 0.0,
+                    "{kmh} km/h: 2 m mean missing: {w:?}"
+                );
+            }
+        }
+    }
+}

@@ -18,9 +18,10 @@
 //! its own rail at its own relative shift in the contact table.
 //! Wheelset roll and height follow the contact constraint (contact table);
 //! the wheelset spin is V/r0 (no traction or braking). Integration: classic
-//! fourth-order Runge–Kutta at a fixed step of 1.5 over the fastest
+//! fourth-order Runge–Kutta at a fixed step of 2 over the fastest
 //! creep-damping rate 2f22/(mV), inside RK4's stability limit (2.8/λ),
-//! and at most 2 ms; every step is deterministic.
+//! and at most 2 ms (halving it changes wear numbers and Y/Q by less than
+//! 1 %, a test); every step is deterministic.
 
 pub mod contact;
 pub mod results;
@@ -46,8 +47,8 @@ const MAX_STEPS: usize = 20_000_000;
 /// Largest time step [s]: the stiffest flange contact of the contact table
 /// (about 1000 rad/s for a 2 t wheelset) stays inside RK4's limit of 2.8/ω.
 const MAX_STEP: f64 = 2e-3;
-/// Time step as a share of RK4's real-axis limit over the creep-damping rate: 1.5 of 2.8.
-const STEP_FACTOR: f64 = 1.5;
+/// Time step times the creep-damping rate: 2, inside RK4's real-axis limit of 2.8.
+const STEP_FACTOR: f64 = 2.0;
 
 /// Lateral distance between the rails' contact points used for load transfer [m] (2b0 = 1.5 m).
 const LOAD_TRANSFER_BASE: f64 = 1.5;

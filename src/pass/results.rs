@@ -292,15 +292,17 @@ impl PassResult {
                 st.yq_window.push_back((ds, yq * ds));
                 st.yq_window_sum.0 += ds;
                 st.yq_window_sum.1 += yq * ds;
-                while st.yq_window_sum.0 > YQ_WINDOW {
-                    let (d, v) = st
-                        .yq_window
-                        .pop_front()
-                        .expect("window holds the steps it sums");
+                // Drop the oldest steps while the rest still spans the window,
+                // so the mean is always over at least 2 m (at most 2 m + one step).
+                while let Some(&(d, v)) = st.yq_window.front() {
+                    if st.yq_window_sum.0 - d < YQ_WINDOW {
+                        break;
+                    }
+                    st.yq_window.pop_front();
                     st.yq_window_sum.0 -= d;
                     st.yq_window_sum.1 -= v;
                 }
-                if st.yq_window_sum.0 >= 0.99 * YQ_WINDOW {
+                if st.yq_window_sum.0 >= YQ_WINDOW {
                     let mean = st.yq_window_sum.1 / st.yq_window_sum.0;
                     st.yq_mean_max = st.yq_mean_max.max(mean);
                     if mean > self.nadal_limit && self.derailment.is_none() {
