@@ -34,7 +34,11 @@ pub struct WearSample {
     pub contact_angle: f64,
     /// Lateral semi-axis [m]: the strips span −b…b across the patch.
     pub b: f64,
-    /// Frictional power of each strip across the patch [W], from −b to +b.
+    /// Frictional power of each strip across the patch [W], from −b to +b
+    /// along the contact plane's lateral axis, the profile tangent turned to
+    /// point to +y of the track: towards the field side of the left wheel,
+    /// towards the flange of the right one. Strip j lies an arc length
+    /// −b + (j + ½)·2b/n from the contact point along the profile.
     pub strip_power: Vec<f64>,
     /// The dynamics' T-gamma of the patch [N].
     pub t_gamma: f64,
