@@ -367,3 +367,49 @@ fn sliding_mean_of_y_over_q() {
         }
     }
 }
+
+/// Wheel loads in an uncanted R 100 m arc: the inner wheels carry the
+/// static load less the quasi-static transfer ΔQ = (M_body/2) (V²/R) h / 1.5 m
+/// (within 0.5 % at 60 km/h); at 130 km/h the inner wheel lifts and the
+/// pass reports a derailment by unloading.
+#[test]
+fn wheel_unloading_in_a_tight_curve() {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let layout = Layout::curve(100.0, 0.0, 60.0, 20.0, 10.0, Direction::Right).unwrap();
+    let setup = PassSetup::new(&v, &layout, &track()).unwrap();
+    let run = |kmh: f64| {
+        setup
+            .run(&PassParameters::new(
+                kmh / 3.6,
+                Friction::constant(0.4).unwrap(),
+            ))
+            .unwrap()
+            .summary()
+    };
+    let slow = run(60.0);
+    let body = v.bodies[0].mass;
+    let speed: f64 = 60.0 / 3.6;
+    let expected = v.static_wheel_load() - 0.5 * body * speed * speed / 100.0 * v.cg_height / 1.5;
+    let inner = slow
+        .wheels
+        .iter()
+        .find(|w| w.wheelset == 1 && w.side == Side::Right.name())
+        .unwrap();
+    assert!(
+        (inner.q_min_kn * 1e3 / expected - 1.0).abs() < 0.005,
+        "inner wheel {} kN vs {} kN",
+        inner.q_min_kn,
+        expected / 1e3
+    );
+    assert!(!slow.derailment);
+    let fast = run(130.0);
+    assert!(
+        fast.derailment
+            && fast
+                .derailment_reason
+                .as_deref()
+                .is_some_and(|r| r.contains("unloaded")),
+        "{:?}",
+        fast.derailment_reason
+    );
+}

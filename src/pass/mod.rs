@@ -473,7 +473,7 @@ impl<'s, 'a> Model<'s, 'a> {
             let s = s_v + v.bodies[i].x;
             let tp = self.setup.layout.at(s);
             let a_nc = speed * speed * tp.curvature - GRAVITY * tp.cant_angle;
-            let transfer = self.sprung_share * a_nc * v.cg_height / (2.0 * LOAD_TRANSFER_BASE);
+            let transfer = self.sprung_share * a_nc * v.cg_height / LOAD_TRANSFER_BASE;
             let (rail, rail_rate) = self.rail_lateral(s, tp.gauge_widening);
             // Vertical joint dips: the body stays level above the dip, so the
             // primary spring unloads the wheel by kz·z, and the wheelset's

@@ -2,7 +2,8 @@
 //! and wear number, angle of attack, lateral displacement and share of
 //! distance in flange contact; per axle the track-shift force ΣY against
 //! Prud'homme's limit; Y/Q against Nadal's limit (on the 2 m sliding mean
-//! of EN 14363) and a derailment flag; and the FASTSIM wear samples.
+//! of EN 14363), wheel unloading and flange climbing in a derailment flag;
+//! and the FASTSIM wear samples.
 
 use super::{PassParameters, WheelState};
 use crate::contact::Side;
@@ -11,6 +12,10 @@ use crate::track::Layout;
 use crate::vehicle::Vehicle;
 use serde::Serialize;
 use std::collections::VecDeque;
+
+/// Share of the static wheel load below which a wheel counts as lifted:
+/// 10 %, the unloading ΔQ/Q0 = 0.9 beyond which flange climbing is imminent.
+const UNLOADED: f64 = 0.1;
 
 /// Length of the sliding mean of Y/Q for the derailment check [m] (EN 14363).
 const YQ_WINDOW: f64 = 2.0;
@@ -61,6 +66,7 @@ struct WheelStats {
     distance: f64,
     q_sum: f64,
     q_max: f64,
+    q_min: Option<f64>,
     y_sum: f64,
     yq_sum: f64,
     y_max: f64,
@@ -88,6 +94,8 @@ pub struct WheelReport {
     pub side: &'static str,
     /// Largest vertical wheel load [kN].
     pub q_max_kn: f64,
+    /// Smallest vertical wheel load [kN].
+    pub q_min_kn: f64,
     /// Mean vertical wheel load [kN].
     pub q_mean_kn: f64,
     /// Largest lateral force the wheel puts on the rail, outwards positive [kN].
@@ -289,6 +297,15 @@ impl PassResult {
                 st.distance += ds;
                 st.q_sum += ws.load * ds;
                 st.q_max = st.q_max.max(ws.load);
+                st.q_min = Some(st.q_min.map_or(ws.load, |q| q.min(ws.load)));
+                if ws.load < UNLOADED * 0.5 * self.axle_load && self.derailment.is_none() {
+                    self.derailment = Some(format!(
+                        "wheelset {} {}: wheel unloaded to {:.0} % of its static load at s = {s:.1} m",
+                        w + 1,
+                        side.name(),
+                        100.0 * ws.load / (0.5 * self.axle_load)
+                    ));
+                }
                 st.y_max = st.y_max.max(y_out);
                 st.y_sum += y_out * ds;
                 st.yq_sum += yq * ds;
@@ -401,6 +418,7 @@ impl PassResult {
                     wheelset: w + 1,
                     side: side.name(),
                     q_max_kn: st.q_max / 1e3,
+                    q_min_kn: st.q_min.unwrap_or(0.0) / 1e3,
                     q_mean_kn: st.q_sum / d / 1e3,
                     y_max_kn: st.y_max / 1e3,
                     y_mean_kn: st.y_sum / d / 1e3,
