@@ -351,35 +351,23 @@ mod tests {
             "{a} {b}"
         );
         let d_alone = p.approach1 * (q / p.point.contact_angle.cos()).powf(2.0 / 3.0);
-        let far = PatchGeometry {
-            point: ContactPoint {
-                gap: 1.5 * d_alone,
-                ..p.point
-            },
-            ..p
+        // The loads with a second patch like the first but `gap` [m] further away.
+        let with_gap = |gap: f64| {
+            let second = PatchGeometry {
+                point: ContactPoint { gap, ..p.point },
+                ..p
+            };
+            share_load(
+                &WheelGeometry {
+                    primary: p,
+                    secondary: Some(second),
+                },
+                q,
+            )
         };
-        let [a, b] = share_load(
-            &WheelGeometry {
-                primary: p,
-                secondary: Some(far),
-            },
-            q,
-        );
+        let [a, b] = with_gap(1.5 * d_alone);
         assert!((a - q).abs() < 1e-9 * q && b == 0.0);
-        let near = PatchGeometry {
-            point: ContactPoint {
-                gap: 0.3 * d_alone,
-                ..p.point
-            },
-            ..p
-        };
-        let [a, b] = share_load(
-            &WheelGeometry {
-                primary: p,
-                secondary: Some(near),
-            },
-            q,
-        );
+        let [a, b] = with_gap(0.3 * d_alone);
         assert!(a > b && b > 0.0 && (a + b - q).abs() < 1e-9 * q);
     }
 }

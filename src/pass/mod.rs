@@ -567,12 +567,11 @@ impl<'s, 'a> Model<'s, 'a> {
         let mut pos = [shift + half, shift - half];
         let mut rate = [slope * speed, slope * speed];
         if let Some(j) = &self.params.joints {
-            let h = 1e-3;
-            let (a, b, c) = (j.at(s), j.at(s - h), j.at(s + h));
-            pos[0] += a.lateral_left;
-            pos[1] += a.lateral_right;
-            rate[0] += (c.lateral_left - b.lateral_left) / (2.0 * h) * speed;
-            rate[1] += (c.lateral_right - b.lateral_right) / (2.0 * h) * speed;
+            let (dip, slope) = j.lateral(s);
+            for k in 0..2 {
+                pos[k] += dip[k];
+                rate[k] += slope[k] * speed;
+            }
         }
         (pos, rate)
     }

@@ -104,55 +104,60 @@ impl JointDips {
         Ok(())
     }
 
-    /// The dip η(x) of depth `a` and length `len` at distance `x` past the last joint.
-    fn dip(x: f64, a: f64, len: f64) -> f64 {
-        if x < len {
-            0.5 * a * (1.0 - (2.0 * std::f64::consts::PI * x / len).cos())
+    /// The dip η(x) of depth `a` and length `len` at distance `x` past the
+    /// last joint, with its first and second derivatives along the track.
+    fn dip(x: f64, a: f64, len: f64) -> [f64; 3] {
+        if x >= len {
+            return [0.0; 3];
+        }
+        let w = 2.0 * std::f64::consts::PI / len;
+        let (sin, cos) = (w * x).sin_cos();
+        [
+            0.5 * a * (1.0 - cos),
+            0.5 * a * w * sin,
+            0.5 * a * w * w * cos,
+        ]
+    }
+
+    /// Distances [m] past the last joint of the left and right rails at `s` [m].
+    fn past_joint(&self, s: f64) -> [f64; 2] {
+        let right_offset = if self.staggered {
+            0.5 * self.spacing
         } else {
             0.0
-        }
+        };
+        [
+            s.rem_euclid(self.spacing),
+            (s - right_offset).rem_euclid(self.spacing),
+        ]
     }
 
     /// Vertical deviation [m] of the left and right rails and its second
     /// derivative along the track [1/m] at `s` [m].
     pub fn vertical(&self, s: f64) -> ([f64; 2], [f64; 2]) {
-        let k = 2.0 * std::f64::consts::PI / self.vertical_length;
-        let one = |x: f64| -> (f64, f64) {
-            if x < self.vertical_length {
-                (
-                    -0.5 * self.vertical_depth * (1.0 - (k * x).cos()),
-                    -0.5 * self.vertical_depth * k * k * (k * x).cos(),
-                )
-            } else {
-                (0.0, 0.0)
-            }
-        };
-        let (l, r) = (
-            one(s.rem_euclid(self.spacing)),
-            one((s - if self.staggered {
-                0.5 * self.spacing
-            } else {
-                0.0
-            })
-            .rem_euclid(self.spacing)),
-        );
-        ([l.0, r.0], [l.1, r.1])
+        let d = self
+            .past_joint(s)
+            .map(|x| Self::dip(x, self.vertical_depth, self.vertical_length));
+        ([-d[0][0], -d[1][0]], [-d[0][2], -d[1][2]])
+    }
+
+    /// Lateral deviation [m] of the left and right rails (positive towards
+    /// +y) and its slope along the track [-] at `s` [m].
+    pub fn lateral(&self, s: f64) -> ([f64; 2], [f64; 2]) {
+        let d = self
+            .past_joint(s)
+            .map(|x| Self::dip(x, self.lateral_depth, self.lateral_length));
+        ([d[0][0], -d[1][0]], [d[0][1], -d[1][1]])
     }
 
     /// Rail deviations at distance `s` [m] along the track.
     pub fn at(&self, s: f64) -> RailDeviation {
-        let past = |offset: f64| (s - offset).rem_euclid(self.spacing);
-        let left = past(0.0);
-        let right = past(if self.staggered {
-            0.5 * self.spacing
-        } else {
-            0.0
-        });
+        let ((lateral, _), (vertical, _)) = (self.lateral(s), self.vertical(s));
         RailDeviation {
-            lateral_left: Self::dip(left, self.lateral_depth, self.lateral_length),
-            lateral_right: -Self::dip(right, self.lateral_depth, self.lateral_length),
-            vertical_left: -Self::dip(left, self.vertical_depth, self.vertical_length),
-            vertical_right: -Self::dip(right, self.vertical_depth, self.vertical_length),
+            lateral_left: lateral[0],
+            lateral_right: lateral[1],
+            vertical_left: vertical[0],
+            vertical_right: vertical[1],
         }
     }
 }
@@ -185,6 +190,17 @@ mod tests {
             + d.vertical(25.0 + 1.2 - h).0[0])
             / (h * h);
         assert!((numeric - zz[0]).abs() < 1e-5 && (z[0] - d.at(26.2).vertical_left).abs() < 1e-15);
+        // The lateral slope is the first derivative of the lateral dip, both rails.
+        let (_, slope) = d.lateral(52.0);
+        for k in 0..2 {
+            let numeric = (d.lateral(52.0 + h).0[k] - d.lateral(52.0 - h).0[k]) / (2.0 * h);
+            assert!(
+                (numeric - slope[k]).abs() < 1e-8,
+                "rail {k}: {numeric} vs {}",
+                slope[k]
+            );
+        }
+        assert!(slope[0] > 0.0 && slope[1] < 0.0);
     }
 }
 
