@@ -172,31 +172,32 @@ fn distance_to_limit(route: &Route, max_step: f64) -> (f64, Limit) {
 
 /// Halving the largest step (0.1 → 0.05 mm) moves the distance to a
 /// flange limit 0.6 mm below the new wheel by less than 5 %, with the
-/// USFD law (continuous in Tγ/A). The BRR law jumps from 25 to 84 µg/m at
-/// Tγ = 200 N and moves it by 13 % here (see the issue note).
+/// default (BRR) law, and with USFD.
 #[test]
 fn step_size_independence() {
     let route = curve_route(200.0, 40.0);
-    let to_limit = |step| {
-        let params = LoopParameters {
-            law: WearLaw::Usfd,
-            max_step_depth: step,
-            limits: Limits {
-                sd_min: vec![(0.0, 0.0319)],
-                sh_max: 0.050,
-                ..Limits::default()
-            },
-            ..LoopParameters::default()
+    for law in [WearLaw::Brr, WearLaw::Usfd] {
+        let to_limit = |step| {
+            let params = LoopParameters {
+                law,
+                max_step_depth: step,
+                limits: Limits {
+                    sd_min: vec![(0.0, 0.0319)],
+                    sh_max: 0.050,
+                    ..Limits::default()
+                },
+                ..LoopParameters::default()
+            };
+            let f = run(&route, params).forecast.expect("a limit is reached");
+            (f.distance, f.limit)
         };
-        let f = run(&route, params).forecast.expect("a limit is reached");
-        (f.distance, f.limit)
-    };
-    let ((coarse, a), (fine, b)) = (to_limit(0.1e-3), to_limit(0.05e-3));
-    assert_eq!((a, b), (Limit::SdMin, Limit::SdMin));
-    assert!(
-        (coarse / fine - 1.0).abs() < 0.05,
-        "{coarse:.0} m vs {fine:.0} m"
-    );
+        let ((coarse, a), (fine, b)) = (to_limit(0.1e-3), to_limit(0.05e-3));
+        assert_eq!((a, b), (Limit::SdMin, Limit::SdMin));
+        assert!(
+            (coarse / fine - 1.0).abs() < 0.05,
+            "{law:?}: {coarse:.0} m vs {fine:.0} m"
+        );
+    }
 }
 
 /// Friction management (seeds 000 and 001): flange friction 0.05 instead

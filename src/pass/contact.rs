@@ -142,25 +142,58 @@ impl ContactModel {
         };
         WheelGeometry { primary, secondary }
     }
+
+    /// Where the touching point of `side` at shift `y` [m] really lies,
+    /// for placing wear: the interpolated point with weight 1 between rows
+    /// whose touching points are one point moving; across a jump (tread to
+    /// flange), the two rows' own points, weighted by the share of the way
+    /// to each. The dynamics take the interpolated patch (a smooth
+    /// transfer of the load), but no wheel or rail surface lies between the
+    /// two points, and wear placed there would cut a groove where they
+    /// never touch.
+    pub fn touching_points(&self, y: f64, side: Side) -> [(ContactPoint, f64); 2] {
+        let idx = |s: Side| if s == Side::Left { 0 } else { 1 };
+        let (k, f) = row_position(self.y0, self.step, self.rows.len(), y);
+        let a = self.rows[k][idx(side)].primary.point;
+        let Some(next) = self.rows.get(k + 1) else {
+            return [(a, 1.0), (a, 0.0)];
+        };
+        let b = next[idx(side)].primary.point;
+        if (a.y_wheel - b.y_wheel).abs() < SAME_POINT {
+            [(a.lerp(&b, f), 1.0), (b, 0.0)]
+        } else {
+            [(a, 1.0 - f), (b, f)]
+        }
+    }
 }
+
+/// Largest move of a contact point on the wheel between neighbouring
+/// table rows (0.1 mm of shift apart) that is still the same point moving
+/// [m]: a point moves about 0.2 mm per row on S1002/UIC60 (tread, root and
+/// flank alike); a larger move is a jump from one part of the profile to
+/// another.
+const SAME_POINT: f64 = 1e-3;
 
 /// The loads of a wheel's patches [N] (vertical, in the track plane's
 /// normal direction) sharing the wheel's vertical load `q`: both patches
-/// approach by the same elastic `d` above their own gap (Hertz: N = (d − gap)^1.5 / approach1^1.5).
+/// approach by the same vertical `d` above their own (vertical) gap, which
+/// is `(d − gap)·cos δ` along a patch's normal (Hertz: N = ((d − gap) cos δ
+/// / approach1)^1.5, its vertical part N cos δ).
 pub fn share_load(w: &WheelGeometry, q: f64) -> [f64; 2] {
     let Some(s) = w.secondary else {
         return [q, 0.0];
     };
     let p = &w.primary;
-    let load = |g: &PatchGeometry, d: f64| {
-        ((d - g.point.gap).max(0.0) / g.approach1).powf(1.5) * g.point.contact_angle.cos()
+    // Vertical load = c · (d − gap)^1.5 on each patch.
+    let c = |g: &PatchGeometry| {
+        let cos = g.point.contact_angle.cos();
+        cos.powf(2.5) / g.approach1.powf(1.5)
     };
-    // Newton on the common approach d from the primary-alone value d0,
-    // above the root: the load is convex and increasing in d, so the
-    // iterates fall monotonically onto it.
-    let c = |g: &PatchGeometry| g.point.contact_angle.cos() / g.approach1.powf(1.5);
     let (cp, cs) = (c(p), c(&s));
-    let mut d = p.approach1 * (q / p.point.contact_angle.cos()).powf(2.0 / 3.0);
+    // Newton on the common approach d from the primary-alone value, above
+    // the root: the load is convex and increasing in d, so the iterates
+    // fall monotonically onto it.
+    let mut d = p.point.gap + (q / cp).powf(2.0 / 3.0);
     for _ in 0..30 {
         let (ep, es) = ((d - p.point.gap).max(0.0), (d - s.point.gap).max(0.0));
         let f = cp * ep.powf(1.5) + cs * es.powf(1.5) - q;
@@ -174,7 +207,8 @@ pub fn share_load(w: &WheelGeometry, q: f64) -> [f64; 2] {
             break;
         }
     }
-    let (qp, qs) = (load(p, d), load(&s, d));
+    let load = |g: &PatchGeometry, c: f64| c * (d - g.point.gap).max(0.0).powf(1.5);
+    let (qp, qs) = (load(p, cp), load(&s, cs));
     let scale = q / (qp + qs).max(f64::MIN_POSITIVE);
     [qp * scale, qs * scale]
 }
@@ -329,6 +363,38 @@ mod tests {
     use crate::contact::geometry::{SearchParameters, Track, Wheelset};
     use crate::profile::{rail::RailHead, s1002};
 
+    /// Across the tread-to-flange jump of a new S1002 on UIC60 1:40 (the
+    /// touching point leaps from the root, −32.6 mm, to the flank,
+    /// −38.8 mm, between 6.2 and 6.3 mm of shift), the interpolated patch
+    /// of the dynamics passes between the two, but the wear is placed at
+    /// the rows' own points only, with weights adding up to one.
+    #[test]
+    fn wear_is_placed_at_real_touching_points() {
+        let ws = Wheelset::symmetric(s1002::s1002(), 1.36, 0.46);
+        let tr = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+        let table =
+            ContactTable::build(&ws, &tr, 0.0, 0.01, 1e-4, SearchParameters::default()).unwrap();
+        let model = ContactModel::new(&table, Elastic::STEEL).unwrap();
+        let between = |y_wheel: f64| y_wheel > -0.0385 && y_wheel < -0.0330;
+        let mut interpolated_between = 0;
+        for i in 0..=1000 {
+            let y = i as f64 * 1e-5;
+            if between(model.wheel(y, Side::Left).primary.point.y_wheel) {
+                interpolated_between += 1;
+            }
+            let places = model.touching_points(y, Side::Left);
+            assert!((places[0].1 + places[1].1 - 1.0).abs() < 1e-12);
+            for (p, w) in places {
+                assert!(
+                    w == 0.0 || !between(p.y_wheel),
+                    "y {y}: {:.2} mm",
+                    p.y_wheel * 1e3
+                );
+            }
+        }
+        assert!(interpolated_between > 0);
+    }
+
     /// Two-patch load sharing: equal patches at equal gaps share equally;
     /// a second patch whose gap exceeds the first patch's approach gets
     /// nothing; the shares always add up to the wheel load.
@@ -350,7 +416,8 @@ mod tests {
             (a - 0.5 * q).abs() < 1e-6 * q && (b - 0.5 * q).abs() < 1e-6 * q,
             "{a} {b}"
         );
-        let d_alone = p.approach1 * (q / p.point.contact_angle.cos()).powf(2.0 / 3.0);
+        let cos = p.point.contact_angle.cos();
+        let d_alone = p.approach1 * (q / cos).powf(2.0 / 3.0) / cos;
         // The loads with a second patch like the first but `gap` [m] further away.
         let with_gap = |gap: f64| {
             let second = PatchGeometry {

@@ -31,7 +31,9 @@ use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimParameters;
 use crate::contact::friction::Friction;
-use crate::contact::geometry::{SearchParameters, Track, Wheelset};
+use crate::contact::geometry::{
+    SearchParameters, Track, Wheelset, WheelsetContact as SolvedContact,
+};
 use crate::contact::hertz::Elastic;
 use crate::contact::table::ContactTable;
 use crate::error::{Result, check_range};
@@ -118,8 +120,8 @@ pub struct PassSetup<'a> {
     vehicle: &'a Vehicle,
     layout: &'a Layout,
     contact: ContactModel,
-    /// Shift beyond which the flange has climbed the rail [m].
-    climb_shift: f64,
+    /// Shift towards each wheel's rail (left, right) beyond which its flange has climbed [m].
+    climb_shift: [f64; 2],
     /// Nominal rolling radius: the wheelsets spin at V / r0 [m].
     nominal_radius: f64,
     /// Random alignment of the rails, if any.
@@ -131,7 +133,7 @@ pub struct PassSetup<'a> {
 #[derive(Debug, Clone)]
 pub struct WheelsetContact {
     model: ContactModel,
-    climb_shift: f64,
+    climb_shift: [f64; 2],
     nominal_radius: f64,
 }
 
@@ -150,23 +152,21 @@ impl WheelsetContact {
         // Past the flank's steepest point the contact runs up the flange's
         // tip arc and the wheel lifts; once the contact angle has fallen
         // CLIMB_ANGLE_DROP below the steepest one, the flange has climbed.
+        // Each wheel by its own profile: worn wheels differ.
         let rows = table.rows();
-        let steepest = rows
-            .iter()
-            .filter(|r| r.y > 0.0)
-            .max_by(|a, b| {
-                a.left
-                    .primary
-                    .contact_angle
-                    .total_cmp(&b.left.primary.contact_angle)
-            })
-            .map_or((0.0, 0.0), |r| (r.y, r.left.primary.contact_angle));
-        let climb_shift = rows
-            .iter()
-            .find(|r| {
-                r.y > steepest.0 && r.left.primary.contact_angle < steepest.1 - CLIMB_ANGLE_DROP
-            })
-            .map_or(TABLE_RANGE, |r| r.y);
+        let climb_shift = Side::BOTH.map(|side| {
+            let toward = |r: &SolvedContact| side.sign() * r.y;
+            let angle = |r: &SolvedContact| r.side(side).primary.contact_angle;
+            let steepest = rows
+                .iter()
+                .filter(|r| toward(r) > 0.0)
+                .max_by(|a, b| angle(a).total_cmp(&angle(b)))
+                .map_or((0.0, 0.0), |r| (toward(r), angle(r)));
+            rows.iter()
+                .filter(|r| toward(r) > steepest.0 && angle(r) < steepest.1 - CLIMB_ANGLE_DROP)
+                .map(toward)
+                .fold(TABLE_RANGE, f64::min)
+        });
         Ok(Self {
             model: ContactModel::new(&table, Elastic::STEEL)?,
             climb_shift,
@@ -255,11 +255,6 @@ impl<'a> PassSetup<'a> {
             seed,
         )?);
         Ok(self)
-    }
-
-    /// Relative shift beyond which the flange climbs the rail [m].
-    pub fn climb_shift(&self) -> f64 {
-        self.climb_shift
     }
 
     /// Runs one pass; the vehicle starts at rest laterally with its last
@@ -412,21 +407,32 @@ impl<'a> PassSetup<'a> {
                         &params.wear_grid,
                         params.speed,
                     );
-                    result.wear_samples.push(WearSample {
-                        s,
-                        wheelset: w,
-                        side: *side,
-                        patch: patch_index,
-                        y_wheel: p.patch.point.y_wheel,
-                        y_rail: p.patch.point.y_rail,
-                        contact_angle: p.patch.point.contact_angle,
-                        rolling_radius: p.patch.point.rolling_radius,
-                        approach: p.patch.approach1 * p.normal.powf(2.0 / 3.0),
-                        b: p.b,
-                        strip_power,
-                        strip_mass,
-                        t_gamma: p.t_gamma,
-                    });
+                    // The touching patch's wear goes where its rows' points
+                    // really lie (two of them across a jump), the second
+                    // patch's at its own point.
+                    let places = if patch_index == 0 {
+                        self.contact.touching_points(state.shift, *side)
+                    } else {
+                        [(p.patch.point, 1.0), (p.patch.point, 0.0)]
+                    };
+                    for (point, weight) in places.into_iter().filter(|place| place.1 > 0.0) {
+                        let scaled = |v: &[f64]| v.iter().map(|x| x * weight).collect();
+                        result.wear_samples.push(WearSample {
+                            s,
+                            wheelset: w,
+                            side: *side,
+                            patch: patch_index,
+                            y_wheel: point.y_wheel,
+                            y_rail: point.y_rail,
+                            contact_angle: point.contact_angle,
+                            rolling_radius: point.rolling_radius,
+                            approach: p.patch.approach1 * p.normal.powf(2.0 / 3.0),
+                            b: p.b,
+                            strip_power: scaled(&strip_power),
+                            strip_mass: scaled(&strip_mass),
+                            t_gamma: p.t_gamma * weight,
+                        });
+                    }
                 }
             }
         }

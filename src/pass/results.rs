@@ -20,7 +20,8 @@ const UNLOADED: f64 = 0.1;
 /// Length of the sliding mean of Y/Q for the derailment check [m] (EN 14363).
 const YQ_WINDOW: f64 = 2.0;
 
-/// FASTSIM's frictional power across one patch at one place.
+/// FASTSIM's frictional power across one patch at one place (across a
+/// jump of the touching point, a patch's share at each of the two points).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WearSample {
     /// Vehicle position along the track [m].
@@ -52,7 +53,7 @@ pub struct WearSample {
     /// Mass worn per metre rolled in each strip [kg/m], by the pass's wear
     /// law; the same strips as `strip_power`.
     pub strip_mass: Vec<f64>,
-    /// The dynamics' T-gamma of the patch [N].
+    /// The dynamics' T-gamma of the patch [N] (its share, like the strips').
     pub t_gamma: f64,
 }
 
@@ -163,7 +164,8 @@ pub struct PassResult {
     speed: f64,
     time_step: f64,
     nadal_limit: f64,
-    climb_shift: f64,
+    /// Shift towards each wheel's rail (left, right) beyond which its flange has climbed [m].
+    climb_shift: [f64; 2],
     axle_load: f64,
     wheelset_bodies: Vec<usize>,
     wheels: Vec<[WheelStats; 2]>,
@@ -206,7 +208,7 @@ impl PassResult {
         layout: &Layout,
         params: &PassParameters,
         time_step: f64,
-        climb_shift: f64,
+        climb_shift: [f64; 2],
     ) -> Self {
         // Nadal with the flange's largest contact angle (the S1002 flank, ~70°) and flange friction.
         let (t, mu) = (70f64.to_radians().tan(), params.friction.flange);
@@ -383,13 +385,14 @@ impl PassResult {
                 {
                     st.flange_distance += ds;
                 }
-                if side.sign() * ws.shift > self.climb_shift && self.derailment.is_none() {
+                let climb = self.climb_shift[k];
+                if side.sign() * ws.shift > climb && self.derailment.is_none() {
                     self.derailment = Some(format!(
                         "wheelset {} {}: flange climbing (shift {:.1} mm beyond {:.1} mm) at s = {s:.1} m",
                         w + 1,
                         side.name(),
                         ws.shift * 1e3,
-                        self.climb_shift * 1e3
+                        climb * 1e3
                     ));
                 }
             }

@@ -119,6 +119,12 @@ impl Heights {
         let z = a + (b - a) * (u - i as f64);
         z.is_finite().then_some(z)
     }
+
+    /// Slope dz/dy at `y` [-], over ± one grid step; `None` outside the profile.
+    pub fn slope(&self, y: f64) -> Option<f64> {
+        let h = 0.5 * GRID_STEP;
+        Some((self.at(y + h)? - self.at(y - h)?) / (2.0 * h))
+    }
 }
 
 /// Gaps between the undeformed wheel and rail surfaces beside a contact
@@ -167,6 +173,29 @@ pub fn conformal_band(below: &[f64], above: &[f64], approach: f64) -> (f64, f64)
     let limit = VIRTUAL_PENETRATION * approach;
     let reach = |gaps: &[f64]| gaps.iter().take_while(|&&g| g < limit).count() as f64 * BAND_STEP;
     (-reach(below), reach(above))
+}
+
+/// tan 80°: the steepest local contact angle the rigid-approach shares use.
+const MAX_TAN_ANGLE: f64 = 5.671_281_819_617_709;
+
+/// Where a patch lies on a profile, for [`ProfileWear::add_patch`].
+#[derive(Debug, Clone, Copy)]
+pub struct Placement<'a> {
+    /// Patch centre on the profile [m].
+    pub y_centre: f64,
+    /// Patch semi-axis across the rolling direction, in the contact plane [m].
+    pub b: f64,
+    /// Contact angle at the centre [rad].
+    pub angle: f64,
+    /// The strips' profile direction: +1 towards +y of the profile frame, −1 towards −y.
+    pub direction: f64,
+    /// The conformal band: lateral offsets from the centre, lo ≤ 0 ≤ hi [m]
+    /// (see [`conformal_band`]).
+    pub band: (f64, f64),
+    /// The profile's heights and the sign that turns their slope into the
+    /// tangent of the local contact angle: −1 for a wheel (its z is
+    /// radial, outwards), +1 for a rail.
+    pub surface: (&'a Heights, f64),
 }
 
 /// A fixed lateral grid over a profile: nodes `y0 + i·step`, cell `i`
@@ -257,34 +286,47 @@ impl ProfileWear {
         }
     }
 
-    /// Lays the strips of one patch onto the grid: strip `j` of `mass.len()`
-    /// across `−b…b`, centred at `y_centre` [m] on the profile, with the
-    /// strips' profile direction `direction` (+1: towards +y of the profile
-    /// frame, −1: towards −y), contact angle `angle` [rad]; each strip adds
-    /// `area_of(M_j)` [m²]. Where `band` (lateral offsets from the centre,
-    /// lo < 0 < hi [m], see [`conformal_band`]) reaches beyond the Hertz
-    /// patch, each half of the patch is stretched over its side of the band.
-    pub fn add_patch(
-        &mut self,
-        y_centre: f64,
-        b: f64,
-        angle: f64,
-        direction: f64,
-        mass: &[f64],
-        band: (f64, f64),
-        area_of: impl Fn(f64) -> f64,
-    ) {
+    /// Lays the strips of one patch onto the grid, each adding `area_of(M_j)`
+    /// [m²] for its mass `M_j` (strip `j` of `mass.len()` across `−b…b`; see
+    /// [`Placement`]). Where the band reaches beyond the Hertz patch, each
+    /// half of the patch is stretched over its side of the band, and the
+    /// strips' shares follow a rigid approach of the bodies along the
+    /// centre's normal, the wear that keeps a conformal pair conformal: a
+    /// local normal depth ∝ cos(δ − δ₀), a radial (or vertical) depth ∝
+    /// cos δ₀ + sin δ₀ · tan δ at the local contact angle δ (clamped to
+    /// ±80°). On a flange patch this puts the wear on the flank rather than
+    /// on the root side of the band; the patch's total is kept.
+    pub fn add_patch(&mut self, at: &Placement, mass: &[f64], area_of: impl Fn(f64) -> f64) {
         let n = mass.len() as f64;
-        let half = b * angle.cos().abs();
-        let (below, above) = ((-band.0).max(half) / half, band.1.max(half) / half);
-        for (j, &m) in mass.iter().enumerate() {
-            if m <= 0.0 {
-                continue;
-            }
-            let t = -b + (j as f64 + 0.5) * 2.0 * b / n;
-            let u = direction * t * angle.cos().abs();
-            let stretch = if u < 0.0 { below } else { above };
-            let (y, width) = (y_centre + u * stretch, 2.0 * half / n * stretch);
+        let half = at.b * at.angle.cos().abs();
+        let (below, above) = ((-at.band.0).max(half) / half, at.band.1.max(half) / half);
+        let (surface, sign) = at.surface;
+        let (c0, s0) = (at.angle.cos(), at.angle.sin());
+        // (centre, width, mass, rigid-approach share) of each strip on the profile.
+        let strips: Vec<(f64, f64, f64, f64)> = mass
+            .iter()
+            .enumerate()
+            .filter(|m| *m.1 > 0.0)
+            .map(|(j, &m)| {
+                let t = -at.b + (j as f64 + 0.5) * 2.0 * at.b / n;
+                let u = at.direction * t * at.angle.cos().abs();
+                let stretch = if u < 0.0 { below } else { above };
+                let y = at.y_centre + u * stretch;
+                let tan = surface.slope(y).map_or(at.angle.tan(), |d| {
+                    (sign * d).clamp(-MAX_TAN_ANGLE, MAX_TAN_ANGLE)
+                });
+                (y, 2.0 * half / n * stretch, m, (c0 + s0 * tan).max(0.0))
+            })
+            .collect();
+        let total: f64 = strips.iter().map(|s| s.2).sum();
+        let weighted: f64 = strips.iter().map(|s| s.2 * s.3).sum();
+        for (y, width, m, share) in strips {
+            // Without any positive share the strips keep their own masses.
+            let m = if weighted > 0.0 {
+                m * share * total / weighted
+            } else {
+                m
+            };
             self.grid
                 .deposit(&mut self.area, y - 0.5 * width, y + 0.5 * width, area_of(m));
         }
@@ -459,11 +501,82 @@ mod tests {
         let wheel = s1002();
         let grid = LateralGrid::covering(&wheel, GRID_STEP);
         let mut w = ProfileWear::new(grid);
-        w.add_patch(-0.030, 0.004, 1.2, -1.0, &[1.0; 20], (0.0, 0.0), |m| m);
-        w.add_patch(0.0, 0.006, 0.02, 1.0, &[0.5; 20], (-0.01, 0.0), |m| m);
-        w.add_patch(0.0599, 0.006, 0.02, 1.0, &[0.5; 20], (0.0, 0.02), |m| m);
-        assert!((w.total() - 40.0).abs() < 1e-9, "{}", w.total());
+        let heights = Heights::new(&wheel);
+        let at = |y_centre, b, angle, direction, band| Placement {
+            y_centre,
+            b,
+            angle,
+            direction,
+            band,
+            surface: (&heights, -1.0),
+        };
+        w.add_patch(&at(-0.030, 0.004, 1.2, -1.0, (0.0, 0.0)), &[1.0; 20], |m| m);
+        w.add_patch(&at(0.0, 0.006, 0.02, 1.0, (-0.01, 0.0)), &[0.5; 20], |m| m);
+        w.add_patch(
+            &at(0.0599, 0.006, 0.02, 1.0, (0.0, 0.02)),
+            &[0.5; 20],
+            |m| m,
+        );
+        w.add_patch(
+            &at(-0.036, 0.003, 1.1, -1.0, (-0.015, 0.004)),
+            &[0.5; 20],
+            |m| m,
+        );
+        assert!((w.total() - 50.0).abs() < 1e-9, "{}", w.total());
         assert!(w.area.iter().all(|&a| a >= 0.0));
+    }
+
+    /// A patch spread over a conformal band wears the profile as a rigid
+    /// approach along the centre's normal would: on a wheel worn to a
+    /// 15 mm circular groove, a patch centred where the groove is at 60°
+    /// with a band over 20°…75° gives mean radial depths around 30° and 52°
+    /// (on one side of the centre, so one stretch) in the ratio of
+    /// cos δ₀ + sin δ₀ tan δ over the same nodes, within 2 % (the strips'
+    /// discreteness), and keeps its area.
+    #[test]
+    fn band_wear_follows_a_rigid_approach() {
+        let r = 0.015;
+        // The wheel surface (−z) is the groove: the local contact angle
+        // atan(−dz/dy) at y = r sin t is t.
+        let arc: Vec<(f64, f64)> = (-85..=85)
+            .map(|i| {
+                let t = (i as f64).to_radians();
+                (r * t.sin(), r * t.cos() - r)
+            })
+            .collect();
+        let wheel = Profile::new("groove", ProfileKind::Wheel, &arc).unwrap();
+        let heights = Heights::new(&wheel);
+        let y_at = |deg: f64| r * deg.to_radians().sin();
+        let mut w = ProfileWear::new(LateralGrid::covering(&wheel, GRID_STEP));
+        let angle = 60f64.to_radians();
+        let centre = y_at(60.0);
+        let at = Placement {
+            y_centre: centre,
+            b: 1e-3,
+            angle,
+            direction: 1.0,
+            band: (y_at(20.0) - centre, y_at(75.0) - centre),
+            surface: (&heights, -1.0),
+        };
+        w.add_patch(&at, &[1.0; 400], |m| m * 1e-9);
+        assert!((w.total() / 400e-9 - 1.0).abs() < 1e-9);
+        let depth = w.depth();
+        // Nodes within ±0.5 mm of a place: the mean depth and the mean share.
+        let around = |deg: f64| {
+            let k = ((y_at(deg) - w.grid.y0) / w.grid.step).round() as usize;
+            let nodes = k - 2..=k + 2;
+            let share = |i: usize| angle.cos() + angle.sin() * (w.grid.y(i) / r).asin().tan();
+            (
+                nodes.clone().map(|i| depth[i]).sum::<f64>(),
+                nodes.map(share).sum::<f64>(),
+            )
+        };
+        let ((steep, s_steep), (shallow, s_shallow)) = (around(52.0), around(30.0));
+        let expect = s_steep / s_shallow;
+        assert!(
+            (steep / shallow / expect - 1.0).abs() < 0.02,
+            "{steep:e} / {shallow:e} vs {expect}"
+        );
     }
 
     /// Smoothing keeps the removed area within 1e-12 (the test of the

@@ -20,8 +20,8 @@
 //! averaged over the wheel's life.
 
 use super::distribute::{
-    GRID_STEP, Heights, LateralGrid, ProfileWear, conformal_band, rail_area_per_passage, resampled,
-    side_gaps, wheel_area_per_metre, worn,
+    GRID_STEP, Heights, LateralGrid, Placement, ProfileWear, conformal_band, rail_area_per_passage,
+    resampled, side_gaps, wheel_area_per_metre, worn,
 };
 use super::law::WearLaw;
 use super::limits::{Limit, Limits, crossing, reprofiling_cut, reprofilings_left};
@@ -367,12 +367,19 @@ impl<'a> WearLoop<'a> {
                         })
                     });
                     let band = conformal_band(below, above, s.approach);
-                    wheels[side].add_patch(s.y_wheel, s.b, s.contact_angle, dir, &s.strip_mass, band, |m| {
+                    let at = |surface| Placement {
+                        y_centre: s.y_wheel,
+                        b: s.b,
+                        angle: s.contact_angle,
+                        direction: dir,
+                        band,
+                        surface,
+                    };
+                    wheels[side].add_patch(&at((&wheel_heights[side], -1.0)), &s.strip_mass, |m| {
                         wheel_area_per_metre(m, s.rolling_radius) * dx
                     });
-                    rails[side].add_patch(s.y_rail, s.b, s.contact_angle, dir, &s.strip_mass, band, |m| {
-                        rail_area_per_passage(m) * dx
-                    });
+                    let on_rail = Placement { y_centre: s.y_rail, ..at((&rail_heights[side], 1.0)) };
+                    rails[side].add_patch(&on_rail, &s.strip_mass, |m| rail_area_per_passage(m) * dx);
                     mass[side] += s.strip_mass.iter().sum::<f64>() * dx;
                 }
                 let length = hi - lo;
