@@ -626,3 +626,35 @@ impl<'s, 'a> Model<'s, 'a> {
         (pos, rate)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::profile::measure::thinned_s1002;
+    use crate::profile::rail::RailHead;
+    use crate::profile::s1002::s1002;
+
+    /// Each wheel climbs by its own profile: a right flange thinned by
+    /// 2 mm lets the wheelset shift about 2 mm further towards the right
+    /// rail before that flange climbs (within 0.3 mm: the flank's shape
+    /// changes with the ramped cut), while the new left wheel keeps the
+    /// new wheelset's climb shift.
+    #[test]
+    fn climb_shift_per_wheel() {
+        let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+        let new = WheelsetContact::build(&Wheelset::symmetric(s1002(), 1.36, 0.46), &track)
+            .unwrap()
+            .climb_shift;
+        let worn = Wheelset {
+            right: thinned_s1002(2e-3),
+            ..Wheelset::symmetric(s1002(), 1.36, 0.46)
+        };
+        let worn = WheelsetContact::build(&worn, &track).unwrap().climb_shift;
+        assert!((new[0] - new[1]).abs() < 1e-4, "{new:?}");
+        assert!((worn[0] - new[0]).abs() < 1e-4, "{worn:?}");
+        assert!(
+            (worn[1] - new[1] - 2e-3).abs() < 0.3e-3,
+            "{worn:?} vs {new:?}"
+        );
+    }
+}
