@@ -50,6 +50,9 @@ pub enum Error {
     /// A time integration could not go on.
     #[error("simulation stopped: {0}")]
     Simulation(String),
+    /// The GPU backend could not run: no adapter, or the device failed.
+    #[error("GPU: {0}")]
+    Gpu(String),
 }
 
 /// Result with the library's error.

@@ -9,6 +9,7 @@
 //! Units are SI inside the engine (m, N, s, rad, Pa); millimetres appear
 //! only in profile files and reports.
 
+pub mod backend;
 pub mod contact;
 pub mod csv;
 pub mod error;

@@ -1,6 +1,8 @@
 //! `railwear bench`: throughput of a named workload on a backend.
 
 use clap::{Args, ValueEnum};
+use railwear::backend::gpu::GpuBackend;
+use railwear::backend::{Backend as _, CpuBackend, FastsimBatch};
 use railwear::pass::standard::StandardPass;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -14,9 +16,12 @@ pub struct BenchArgs {
     /// The backend.
     #[arg(long, value_enum, default_value = "cpu")]
     backend: Backend,
-    /// Number of passes.
+    /// Number of passes (standard-pass).
     #[arg(long, default_value_t = 4)]
     passes: usize,
+    /// Number of patches (fastsim).
+    #[arg(long, default_value_t = 10_000)]
+    patches: usize,
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -24,14 +29,20 @@ pub struct BenchArgs {
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum Workload {
-    /// The standard pass (see `railwear::pass::standard`).
+    /// The standard pass (see `railwear::pass::standard`); CPU only so far.
     StandardPass,
+    /// FASTSIM 20 × 20 on a batch of typical patches (`FastsimBatch::typical`).
+    Fastsim,
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Backend {
-    /// f64 on the CPU, passes in parallel (rayon).
+    /// f64 on the CPU, in parallel (rayon).
     Cpu,
+    /// f32 compute shaders on a GPU adapter (wgpu).
+    Gpu,
+    /// Both, on the same batch, with the GPU/CPU ratio.
+    Both,
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
@@ -40,8 +51,6 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         "--passes must be between 1 and 100000 (got {})",
         args.passes
     );
-    let Workload::StandardPass = args.workload;
-    let Backend::Cpu = args.backend;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
         anyhow::ensure!(
@@ -51,6 +60,62 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         pool = pool.num_threads(t);
     }
     let pool = pool.build()?;
+    match args.workload {
+        Workload::Fastsim => fastsim(&args, &pool),
+        Workload::StandardPass => {
+            anyhow::ensure!(
+                args.backend == Backend::Cpu,
+                "the standard pass runs on the CPU backend only so far (the GPU has the FASTSIM kernel: --workload fastsim)"
+            );
+            standard_pass(&args, &pool)
+        }
+    }
+}
+
+/// FASTSIM patches per second on each backend asked for, the same batch on both.
+fn fastsim(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        (1..=10_000_000).contains(&args.patches),
+        "--patches must be between 1 and 10000000 (got {})",
+        args.patches
+    );
+    let batch = FastsimBatch::typical(args.patches, 1)?;
+    println!("workload fastsim 20x20, {} patches", args.patches);
+    let mut rates = [None, None];
+    if args.backend != Backend::Gpu {
+        let start = Instant::now();
+        pool.install(|| CpuBackend.fastsim(&batch))?;
+        let s = start.elapsed().as_secs_f64();
+        println!(
+            "backend cpu (rayon, {} threads): {s:.3} s, patches_per_s {:.4e}",
+            pool.current_num_threads(),
+            args.patches as f64 / s
+        );
+        rates[0] = Some(args.patches as f64 / s);
+    }
+    if args.backend != Backend::Cpu {
+        let gpu = GpuBackend::new()?
+            .ok_or_else(|| anyhow::anyhow!("--backend gpu: no GPU adapter with compute found"))?;
+        // The first dispatch compiles the pipeline's machine code on some drivers: not timed.
+        gpu.fastsim(&FastsimBatch::typical(64, 2)?)?;
+        let start = Instant::now();
+        gpu.fastsim(&batch)?;
+        let s = start.elapsed().as_secs_f64();
+        println!(
+            "backend gpu ({}): {s:.3} s including upload and readback, patches_per_s {:.4e}",
+            gpu.adapter(),
+            args.patches as f64 / s
+        );
+        rates[1] = Some(args.patches as f64 / s);
+    }
+    if let [Some(cpu), Some(gpu)] = rates {
+        println!("gpu_over_cpu {:.3}", gpu / cpu);
+    }
+    Ok(())
+}
+
+/// Standard passes per second on the CPU.
+fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     let standard = StandardPass::new()?;
     let start = Instant::now();
     let setup = standard.setup()?;

@@ -27,6 +27,7 @@ pub mod contact;
 pub mod results;
 pub mod standard;
 
+use crate::backend::fastsim::fastsim_strips;
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimParameters;
@@ -39,7 +40,6 @@ use crate::contact::table::ContactTable;
 use crate::error::{Result, check_range};
 use crate::track::{FraClass, JointDips, Layout, RandomAlignment};
 use crate::vehicle::Vehicle;
-use crate::wear::distribute::strip_wear;
 use crate::wear::law::WearLaw;
 use crate::{GRAVITY, profile};
 use contact::{ContactModel, PatchForces, WheelsetMotion, creepages, patch_forces, share_load};
@@ -400,12 +400,16 @@ impl<'a> PassSetup<'a> {
                 let Some(state) = state else { continue };
                 for (patch_index, patch) in state.patches.iter().enumerate() {
                     let Some(p) = patch else { continue };
-                    let (strip_power, strip_mass) = strip_wear(
-                        &params.wear_law,
+                    let ny = params.wear_grid.ny.max(1);
+                    let (mut strip_power, mut strip_mass) = (vec![0.0; ny], vec![0.0; ny]);
+                    fastsim_strips(
                         &p.creep_input(self.contact.g, self.contact.nu),
                         &p.patch.kalker,
                         &params.wear_grid,
+                        &params.wear_law,
                         params.speed,
+                        &mut strip_power,
+                        &mut strip_mass,
                     );
                     // The touching patch's wear goes where its rows' points
                     // really lie (two of them across a jump), the second

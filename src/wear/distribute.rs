@@ -1,6 +1,6 @@
-//! The wear distribution: FASTSIM's field of one patch turned into worn
-//! mass strip by strip ([`strip_wear`]), and the strips laid onto a fixed
-//! lateral grid of the wheel or rail profile ([`ProfileWear`]).
+//! The wear distribution: the strips of a patch (their worn mass from
+//! FASTSIM and a wear law, `crate::backend::fastsim::fastsim_strips`) laid
+//! onto a fixed lateral grid of the wheel or rail profile ([`ProfileWear`]).
 //!
 //! A strip `j` of a patch with semi-axis `b` and `n` strips lies an arc
 //! length `t_j = −b + (j + ½)·2b/n` from the contact point along the
@@ -18,55 +18,13 @@
 //! cell width, and the depth normal to the surface that times `cos` of the
 //! local slope, so areas and removed volume are conserved exactly.
 
-use super::law::{ElementLoad, STEEL_DENSITY, WearLaw};
-use crate::contact::creep::CreepInput;
-use crate::contact::fastsim::{FastsimParameters, fastsim_visit};
-use crate::contact::kalker::KalkerCoefficients;
+use super::law::STEEL_DENSITY;
 use crate::error::{Error, Result};
 use crate::profile::{Profile, ProfileKind};
 use std::f64::consts::PI;
 
 /// Spacing of the wear grid [m] (0.25 mm).
 pub const GRID_STEP: f64 = 0.25e-3;
-
-/// Frictional power [W] and worn mass per metre rolled [kg/m] of each
-/// strip of a patch (strips from −b to +b), by `law` at rolling speed
-/// `speed` [m/s] with the patch's Kalker coefficients `kalker`.
-pub fn strip_wear(
-    law: &WearLaw,
-    input: &CreepInput,
-    kalker: &KalkerCoefficients,
-    grid: &FastsimParameters,
-    speed: f64,
-) -> (Vec<f64>, Vec<f64>) {
-    let ny = grid.ny.max(1);
-    let (mut power, mut mass) = (vec![0.0; ny], vec![0.0; ny]);
-    let (a, b) = (input.a, input.b);
-    let p0 = 1.5 * input.fn_ / (PI * a * b);
-    fastsim_visit(input, kalker, grid, speed, |e| {
-        power[e.strip] += e.power_density * e.area;
-        if law.is_local() {
-            let rho = 1.0 - (e.x / a).powi(2) - (e.y / b).powi(2);
-            let load = ElementLoad {
-                power_density: e.power_density,
-                pressure: p0 * rho.max(0.0).sqrt(),
-                slip_speed: e.slip_vx.hypot(e.slip_vy),
-                area: e.area,
-            };
-            mass[e.strip] += law.element_mass_rate(&load, speed);
-        }
-    });
-    if !law.is_local() {
-        let total: f64 = power.iter().sum();
-        if total > 0.0 {
-            let m = law.patch_mass_rate(total / speed);
-            for (mj, pj) in mass.iter_mut().zip(&power) {
-                *mj = m * pj / total;
-            }
-        }
-    }
-    (power, mass)
-}
 
 /// Cross-section area removed from the wheel per metre travelled by a
 /// strip of worn mass `mass` per metre rolled [kg/m] at rolling radius `r` [m].

@@ -1,0 +1,51 @@
+// Records shared by the FASTSIM kernel and the host (src/backend/records.rs
+// mirrors each one field by field; tests/gpu.rs checks the layout).
+
+// One Hertzian patch and its tangential problem (SI units, f32).
+struct FastsimPatch {
+    a: f32,      // semi-axis in the rolling direction [m]
+    b: f32,      // lateral semi-axis [m]
+    fn_: f32,    // normal force [N]
+    mu: f32,     // coefficient of friction [-]
+    cksi: f32,   // longitudinal creepage [-]
+    ceta: f32,   // lateral creepage [-]
+    cphi: f32,   // spin creepage [1/m]
+    g: f32,      // combined shear modulus [Pa]
+    c11: f32,    // Kalker's coefficients of the patch [-]
+    c22: f32,
+    c23: f32,
+    speed: f32,  // rolling speed [m/s]
+}
+
+// What the kernel returns per patch.
+struct FastsimTotals {
+    fx: f32,            // longitudinal creep force on the wheel [N]
+    fy: f32,            // lateral creep force [N]
+    mz: f32,            // spin moment [N m]
+    power: f32,         // frictional power over the patch [W]
+    slip_fraction: f32, // share of the patch area in slip [-]
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
+}
+
+// The dispatch: how many patches, the grid, the traction bound and the
+// wear law (src/wear/law.rs has the laws and their sources).
+struct FastsimParams {
+    n_patches: u32,
+    nx: u32,         // elements per strip
+    ny: u32,         // strips across the patch
+    bound: u32,      // 0: parabolic, 1: elliptic (Hertzian)
+    law: u32,        // 0: USFD (per element), 1: BRR (on the patch), 2: Archard
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+    hardness: f32,   // Archard map: hardness [Pa]
+    k_low: f32,      // k below 0.2 m/s of sliding [-]
+    k_mid: f32,      // k at 0.2–0.7 m/s [-]
+    k_high: f32,     // k above 0.7 m/s [-]
+    k_seizure: f32,  // k above 0.8 H of pressure [-]
+    pad3: f32,
+    pad4: f32,
+    pad5: f32,
+}

@@ -1,0 +1,235 @@
+//! Backends: where batches of contact problems are solved. [`CpuBackend`]
+//! (rayon, f64 — the reference) and [`gpu::GpuBackend`] (wgpu compute
+//! shaders, f32) implement one trait, [`Backend`], and are tested against
+//! each other on the same batch (`tests/gpu.rs`). Today the batch is one
+//! of FASTSIM patches (the wear samples' kernel, 40–60 % of a pass's
+//! time); the pass integration moves behind the same trait next.
+//!
+//! `--backend auto` takes a GPU adapter when one with compute exists and
+//! otherwise the CPU, saying so in one line; `--backend gpu` without an
+//! adapter is an error.
+
+pub mod fastsim;
+pub mod gpu;
+pub mod records;
+
+use crate::contact::creep::{CreepForces, CreepInput};
+use crate::contact::fastsim::{FastsimParameters, TractionBound};
+use crate::contact::kalker::KalkerCoefficients;
+use crate::error::{Error, Result};
+use crate::wear::law::WearLaw;
+use rayon::prelude::*;
+use records::{FastsimParams, FastsimPatch};
+
+/// One patch's tangential problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastsimProblem {
+    /// Patch, load, friction and creepages.
+    pub input: CreepInput,
+    /// Kalker's coefficients of the patch.
+    pub kalker: KalkerCoefficients,
+    /// Rolling speed [m/s].
+    pub speed: f64,
+}
+
+impl FastsimProblem {
+    /// The problem as the GPU record (f32).
+    pub fn record(&self) -> FastsimPatch {
+        let (i, k) = (&self.input, &self.kalker);
+        FastsimPatch {
+            a: i.a as f32,
+            b: i.b as f32,
+            fn_: i.fn_ as f32,
+            mu: i.mu as f32,
+            cksi: i.cksi as f32,
+            ceta: i.ceta as f32,
+            cphi: i.cphi as f32,
+            g: i.g as f32,
+            c11: k.c11 as f32,
+            c22: k.c22 as f32,
+            c23: k.c23 as f32,
+            speed: self.speed as f32,
+        }
+    }
+}
+
+/// A batch of FASTSIM problems on one grid, worn by one law.
+#[derive(Debug, Clone)]
+pub struct FastsimBatch {
+    /// The patches.
+    pub problems: Vec<FastsimProblem>,
+    /// Grid and traction bound of every patch.
+    pub grid: FastsimParameters,
+    /// The wear law of the strips' mass.
+    pub law: WearLaw,
+}
+
+impl FastsimBatch {
+    /// The kernel's dispatch record for `n` patches of this batch.
+    pub fn params(&self, n: usize) -> FastsimParams {
+        let map = match self.law {
+            WearLaw::Archard(m) => m,
+            _ => crate::wear::law::ArchardMap::default(),
+        };
+        FastsimParams {
+            n_patches: n as u32,
+            nx: self.grid.nx.max(1) as u32,
+            ny: self.grid.ny.max(1) as u32,
+            bound: match self.grid.bound {
+                TractionBound::Parabolic => 0,
+                TractionBound::Elliptic => 1,
+            },
+            law: match self.law {
+                WearLaw::Usfd => 0,
+                WearLaw::Brr => 1,
+                WearLaw::Archard(_) => 2,
+            },
+            pad0: 0,
+            pad1: 0,
+            pad2: 0,
+            hardness: map.hardness as f32,
+            k_low: map.k_low as f32,
+            k_mid: map.k_mid as f32,
+            k_high: map.k_high as f32,
+            k_seizure: map.k_seizure as f32,
+            pad3: 0.0,
+            pad4: 0.0,
+            pad5: 0.0,
+        }
+    }
+
+    /// `n` wheel–rail patches of a curving wagon, reproducible for `seed`,
+    /// on a 20 × 20 grid with the BRR law: wheel loads 20–120 kN,
+    /// Hertzian axis ratios a/b 0.3–3 (curvature sum 5 /m), μ 0.3–0.45,
+    /// creepages ξ, η within ±5·10⁻³ and spin within ±2 /m, at 20 m/s —
+    /// the benchmarks' batch.
+    pub fn typical(n: usize, seed: u64) -> Result<Self> {
+        use crate::contact::hertz::{Elastic, contact_modulus, hertz};
+        use rand_chacha::rand_core::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut uniform = |lo: f64, hi: f64| {
+            lo + (hi - lo) * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let e = contact_modulus(Elastic::STEEL, Elastic::STEEL);
+        let problems = (0..n)
+            .map(|_| {
+                let ratio = uniform(0.3f64.ln(), 3f64.ln()).exp();
+                let load = uniform(20e3, 120e3);
+                let h = hertz(2.5 / ratio.sqrt(), 2.5 * ratio.sqrt(), load, e)?;
+                Ok(FastsimProblem {
+                    input: CreepInput {
+                        a: h.a,
+                        b: h.b,
+                        fn_: load,
+                        mu: uniform(0.3, 0.45),
+                        cksi: uniform(-5e-3, 5e-3),
+                        ceta: uniform(-5e-3, 5e-3),
+                        cphi: uniform(-2.0, 2.0),
+                        g: Elastic::STEEL.shear_modulus(),
+                        nu: Elastic::STEEL.poisson,
+                    },
+                    kalker: KalkerCoefficients::new(h.a, h.b, Elastic::STEEL.poisson),
+                    speed: 20.0,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self {
+            problems,
+            grid: FastsimParameters {
+                nx: 20,
+                ny: 20,
+                bound: TractionBound::Parabolic,
+            },
+            law: WearLaw::Brr,
+        })
+    }
+}
+
+/// What a backend returns for a [`FastsimBatch`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FastsimOutput {
+    /// Per patch: creep forces on the wheel and slip share.
+    pub forces: Vec<CreepForces>,
+    /// Per patch: frictional power [W].
+    pub power: Vec<f64>,
+    /// Per patch, `grid.ny` strips from y = −b: frictional power [W].
+    pub strip_power: Vec<f64>,
+    /// The same strips: mass worn per metre rolled [kg/m].
+    pub strip_mass: Vec<f64>,
+}
+
+/// A place where batches are solved.
+pub trait Backend: Send + Sync {
+    /// The backend and, for a GPU, its adapter and graphics API.
+    fn name(&self) -> String;
+    /// Solves every patch of `batch`.
+    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput>;
+}
+
+/// The reference backend: every patch by `fastsim_strips` in f64, in parallel.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CpuBackend;
+
+impl Backend for CpuBackend {
+    fn name(&self) -> String {
+        format!("cpu ({} threads)", rayon::current_num_threads())
+    }
+
+    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
+        let ny = batch.grid.ny.max(1);
+        let n = batch.problems.len();
+        let (mut strip_power, mut strip_mass) = (vec![0.0; n * ny], vec![0.0; n * ny]);
+        let (forces, power) = batch
+            .problems
+            .par_iter()
+            .zip(strip_power.par_chunks_mut(ny))
+            .zip(strip_mass.par_chunks_mut(ny))
+            .map(|((p, sp), sm)| {
+                fastsim::fastsim_strips(
+                    &p.input,
+                    &p.kalker,
+                    &batch.grid,
+                    &batch.law,
+                    p.speed,
+                    sp,
+                    sm,
+                )
+            })
+            .unzip();
+        Ok(FastsimOutput {
+            forces,
+            power,
+            strip_power,
+            strip_mass,
+        })
+    }
+}
+
+/// Which backend a command uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BackendChoice {
+    /// A GPU adapter when one exists, else the CPU.
+    Auto,
+    /// The CPU (rayon).
+    Cpu,
+    /// A GPU adapter (an error without one).
+    Gpu,
+}
+
+/// The backend for `choice`: `auto` falls back to the CPU with a one-line
+/// message on standard error where no GPU adapter exists.
+pub fn select(choice: BackendChoice) -> Result<Box<dyn Backend>> {
+    match choice {
+        BackendChoice::Cpu => Ok(Box::new(CpuBackend)),
+        BackendChoice::Gpu => Ok(Box::new(gpu::GpuBackend::new()?.ok_or_else(|| {
+            Error::Gpu("no GPU adapter with compute found (for Mesa's software one: apt-get install mesa-vulkan-drivers libvulkan1)".into())
+        })?)),
+        BackendChoice::Auto => match gpu::GpuBackend::new()? {
+            Some(g) => Ok(Box::new(g)),
+            None => {
+                eprintln!("no GPU adapter found: running on the CPU");
+                Ok(Box::new(CpuBackend))
+            }
+        },
+    }
+}
