@@ -244,3 +244,43 @@ fn fastsim_kernel_is_deterministic() {
     };
     assert_eq!(bits(&one), bits(&two));
 }
+
+/// The wear loop with its wear samples on the GPU reaches a flange limit
+/// (Sd 0.3 mm below the new wheel's) on the `mountain` route within 1 %
+/// of the distance the CPU backend gives.
+#[test]
+fn wear_loop_on_the_gpu_matches_the_cpu() {
+    use railwear::contact::geometry::Track;
+    use railwear::profile::rail::RailHead;
+    use railwear::vehicle::Vehicle;
+    use railwear::wear::limits::Limits;
+    use railwear::wear::route::Route;
+    use railwear::wear::wear_loop::{LoopParameters, WearLoop};
+    use std::sync::Arc;
+    let Some(gpu) = gpu() else { return };
+    let route = Route::load("mountain").unwrap();
+    let vehicle = Vehicle::built_in("two-axle-wagon").unwrap();
+    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+    let distance = |backend: Arc<dyn Backend>| {
+        let params = LoopParameters {
+            limits: Limits {
+                sd_min: vec![(0.0, 0.0322)],
+                ..Limits::default()
+            },
+            ..LoopParameters::default()
+        };
+        WearLoop::new(&vehicle, &route, track.clone(), params)
+            .unwrap()
+            .with_backend(backend)
+            .run(|_, _| Ok(()))
+            .unwrap()
+            .forecast
+            .expect("the limit is reached")
+            .distance
+    };
+    let (cpu, gpu) = (distance(Arc::new(CpuBackend)), distance(Arc::new(gpu)));
+    assert!(
+        (gpu / cpu - 1.0).abs() < 0.01,
+        "gpu {gpu:.0} m vs cpu {cpu:.0} m"
+    );
+}

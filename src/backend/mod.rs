@@ -164,6 +164,12 @@ pub trait Backend: Send + Sync {
     fn name(&self) -> String;
     /// Solves every patch of `batch`.
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput>;
+    /// Whether passes had better solve their wear samples as they run, with
+    /// the same function, than gather them into a batch (the CPU: gathering
+    /// made the `mountain` wear run 14 % slower).
+    fn solves_inline(&self) -> bool {
+        false
+    }
 }
 
 /// The reference backend: every patch by `fastsim_strips` in f64, in parallel.
@@ -203,32 +209,78 @@ impl Backend for CpuBackend {
             strip_mass,
         })
     }
+
+    fn solves_inline(&self) -> bool {
+        true
+    }
+}
+
+/// Solves the deferred wear samples of `results` (those with empty
+/// strips, see [`crate::pass::PassParameters::defer_wear`]) on `backend` in
+/// one batch, with FASTSIM grid `grid` and wear law `law`, and fills their
+/// strips (scaled by each sample's weight).
+pub fn solve_wear_samples(
+    backend: &dyn Backend,
+    results: &mut [crate::pass::results::PassResult],
+    grid: FastsimParameters,
+    law: WearLaw,
+) -> Result<()> {
+    let mut samples: Vec<&mut crate::pass::results::WearSample> = results
+        .iter_mut()
+        .flat_map(|r| r.wear_samples.iter_mut())
+        .filter(|s| s.strip_power.is_empty())
+        .collect();
+    let batch = FastsimBatch {
+        problems: samples.iter().map(|s| s.problem).collect(),
+        grid,
+        law,
+    };
+    let out = backend.fastsim(&batch)?;
+    let ny = grid.ny.max(1);
+    for (k, s) in samples.iter_mut().enumerate() {
+        let strips = k * ny..(k + 1) * ny;
+        s.strip_power = out.strip_power[strips.clone()]
+            .iter()
+            .map(|p| p * s.weight)
+            .collect();
+        s.strip_mass = out.strip_mass[strips]
+            .iter()
+            .map(|m| m * s.weight)
+            .collect();
+    }
+    Ok(())
 }
 
 /// Which backend a command uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum BackendChoice {
-    /// A GPU adapter when one exists, else the CPU.
+    /// A hardware GPU adapter when one exists, else the CPU.
     Auto,
-    /// The CPU (rayon).
+    /// The CPU (rayon, f64).
     Cpu,
-    /// A GPU adapter (an error without one).
+    /// A GPU adapter, software ones (llvmpipe) included; an error without one.
     Gpu,
 }
 
-/// The backend for `choice`: `auto` falls back to the CPU with a one-line
-/// message on standard error where no GPU adapter exists.
-pub fn select(choice: BackendChoice) -> Result<Box<dyn Backend>> {
+/// The backend for `choice`. `auto` takes a hardware adapter only (a
+/// software one is slower than the CPU backend for whole runs) and falls
+/// back to the CPU with a one-line message on standard error.
+pub fn select(choice: BackendChoice) -> Result<std::sync::Arc<dyn Backend>> {
     match choice {
-        BackendChoice::Cpu => Ok(Box::new(CpuBackend)),
-        BackendChoice::Gpu => Ok(Box::new(gpu::GpuBackend::new()?.ok_or_else(|| {
-            Error::Gpu("no GPU adapter with compute found (for Mesa's software one: apt-get install mesa-vulkan-drivers libvulkan1)".into())
-        })?)),
-        BackendChoice::Auto => match gpu::GpuBackend::new()? {
-            Some(g) => Ok(Box::new(g)),
+        BackendChoice::Cpu => Ok(std::sync::Arc::new(CpuBackend)),
+        BackendChoice::Gpu => Ok(std::sync::Arc::new(gpu::GpuBackend::new()?.ok_or_else(
+            || {
+                Error::Gpu(
+                    "no GPU adapter with compute found (Mesa's software one: apt-get install mesa-vulkan-drivers libvulkan1)"
+                        .into(),
+                )
+            },
+        )?)),
+        BackendChoice::Auto => match gpu::GpuBackend::with_software(false)? {
+            Some(g) => Ok(std::sync::Arc::new(g)),
             None => {
-                eprintln!("no GPU adapter found: running on the CPU");
-                Ok(Box::new(CpuBackend))
+                eprintln!("no hardware GPU adapter: the wear samples run on the CPU");
+                Ok(std::sync::Arc::new(CpuBackend))
             }
         },
     }

@@ -4,6 +4,7 @@
 use super::pass::{RailArgs, VehicleArgs};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
+use railwear::backend::{BackendChoice, select};
 use railwear::profile::import;
 use railwear::wear::law::WearLaw;
 use railwear::wear::limits::Limits;
@@ -54,6 +55,12 @@ pub struct WearArgs {
     /// Folder for the worn profiles of every step (CSV, mm).
     #[arg(long)]
     profiles_out: Option<PathBuf>,
+    /// Where the wear samples' FASTSIM runs (the passes' dynamics run on the CPU).
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: BackendChoice,
+    /// Print the backend (and the GPU adapter and graphics API).
+    #[arg(long)]
+    verbose: bool,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -134,7 +141,11 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         "--max-km must be positive (got {})",
         params.max_distance / 1e3
     );
-    let wear_loop = WearLoop::new(&vehicle, &route, track, params)?;
+    let backend = select(args.backend)?;
+    if args.verbose {
+        println!("backend {}", backend.name());
+    }
+    let wear_loop = WearLoop::new(&vehicle, &route, track, params)?.with_backend(backend);
     let mut csv = match &args.output {
         Some(p) => {
             let mut f =

@@ -27,6 +27,7 @@ pub mod contact;
 pub mod results;
 pub mod standard;
 
+use crate::backend::FastsimProblem;
 use crate::backend::fastsim::fastsim_strips;
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
@@ -80,6 +81,10 @@ pub struct PassParameters {
     pub record_timeseries: bool,
     /// Wear law that turns each wear sample's FASTSIM field into worn mass.
     pub wear_law: WearLaw,
+    /// Leave the wear samples' FASTSIM to a backend: the samples carry
+    /// their problem and empty strips, which
+    /// [`crate::backend::solve_wear_samples`] fills for many passes at once.
+    pub defer_wear: bool,
 }
 
 impl PassParameters {
@@ -102,6 +107,7 @@ impl PassParameters {
             initial_shift: 0.0,
             record_timeseries: false,
             wear_law: WearLaw::Brr,
+            defer_wear: false,
         }
     }
 }
@@ -400,17 +406,25 @@ impl<'a> PassSetup<'a> {
                 let Some(state) = state else { continue };
                 for (patch_index, patch) in state.patches.iter().enumerate() {
                     let Some(p) = patch else { continue };
-                    let ny = params.wear_grid.ny.max(1);
-                    let (mut strip_power, mut strip_mass) = (vec![0.0; ny], vec![0.0; ny]);
-                    fastsim_strips(
-                        &p.creep_input(self.contact.g, self.contact.nu),
-                        &p.patch.kalker,
-                        &params.wear_grid,
-                        &params.wear_law,
-                        params.speed,
-                        &mut strip_power,
-                        &mut strip_mass,
-                    );
+                    let problem = FastsimProblem {
+                        input: p.creep_input(self.contact.g, self.contact.nu),
+                        kalker: p.patch.kalker,
+                        speed: params.speed,
+                    };
+                    let (mut strip_power, mut strip_mass) = (Vec::new(), Vec::new());
+                    if !params.defer_wear {
+                        let ny = params.wear_grid.ny.max(1);
+                        (strip_power, strip_mass) = (vec![0.0; ny], vec![0.0; ny]);
+                        fastsim_strips(
+                            &problem.input,
+                            &problem.kalker,
+                            &params.wear_grid,
+                            &params.wear_law,
+                            params.speed,
+                            &mut strip_power,
+                            &mut strip_mass,
+                        );
+                    }
                     // The touching patch's wear goes where its rows' points
                     // really lie (two of them across a jump), the second
                     // patch's at its own point.
@@ -435,6 +449,8 @@ impl<'a> PassSetup<'a> {
                             strip_power: scaled(&strip_power),
                             strip_mass: scaled(&strip_mass),
                             t_gamma: p.t_gamma * weight,
+                            problem,
+                            weight,
                         });
                     }
                 }

@@ -6,6 +6,7 @@
 //! and the FASTSIM wear samples.
 
 use super::{PassParameters, WheelState};
+use crate::backend::FastsimProblem;
 use crate::contact::Side;
 use crate::contact::friction::{FLANGE_BLEND_END, FLANGE_BLEND_START};
 use crate::track::Layout;
@@ -44,7 +45,8 @@ pub struct WearSample {
     pub approach: f64,
     /// Lateral semi-axis [m]: the strips span −b…b across the patch.
     pub b: f64,
-    /// Frictional power of each strip across the patch [W], from −b to +b
+    /// Frictional power of each strip across the patch [W] (empty until a
+    /// backend solves it where the pass deferred its wear), from −b to +b
     /// along the contact plane's lateral axis, the profile tangent turned to
     /// point to +y of the track: towards the field side of the left wheel,
     /// towards the flange of the right one. Strip j lies an arc length
@@ -55,6 +57,11 @@ pub struct WearSample {
     pub strip_mass: Vec<f64>,
     /// The dynamics' T-gamma of the patch [N] (its share, like the strips').
     pub t_gamma: f64,
+    /// The patch's FASTSIM problem, whole.
+    pub problem: FastsimProblem,
+    /// This sample's share of the patch (1, or the two shares across a
+    /// jump of the touching point); the strips are already scaled by it.
+    pub weight: f64,
 }
 
 /// The state of the vehicle at one step (with `record_timeseries`).

@@ -25,17 +25,20 @@ use super::distribute::{
 };
 use super::law::WearLaw;
 use super::limits::{Limit, Limits, crossing, reprofiling_cut, reprofilings_left};
-use super::route::Route;
+use super::route::{Route, RouteSection};
+use crate::backend::{Backend, CpuBackend, solve_wear_samples};
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
+use crate::contact::fastsim::FastsimParameters;
 use crate::contact::geometry::{Track, Wheelset};
 use crate::error::{Error, Result};
-use crate::pass::{PassParameters, PassSetup, WheelsetContact};
+use crate::pass::{PassParameters, PassResult, PassSetup, WheelsetContact};
 use crate::profile::measure::measure;
 use crate::profile::{Profile, s1002};
 use crate::vehicle::Vehicle;
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// Standard deviation of the Gaussian that smooths each step's wear [m].
 pub const SMOOTHING: f64 = 1e-3;
@@ -215,6 +218,8 @@ pub struct WearLoop<'a> {
     track: Track,
     design: Profile,
     params: LoopParameters,
+    /// Where the wear samples' FASTSIM runs.
+    backend: Arc<dyn Backend>,
 }
 
 impl<'a> WearLoop<'a> {
@@ -261,7 +266,14 @@ impl<'a> WearLoop<'a> {
             track,
             design: resampled(&design, &grid)?,
             params,
+            backend: Arc::new(CpuBackend),
         })
+    }
+
+    /// The loop with its wear samples solved on `backend` (the CPU by default).
+    pub fn with_backend(mut self, backend: Arc<dyn Backend>) -> Self {
+        self.backend = backend;
+        self
     }
 
     /// The design wheel resampled on the wear grid.
@@ -271,6 +283,21 @@ impl<'a> WearLoop<'a> {
 
     fn grid(&self) -> LateralGrid {
         LateralGrid::covering(&self.design, GRID_STEP)
+    }
+
+    /// A pass's parameters on section `sec`: its speed and friction (the
+    /// loop's flange friction where set), the loop's law and creep law,
+    /// wear deferred to the backend unless it solves samples inline.
+    fn pass_parameters(&self, sec: &RouteSection) -> PassParameters {
+        let mut friction = sec.friction;
+        if let Some(mu) = self.params.flange_mu {
+            friction.flange = mu;
+        }
+        let mut p = PassParameters::new(sec.speed, friction);
+        p.wear_law = self.params.law;
+        p.creep = self.params.creep;
+        p.defer_wear = !self.backend.solves_inline();
+        p
     }
 
     fn wheelset(&self, left: &Profile, right: &Profile) -> Wheelset {
@@ -308,23 +335,36 @@ impl<'a> WearLoop<'a> {
             rails: [ProfileWear; 2],
             warning: Option<String>,
         }
-        let results: Vec<PassWear> = jobs
+        // The passes (their wear samples deferred unless the backend solves
+        // them inline); then every deferred sample of the step on the
+        // backend in one batch; then each pass's wear laid out.
+        let mut passes: Vec<PassResult> = jobs
             .par_iter()
-            .map(|&(i, k)| -> Result<PassWear> {
+            .map(|&(i, k)| -> Result<PassResult> {
                 let sec = &self.route.sections[i];
                 let vehicle = &self.vehicles[k].0;
                 let mut setup = PassSetup::with_contact(vehicle, &sec.layout, &contact);
                 if let Some((class, seed)) = sec.irregularities {
                     setup = setup.with_irregularities(class, seed)?;
                 }
-                let mut friction = sec.friction;
-                if let Some(mu) = self.params.flange_mu {
-                    friction.flange = mu;
-                }
-                let mut p = PassParameters::new(sec.speed, friction);
-                p.wear_law = self.params.law;
-                p.creep = self.params.creep;
-                let result = setup.run(&p)?;
+                setup.run(&self.pass_parameters(sec))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let grid = self
+            .route
+            .sections
+            .first()
+            .map_or(FastsimParameters::default(), |s| {
+                self.pass_parameters(s).wear_grid
+            });
+        solve_wear_samples(self.backend.as_ref(), &mut passes, grid, self.params.law)?;
+        let results: Vec<PassWear> = jobs
+            .par_iter()
+            .zip(&passes)
+            .map(|(&(i, k), result)| -> Result<PassWear> {
+                let sec = &self.route.sections[i];
+                let vehicle = &self.vehicles[k].0;
+                let p = self.pass_parameters(sec);
                 let (lo, hi) = sec.counted;
                 let mut warning = None;
                 if let Some(reason) = result.derailment() {

@@ -20,7 +20,13 @@ pub struct GpuBackend {
 impl GpuBackend {
     /// The first high-performance adapter with compute shaders, its
     /// device and the kernels; `None` where no such adapter exists.
+    /// Software adapters (Mesa's llvmpipe) count.
     pub fn new() -> Result<Option<Self>> {
+        Self::with_software(true)
+    }
+
+    /// As [`GpuBackend::new`], software adapters counted only where `software`.
+    pub fn with_software(software: bool) -> Result<Option<Self>> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle());
         let Ok(adapter) =
             pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
@@ -31,7 +37,9 @@ impl GpuBackend {
             return Ok(None);
         };
         let caps = adapter.get_downlevel_capabilities();
-        if !caps.flags.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS) {
+        let is_software = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        if !caps.flags.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS) || (is_software && !software)
+        {
             return Ok(None);
         }
         let limits = adapter.limits();
