@@ -1,11 +1,13 @@
-//! Backends on the same FASTSIM 20 × 20 batches of typical patches:
-//! `{cpu|gpu}_fastsim_20x20_{1000|10000}`. The GPU's `fastsim` returns
+//! Backends on the same batches of typical patches:
+//! `{cpu|gpu}_fastsim_20x20_{1000|10000}` and `{cpu|gpu}_she_{1000|10000}`
+//! (the Shen–Hedrick–Elkins creep-force kernel). The GPU's `fastsim` returns
 //! after its readback, so each timed call includes the device's work; the
 //! GPU benches are left out, with a message, where no adapter exists.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use railwear::backend::gpu::GpuBackend;
-use railwear::backend::{Backend, CpuBackend, FastsimBatch};
+use railwear::backend::{Backend, CpuBackend, CreepBatch, FastsimBatch};
+use railwear::contact::creep::CreepMethod;
 
 fn fastsim(c: &mut Criterion) {
     let gpu = GpuBackend::new().expect("the GPU backend starts or finds no adapter");
@@ -20,9 +22,19 @@ fn fastsim(c: &mut Criterion) {
         g.bench_function(format!("cpu_fastsim_20x20_{n}"), |b| {
             b.iter(|| CpuBackend.fastsim(&batch).expect("solves"))
         });
+        let creep = CreepBatch {
+            problems: batch.problems.iter().map(|p| (p.input, p.kalker)).collect(),
+            method: CreepMethod::ShenHedrickElkins,
+        };
+        g.bench_function(format!("cpu_she_{n}"), |b| {
+            b.iter(|| CpuBackend.creep(&creep).expect("solves"))
+        });
         if let Some(gpu) = &gpu {
             g.bench_function(format!("gpu_fastsim_20x20_{n}"), |b| {
                 b.iter(|| gpu.fastsim(&batch).expect("solves"))
+            });
+            g.bench_function(format!("gpu_she_{n}"), |b| {
+                b.iter(|| gpu.creep(&creep).expect("solves"))
             });
         }
     }

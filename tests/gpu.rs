@@ -8,10 +8,13 @@
 
 use railwear::backend::gpu::GpuBackend;
 use railwear::backend::records::{
-    FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimParams, FastsimPatch, FastsimTotals,
+    CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, CreepParams, CreepPatch, FASTSIM_RECORDS_WGSL,
+    FASTSIM_WGSL, FastsimParams, FastsimPatch, FastsimTotals,
 };
-use railwear::backend::{Backend, CpuBackend, FastsimBatch, FastsimOutput, FastsimProblem};
-use railwear::contact::creep::CreepInput;
+use railwear::backend::{
+    Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput, FastsimProblem,
+};
+use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
 use railwear::contact::fastsim::{FastsimParameters, TractionBound};
 use railwear::contact::hertz::{Elastic, contact_modulus, hertz};
 use railwear::contact::kalker::KalkerCoefficients;
@@ -20,10 +23,16 @@ use std::mem::offset_of;
 
 /// Each kernel with the shared records it is compiled with.
 fn shaders() -> Vec<(&'static str, String)> {
-    vec![(
-        "fastsim.wgsl",
-        format!("{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
-    )]
+    vec![
+        (
+            "fastsim.wgsl",
+            format!("{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
+        ),
+        (
+            "creep_forces.wgsl",
+            format!("{CREEP_RECORDS_WGSL}\n{CREEP_WGSL}"),
+        ),
+    ]
 }
 
 fn module(name: &str, source: &str) -> naga::Module {
@@ -69,22 +78,42 @@ macro_rules! fields {
 /// (naga's layout), and both sides have the same fields.
 #[test]
 fn records_match_their_wgsl_structs() {
-    let m = module("fastsim.wgsl", &shaders()[0].1);
+    let kernels = shaders();
+    let fastsim = module("fastsim.wgsl", &kernels[0].1);
+    let creep = module("creep_forces.wgsl", &kernels[1].1);
     let records = [
         (
+            &fastsim,
             "FastsimPatch",
             fields!(FastsimPatch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, speed),
         ),
         (
+            &fastsim,
             "FastsimTotals",
             fields!(FastsimTotals; fx, fy, mz, power, slip_fraction, pad0, pad1, pad2),
         ),
         (
+            &fastsim,
             "FastsimParams",
             fields!(FastsimParams; n_patches, nx, ny, bound, law, pad0, pad1, pad2, hardness, k_low, k_mid, k_high, k_seizure, pad3, pad4, pad5),
         ),
+        (
+            &creep,
+            "CreepPatch",
+            fields!(CreepPatch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, c33),
+        ),
+        (
+            &creep,
+            "CreepOutput",
+            fields!(CreepOutput; fx, fy, mz, slip_fraction),
+        ),
+        (
+            &creep,
+            "CreepParams",
+            fields!(CreepParams; n_patches, method, ka, ks),
+        ),
     ];
-    for (name, (size, rust)) in records {
+    for (m, name, (size, rust)) in records {
         let ty = m
             .types
             .iter()
@@ -283,4 +312,43 @@ fn wear_loop_on_the_gpu_matches_the_cpu() {
         (gpu / cpu - 1.0).abs() < 0.01,
         "gpu {gpu:.0} m vs cpu {cpu:.0} m"
     );
+}
+
+/// The creep-force kernel (f32) against the CPU backend (f64) on the sweep
+/// for Kalker's linear theory, Shen–Hedrick–Elkins, Polach (kA 1 and 0.4,
+/// kS 1 and 0.6) and the root law: forces within 1e-4 of the patch's |F|,
+/// the moment within 1e-4 of |F|·√(ab), the slip share within 1e-4.
+#[test]
+fn creep_kernel_matches_the_cpu() {
+    let Some(gpu) = gpu() else { return };
+    let problems: Vec<_> = sweep().into_iter().map(|p| (p.input, p.kalker)).collect();
+    for method in [
+        CreepMethod::Linear,
+        CreepMethod::ShenHedrickElkins,
+        CreepMethod::Polach(PolachParameters::default()),
+        CreepMethod::Polach(PolachParameters { ka: 0.4, ks: 0.6 }),
+        CreepMethod::RootLaw,
+    ] {
+        let batch = CreepBatch {
+            problems: problems.clone(),
+            method,
+        };
+        let (c, g) = (
+            CpuBackend.creep(&batch).unwrap(),
+            gpu.creep(&batch).unwrap(),
+        );
+        assert_eq!(c.len(), g.len());
+        for (k, ((fc, fg), (input, _))) in c.iter().zip(&g).zip(&problems).enumerate() {
+            let force = fc.fx.hypot(fc.fy).max(1e-3);
+            let arm = (input.a * input.b).sqrt();
+            let close = |x: f64, y: f64, scale: f64| (x - y).abs() <= 1e-4 * scale;
+            assert!(
+                close(fc.fx, fg.fx, force)
+                    && close(fc.fy, fg.fy, force)
+                    && close(fc.mz, fg.mz, force * arm)
+                    && (fc.slip_fraction - fg.slip_fraction).abs() < 1e-4,
+                "{method:?} patch {k}: cpu {fc:?} gpu {fg:?}"
+            );
+        }
+    }
 }

@@ -9,17 +9,18 @@
 //! otherwise the CPU, saying so in one line; `--backend gpu` without an
 //! adapter is an error.
 
+pub mod creep;
 pub mod fastsim;
 pub mod gpu;
 pub mod records;
 
-use crate::contact::creep::{CreepForces, CreepInput};
+use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
 use crate::contact::fastsim::{FastsimParameters, TractionBound};
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
 use crate::wear::law::WearLaw;
 use rayon::prelude::*;
-use records::{FastsimParams, FastsimPatch};
+use records::{CreepParams, FastsimParams, FastsimPatch};
 
 /// One patch's tangential problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,6 +146,51 @@ impl FastsimBatch {
     }
 }
 
+/// A batch of tangential problems for one creep law.
+#[derive(Debug, Clone)]
+pub struct CreepBatch {
+    /// Each problem with its patch's Kalker coefficients.
+    pub problems: Vec<(CreepInput, KalkerCoefficients)>,
+    /// The law.
+    pub method: CreepMethod,
+}
+
+impl CreepBatch {
+    /// The creep-force kernel's dispatch record for `n` patches (an analytic law).
+    pub fn params(&self, n: usize) -> CreepParams {
+        let (method, polach) = match self.method {
+            CreepMethod::Linear => (0, None),
+            CreepMethod::ShenHedrickElkins => (1, None),
+            CreepMethod::Polach(p) => (2, Some(p)),
+            CreepMethod::RootLaw | CreepMethod::Fastsim(_) => (3, None),
+        };
+        let p = polach.unwrap_or_default();
+        CreepParams {
+            n_patches: n as u32,
+            method,
+            ka: p.ka as f32,
+            ks: p.ks as f32,
+        }
+    }
+
+    /// The batch as FASTSIM problems on `grid` (speed 1 m/s, no wear asked for).
+    pub fn as_fastsim(&self, grid: FastsimParameters) -> FastsimBatch {
+        FastsimBatch {
+            problems: self
+                .problems
+                .iter()
+                .map(|&(input, kalker)| FastsimProblem {
+                    input,
+                    kalker,
+                    speed: 1.0,
+                })
+                .collect(),
+            grid,
+            law: WearLaw::Brr,
+        }
+    }
+}
+
 /// What a backend returns for a [`FastsimBatch`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct FastsimOutput {
@@ -164,6 +210,8 @@ pub trait Backend: Send + Sync {
     fn name(&self) -> String;
     /// Solves every patch of `batch`.
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput>;
+    /// The creep forces of every problem of `batch`.
+    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>>;
     /// Whether passes had better solve their wear samples as they run, with
     /// the same function, than gather them into a batch (the CPU: gathering
     /// made the `mountain` wear run 14 % slower).
@@ -208,6 +256,14 @@ impl Backend for CpuBackend {
             strip_power,
             strip_mass,
         })
+    }
+
+    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
+        Ok(batch
+            .problems
+            .par_iter()
+            .map(|(i, k)| creep::creep_forces(i, k, &batch.method))
+            .collect())
     }
 
     fn solves_inline(&self) -> bool {

@@ -103,3 +103,89 @@ pub struct FastsimParams {
     /// Padding.
     pub pad5: f32,
 }
+
+/// The WGSL records shared by the creep-force kernel and the host.
+pub const CREEP_RECORDS_WGSL: &str = include_str!("../../shaders/shared/creep_records.wgsl");
+/// The creep-force kernel (needs [`CREEP_RECORDS_WGSL`] before it).
+pub const CREEP_WGSL: &str = include_str!("../../shaders/creep_forces.wgsl");
+
+/// One Hertzian patch and its creepages (WGSL `CreepPatch`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct CreepPatch {
+    /// Semi-axis in the rolling direction [m].
+    pub a: f32,
+    /// Lateral semi-axis [m].
+    pub b: f32,
+    /// Normal force [N].
+    pub fn_: f32,
+    /// Coefficient of friction [-].
+    pub mu: f32,
+    /// Longitudinal creepage [-].
+    pub cksi: f32,
+    /// Lateral creepage [-].
+    pub ceta: f32,
+    /// Spin creepage [1/m].
+    pub cphi: f32,
+    /// Combined shear modulus [Pa].
+    pub g: f32,
+    /// Kalker's C11 of the patch [-].
+    pub c11: f32,
+    /// Kalker's C22 [-].
+    pub c22: f32,
+    /// Kalker's C23 [-].
+    pub c23: f32,
+    /// Kalker's C33 [-].
+    pub c33: f32,
+}
+
+impl CreepPatch {
+    /// The record of a problem and its Kalker coefficients (f32).
+    pub fn new(
+        i: &crate::contact::creep::CreepInput,
+        k: &crate::contact::kalker::KalkerCoefficients,
+    ) -> Self {
+        Self {
+            a: i.a as f32,
+            b: i.b as f32,
+            fn_: i.fn_ as f32,
+            mu: i.mu as f32,
+            cksi: i.cksi as f32,
+            ceta: i.ceta as f32,
+            cphi: i.cphi as f32,
+            g: i.g as f32,
+            c11: k.c11 as f32,
+            c22: k.c22 as f32,
+            c23: k.c23 as f32,
+            c33: k.c33 as f32,
+        }
+    }
+}
+
+/// Creep forces on the wheel (WGSL `CreepOutput`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct CreepOutput {
+    /// Longitudinal force [N].
+    pub fx: f32,
+    /// Lateral force [N].
+    pub fy: f32,
+    /// Spin moment [N m].
+    pub mz: f32,
+    /// Share of the patch in slip [-].
+    pub slip_fraction: f32,
+}
+
+/// One dispatch of the creep-force kernel (WGSL `CreepParams`, a uniform).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct CreepParams {
+    /// Patches in the dispatch.
+    pub n_patches: u32,
+    /// Law: 0 Kalker linear, 1 Shen–Hedrick–Elkins, 2 Polach, 3 root law (seed 000 eq. 1).
+    pub method: u32,
+    /// Polach's reduction factor in the adhesion area [-].
+    pub ka: f32,
+    /// Polach's reduction factor in the slip area [-].
+    pub ks: f32,
+}

@@ -4,6 +4,7 @@ use super::emit;
 use super::profile::{DEFAULT_SMOOTHING_MM, builtin_rail, builtin_wheel, measured};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
+use railwear::backend::{Backend, BackendChoice, CreepBatch, select};
 use railwear::contact::conicity::{KinematicWheelset, equivalent_conicity};
 use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
 use railwear::contact::fastsim::{FastsimParameters, TractionBound};
@@ -75,6 +76,13 @@ pub enum ContactCommand {
         /// Polach's slip-area reduction factor kS (1 = Polach 1999).
         #[arg(long, default_value_t = 1.0)]
         polach_ks: f64,
+        /// Where the cases are solved: cpu (f64, the reference), gpu (f32
+        /// kernels, for large batches) or auto.
+        #[arg(long, value_enum, default_value = "cpu")]
+        backend: BackendChoice,
+        /// Print the backend (and the GPU adapter) on standard error.
+        #[arg(long)]
+        verbose: bool,
     },
 }
 
@@ -216,17 +224,14 @@ const CREEP_COLUMNS: [(&str, f64); 9] = [
     ("nu", 1.0),
 ];
 
-fn creep(input: &PathBuf, method: CreepMethod) -> anyhow::Result<String> {
+fn creep(input: &PathBuf, method: CreepMethod, backend: &dyn Backend) -> anyhow::Result<String> {
     let text =
         std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
     let file = input.display().to_string();
     let table = Table::parse(&text, &file)?;
     let idx = CREEP_COLUMNS.map(|(name, _)| table.column(name));
     let idx: Vec<usize> = idx.into_iter().collect::<Result<_, _>>()?;
-    let mut out = format!(
-        "{},fx_n,fy_n,mz_nmm,slip_fraction\n",
-        CREEP_COLUMNS.map(|c| c.0).join(",")
-    );
+    let mut problems = Vec::new();
     for row in table.rows() {
         let mut v = [0.0; 9];
         for (k, (&i, (name, scale))) in idx.iter().zip(CREEP_COLUMNS).enumerate() {
@@ -245,7 +250,14 @@ fn creep(input: &PathBuf, method: CreepMethod) -> anyhow::Result<String> {
         };
         case.validate()
             .with_context(|| format!("{file}:{}", row.0))?;
-        let f = method.evaluate(&case);
+        problems.push((case, case.kalker()));
+    }
+    let forces = backend.creep(&CreepBatch { problems, method })?;
+    let mut out = format!(
+        "{},fx_n,fy_n,mz_nmm,slip_fraction\n",
+        CREEP_COLUMNS.map(|c| c.0).join(",")
+    );
+    for (row, f) in table.rows().iter().zip(&forces) {
         let fields: Vec<String> = idx.iter().map(|&i| row.1[i].to_string()).collect();
         out.push_str(&format!(
             "{},{:.6e},{:.6e},{:.6e},{:.6}\n",
@@ -291,6 +303,8 @@ pub fn run(cmd: ContactCommand) -> anyhow::Result<()> {
             bound,
             polach_ka,
             polach_ks,
+            backend,
+            verbose,
         } => {
             anyhow::ensure!(
                 (1..=2000).contains(&nx) && (1..=2000).contains(&ny),
@@ -310,7 +324,11 @@ pub fn run(cmd: ContactCommand) -> anyhow::Result<()> {
                 }),
                 Method::Eq1 => CreepMethod::RootLaw,
             };
-            emit(&creep(&input, method)?, output.as_deref())
+            let backend = select(backend)?;
+            if verbose {
+                eprintln!("backend {}", backend.name());
+            }
+            emit(&creep(&input, method, backend.as_ref())?, output.as_deref())
         }
     }
 }

@@ -3,10 +3,36 @@
 //! adapter's limits (storage-binding size, workgroups per dimension);
 //! every readback goes through [`GpuBackend::download`].
 
+mod creep;
 mod fastsim;
 
-use super::{Backend, FastsimBatch, FastsimOutput};
+use super::{Backend, CreepBatch, FastsimBatch, FastsimOutput};
+use crate::contact::creep::{CreepForces, CreepMethod};
 use crate::error::{Error, Result};
+
+/// Invocations per workgroup of every kernel (their `@workgroup_size`).
+const WORKGROUP: u32 = 64;
+
+/// Compiles `source` and its compute entry point `entry`.
+fn pipeline(device: &wgpu::Device, source: String, entry: &str) -> Result<wgpu::ComputePipeline> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(entry),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(entry),
+        layout: None,
+        module: &module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(Error::Gpu(format!("building the kernel `{entry}`: {e}")));
+    }
+    Ok(pipeline)
+}
 
 /// wgpu's device, queue and the compiled kernels.
 pub struct GpuBackend {
@@ -14,7 +40,8 @@ pub struct GpuBackend {
     queue: wgpu::Queue,
     info: wgpu::AdapterInfo,
     limits: wgpu::Limits,
-    fastsim: fastsim::FastsimKernel,
+    fastsim: wgpu::ComputePipeline,
+    creep: wgpu::ComputePipeline,
 }
 
 impl GpuBackend {
@@ -49,19 +76,92 @@ impl GpuBackend {
             ..Default::default()
         }))
         .map_err(|e| Error::Gpu(format!("no device on the adapter: {e}")))?;
-        let fastsim = fastsim::FastsimKernel::new(&device)?;
         Ok(Some(Self {
+            fastsim: fastsim::pipeline(&device)?,
+            creep: creep::pipeline(&device)?,
             device,
             queue,
             info: adapter.get_info(),
             limits,
-            fastsim,
         }))
     }
 
     /// The adapter's name and graphics API, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)`.
     pub fn adapter(&self) -> String {
         format!("{} ({:?})", self.info.name, self.info.backend)
+    }
+
+    /// Items of `item_bytes` per item (each input and output record) that
+    /// one dispatch may take: every binding within the adapter's
+    /// storage-binding size, the workgroups within its count per dimension.
+    fn per_dispatch(&self, item_bytes: &[usize]) -> usize {
+        let binding = self.limits.max_storage_buffer_binding_size as usize;
+        item_bytes
+            .iter()
+            .map(|b| binding / b.max(&1))
+            .chain([self.limits.max_compute_workgroups_per_dimension as usize * WORKGROUP as usize])
+            .min()
+            .unwrap_or(1)
+            .max(1)
+    }
+
+    /// One dispatch of `pipeline` over `n` items: binding 0 the uniform
+    /// `params`, 1 the records `input`, 2… fresh output buffers of
+    /// `outputs` bytes each; returns the outputs' bytes.
+    fn dispatch(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        params: &[u8],
+        input: &[u8],
+        outputs: &[usize],
+        n: usize,
+    ) -> Result<Vec<Vec<u8>>> {
+        use wgpu::util::DeviceExt;
+        let device = &self.device;
+        let init = |label, contents, usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        let uniform = init("params", params, wgpu::BufferUsages::UNIFORM);
+        let input = init("input", input, wgpu::BufferUsages::STORAGE);
+        let outputs: Vec<(wgpu::Buffer, u64)> = outputs
+            .iter()
+            .map(|&size| {
+                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("output"),
+                    size: size as u64,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                });
+                (buffer, size as u64)
+            })
+            .collect();
+        let entries: Vec<wgpu::BindGroupEntry> = [&uniform, &input]
+            .into_iter()
+            .chain(outputs.iter().map(|o| &o.0))
+            .enumerate()
+            .map(|(k, b)| wgpu::BindGroupEntry {
+                binding: k as u32,
+                resource: b.as_entire_binding(),
+            })
+            .collect();
+        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &entries,
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.dispatch_workgroups((n as u32).div_ceil(WORKGROUP), 1, 1);
+        }
+        let sources: Vec<(&wgpu::Buffer, u64)> = outputs.iter().map(|(b, s)| (b, *s)).collect();
+        self.download(encoder, &sources)
     }
 
     /// Submits `encoder` after copying each `(buffer, bytes)` to a mapped
@@ -121,6 +221,14 @@ impl Backend for GpuBackend {
     }
 
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
-        self.fastsim.run(self, batch)
+        fastsim::run(self, batch)
+    }
+
+    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
+        match batch.method {
+            // FASTSIM's forces come from its own kernel.
+            CreepMethod::Fastsim(grid) => Ok(self.fastsim(&batch.as_fastsim(grid))?.forces),
+            _ => creep::run(self, batch),
+        }
     }
 }
