@@ -3,13 +3,13 @@
 // for the sources) in f32. Its CPU twin is `backend::creep::creep_forces`.
 
 @group(0) @binding(0) var<uniform> params: CreepParams;
-@group(0) @binding(1) var<storage, read> patches: array<CreepPatch>;
+@group(0) @binding(1) var<storage, read> patches: array<Patch>;
 @group(0) @binding(2) var<storage, read_write> forces: array<CreepOutput>;
 
 const PI: f32 = 3.14159265358979;
 
 // Kalker's linear theory: (Fx, Fy, Mz).
-fn linear_forces(p: CreepPatch) -> vec3<f32> {
+fn linear_forces(p: Patch) -> vec3<f32> {
     let ab = p.a * p.b;
     let c = sqrt(ab);
     return vec3<f32>(
@@ -20,7 +20,7 @@ fn linear_forces(p: CreepPatch) -> vec3<f32> {
 }
 
 // Shen, Hedrick & Elkins: the linear resultant saturated by u − u²/3 + u³/27 up to u = 3.
-fn shen_hedrick_elkins(p: CreepPatch) -> CreepOutput {
+fn shen_hedrick_elkins(p: Patch) -> CreepOutput {
     let lin = linear_forces(p);
     let bound = p.mu * p.fn_;
     let f_lin = length(lin.xy);
@@ -39,7 +39,7 @@ fn shen_hedrick_elkins(p: CreepPatch) -> CreepOutput {
 
 // The root law of seed 000, eq. (1): F = F'·[(F'/μN)² + 1]^(−1/2), with the
 // Vermeulen–Johnson slip share at the resulting saturation.
-fn root_law(p: CreepPatch) -> CreepOutput {
+fn root_law(p: Patch) -> CreepOutput {
     let lin = linear_forces(p);
     let bound = p.mu * p.fn_;
     let f_lin = length(lin.xy);
@@ -56,7 +56,7 @@ fn root_law(p: CreepPatch) -> CreepOutput {
 // Polach (1999, reduction factors of 2005): the resultant of longitudinal
 // and lateral creep, plus the spin's lateral force; Mz is the linear
 // moment scaled by the resultant's saturation.
-fn polach(p: CreepPatch) -> CreepOutput {
+fn polach(p: Patch) -> CreepOutput {
     let bound = p.mu * p.fn_;
     let sx = p.cksi;
     let sy = p.ceta;

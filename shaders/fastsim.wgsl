@@ -8,7 +8,7 @@
 // to 1e-7 of itself even where strips differ by orders of magnitude.
 
 @group(0) @binding(0) var<uniform> params: FastsimParams;
-@group(0) @binding(1) var<storage, read> patches: array<FastsimPatch>;
+@group(0) @binding(1) var<storage, read> patches: array<Patch>;
 @group(0) @binding(2) var<storage, read_write> totals: array<FastsimTotals>;
 @group(0) @binding(3) var<storage, read_write> strip_power: array<f32>;
 @group(0) @binding(4) var<storage, read_write> strip_mass: array<f32>;
@@ -59,7 +59,7 @@ fn patch_mass_rate(t_gamma: f32) -> f32 {
 }
 
 // Kalker's weighted flexibility L [m/Pa]; 0 when all creepages vanish.
-fn flexibility(p: FastsimPatch) -> f32 {
+fn flexibility(p: Patch) -> f32 {
     let sq = sqrt(p.a * p.b);
     let l1 = 8.0 * p.a / (3.0 * p.g * p.c11);
     let l2 = 8.0 * p.a / (3.0 * p.g * p.c22);
@@ -72,14 +72,14 @@ fn flexibility(p: FastsimPatch) -> f32 {
 }
 
 // Half-length of strip j [m].
-fn strip_half(p: FastsimPatch, j: u32, dy: f32) -> f32 {
+fn strip_half(p: Patch, j: u32, dy: f32) -> f32 {
     let y = -p.b + (f32(j) + 0.5) * dy;
     return p.a * sqrt(max(1.0 - (y / p.b) * (y / p.b), 0.0));
 }
 
 // The integral of the bound's shape over the discrete patch [m²], so that
 // the discrete pressure carries exactly N.
-fn shape_integral(p: FastsimPatch, nx: u32, ny: u32, dy: f32) -> f32 {
+fn shape_integral(p: Patch, nx: u32, ny: u32, dy: f32) -> f32 {
     var sum = 0.0;
     for (var j = 0u; j < ny; j++) {
         let h = strip_half(p, j, dy);

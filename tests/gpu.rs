@@ -8,8 +8,8 @@
 
 use railwear::backend::gpu::GpuBackend;
 use railwear::backend::records::{
-    CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, CreepParams, CreepPatch, FASTSIM_RECORDS_WGSL,
-    FASTSIM_WGSL, FastsimParams, FastsimPatch, FastsimTotals,
+    CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, CreepParams, FASTSIM_RECORDS_WGSL, FASTSIM_WGSL,
+    FastsimParams, FastsimTotals, PATCH_WGSL, Patch,
 };
 use railwear::backend::{
     Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput, FastsimProblem,
@@ -26,11 +26,11 @@ fn shaders() -> Vec<(&'static str, String)> {
     vec![
         (
             "fastsim.wgsl",
-            format!("{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
+            format!("{PATCH_WGSL}\n{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
         ),
         (
             "creep_forces.wgsl",
-            format!("{CREEP_RECORDS_WGSL}\n{CREEP_WGSL}"),
+            format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_WGSL}"),
         ),
     ]
 }
@@ -84,8 +84,8 @@ fn records_match_their_wgsl_structs() {
     let records = [
         (
             &fastsim,
-            "FastsimPatch",
-            fields!(FastsimPatch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, speed),
+            "Patch",
+            fields!(Patch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, c33, speed, pad0, pad1, pad2),
         ),
         (
             &fastsim,
@@ -99,8 +99,8 @@ fn records_match_their_wgsl_structs() {
         ),
         (
             &creep,
-            "CreepPatch",
-            fields!(CreepPatch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, c33),
+            "Patch",
+            fields!(Patch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, c33, speed, pad0, pad1, pad2),
         ),
         (
             &creep,

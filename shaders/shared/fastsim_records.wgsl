@@ -1,21 +1,5 @@
-// Records shared by the FASTSIM kernel and the host (src/backend/records.rs
+// Records of the FASTSIM kernel (with shared/patch.wgsl), shared with the host (src/backend/records.rs
 // mirrors each one field by field; tests/gpu.rs checks the layout).
-
-// One Hertzian patch and its tangential problem (SI units, f32).
-struct FastsimPatch {
-    a: f32,      // semi-axis in the rolling direction [m]
-    b: f32,      // lateral semi-axis [m]
-    fn_: f32,    // normal force [N]
-    mu: f32,     // coefficient of friction [-]
-    cksi: f32,   // longitudinal creepage [-]
-    ceta: f32,   // lateral creepage [-]
-    cphi: f32,   // spin creepage [1/m]
-    g: f32,      // combined shear modulus [Pa]
-    c11: f32,    // Kalker's coefficients of the patch [-]
-    c22: f32,
-    c23: f32,
-    speed: f32,  // rolling speed [m/s]
-}
 
 // What the kernel returns per patch.
 struct FastsimTotals {

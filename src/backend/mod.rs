@@ -20,7 +20,7 @@ use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
 use crate::wear::law::WearLaw;
 use rayon::prelude::*;
-use records::{CreepParams, FastsimParams, FastsimPatch};
+use records::{CreepParams, FastsimParams, Patch};
 
 /// One patch's tangential problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,22 +35,8 @@ pub struct FastsimProblem {
 
 impl FastsimProblem {
     /// The problem as the GPU record (f32).
-    pub fn record(&self) -> FastsimPatch {
-        let (i, k) = (&self.input, &self.kalker);
-        FastsimPatch {
-            a: i.a as f32,
-            b: i.b as f32,
-            fn_: i.fn_ as f32,
-            mu: i.mu as f32,
-            cksi: i.cksi as f32,
-            ceta: i.ceta as f32,
-            cphi: i.cphi as f32,
-            g: i.g as f32,
-            c11: k.c11 as f32,
-            c22: k.c22 as f32,
-            c23: k.c23 as f32,
-            speed: self.speed as f32,
-        }
+    pub fn record(&self) -> Patch {
+        Patch::new(&self.input, &self.kalker, self.speed)
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::GpuBackend;
 use crate::backend::CreepBatch;
-use crate::backend::records::{CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, CreepPatch};
+use crate::backend::records::{CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, PATCH_WGSL, Patch};
 use crate::contact::creep::CreepForces;
 use crate::error::Result;
 
@@ -11,17 +11,17 @@ use crate::error::Result;
 pub(super) fn pipeline(device: &wgpu::Device) -> Result<wgpu::ComputePipeline> {
     super::pipeline(
         device,
-        format!("{CREEP_RECORDS_WGSL}\n{CREEP_WGSL}"),
+        format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_WGSL}"),
         "creep_forces",
     )
 }
 
 /// Solves `batch` (an analytic law) in dispatches that fit the adapter's limits.
 pub(super) fn run(gpu: &GpuBackend, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
-    let per_dispatch = gpu.per_dispatch(&[size_of::<CreepPatch>(), size_of::<CreepOutput>()]);
+    let per_dispatch = gpu.per_dispatch(&[size_of::<Patch>(), size_of::<CreepOutput>()]);
     let mut out = Vec::with_capacity(batch.problems.len());
     for chunk in batch.problems.chunks(per_dispatch) {
-        let records: Vec<CreepPatch> = chunk.iter().map(|(i, k)| CreepPatch::new(i, k)).collect();
+        let records: Vec<Patch> = chunk.iter().map(|(i, k)| Patch::new(i, k, 1.0)).collect();
         let m = records.len();
         let bytes = gpu.dispatch(
             &gpu.creep,

@@ -2,7 +2,9 @@
 //! invocation per patch.
 
 use super::GpuBackend;
-use crate::backend::records::{FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimPatch, FastsimTotals};
+use crate::backend::records::{
+    FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimTotals, PATCH_WGSL, Patch,
+};
 use crate::backend::{FastsimBatch, FastsimOutput};
 use crate::contact::creep::CreepForces;
 use crate::error::Result;
@@ -11,7 +13,7 @@ use crate::error::Result;
 pub(super) fn pipeline(device: &wgpu::Device) -> Result<wgpu::ComputePipeline> {
     super::pipeline(
         device,
-        format!("{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
+        format!("{PATCH_WGSL}\n{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
         "fastsim_strips",
     )
 }
@@ -20,11 +22,8 @@ pub(super) fn pipeline(device: &wgpu::Device) -> Result<wgpu::ComputePipeline> {
 pub(super) fn run(gpu: &GpuBackend, batch: &FastsimBatch) -> Result<FastsimOutput> {
     let ny = batch.params(0).ny as usize;
     let strip_bytes = ny * size_of::<f32>();
-    let per_dispatch = gpu.per_dispatch(&[
-        size_of::<FastsimPatch>(),
-        size_of::<FastsimTotals>(),
-        strip_bytes,
-    ]);
+    let per_dispatch =
+        gpu.per_dispatch(&[size_of::<Patch>(), size_of::<FastsimTotals>(), strip_bytes]);
     let n = batch.problems.len();
     let mut out = FastsimOutput {
         forces: Vec::with_capacity(n),
@@ -33,7 +32,7 @@ pub(super) fn run(gpu: &GpuBackend, batch: &FastsimBatch) -> Result<FastsimOutpu
         strip_mass: Vec::with_capacity(n * ny),
     };
     for chunk in batch.problems.chunks(per_dispatch) {
-        let records: Vec<FastsimPatch> = chunk.iter().map(|p| p.record()).collect();
+        let records: Vec<Patch> = chunk.iter().map(|p| p.record()).collect();
         let m = records.len();
         let bytes = gpu.dispatch(
             &gpu.fastsim,
