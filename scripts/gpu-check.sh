@@ -6,8 +6,11 @@
 # the directory given as the first argument.
 #
 # Without a Vulkan loader on the machine, bring Debian's packages in `.gl/`
-# (see the device README): they are unpacked here first. The dependencies
-# must be vendored or already in ~/.cargo (the build runs offline).
+# (see the device README): they are unpacked here first. With cargo and the
+# dependencies in ~/.cargo it builds offline; without cargo it runs the
+# binaries already built elsewhere (`cargo build --release && cargo test
+# --release --test gpu --no-run`, then bring `target/release/railwear` and
+# `target/release/deps/gpu-*`).
 set -euo pipefail
 out="${1:?usage: scripts/gpu-check.sh OUTPUT_DIR}"
 mkdir -p "$out"
@@ -27,8 +30,14 @@ export RAILWEAR_REQUIRE_GPU=1
 
 { nvidia-smi -L || true; } > "$out/machine.txt" 2>&1
 nproc >> "$out/machine.txt"
-cargo build --release --offline 2>&1 | tail -3 > "$out/build.txt"
-cargo test --release --offline --test gpu -- --nocapture > "$out/gpu-tests.txt" 2>&1
+if command -v cargo >/dev/null; then
+    cargo build --release --offline 2>&1 | tail -3 > "$out/build.txt"
+    cargo test --release --offline --test gpu -- --nocapture > "$out/gpu-tests.txt" 2>&1
+else
+    echo "no cargo: the binaries brought along" > "$out/build.txt"
+    tests=$(ls -t target/release/deps/gpu-* | grep -v '\.d$' | head -1)
+    "$tests" --nocapture > "$out/gpu-tests.txt" 2>&1
+fi
 bin=target/release/railwear
 for n in 1000 10000 50000 1000000; do
     "$bin" bench --workload fastsim --backend both --patches "$n"
