@@ -15,6 +15,7 @@ set -euo pipefail
 out="${1:?usage: scripts/gpu-check.sh OUTPUT_DIR}"
 mkdir -p "$out"
 cd "$(dirname "$0")/.."
+export PATH="$PATH:/sbin:/usr/sbin"
 
 if ! ldconfig -p | grep -q libvulkan.so.1 && ls .gl/*.deb >/dev/null 2>&1; then
     for f in .gl/*.deb; do dpkg -x "$f" /; done

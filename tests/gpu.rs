@@ -43,7 +43,13 @@ fn module(name: &str, source: &str) -> naga::Module {
 /// Every `.wgsl` under `shaders/` is covered by `shaders()`, and each parses and validates.
 #[test]
 fn shaders_parse_and_validate() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
+    // The checkout it was built in, or the current directory (a test
+    // binary brought to another machine, run from the repository root).
+    let dir = [env!("CARGO_MANIFEST_DIR"), "."]
+        .map(|d| std::path::Path::new(d).join("shaders"))
+        .into_iter()
+        .find(|p| p.is_dir())
+        .expect("the shaders/ folder");
     let kernels: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
