@@ -1,13 +1,16 @@
 //! Backends: where batches of contact problems are solved. [`CpuBackend`]
 //! (rayon, f64 — the reference) and [`gpu::GpuBackend`] (wgpu compute
 //! shaders, f32) implement one trait, [`Backend`], and are tested against
-//! each other on the same batch (`tests/gpu.rs`). Today the batch is one
-//! of FASTSIM patches (the wear samples' kernel, 40–60 % of a pass's
-//! time); the pass integration moves behind the same trait next.
+//! each other on the same batch (`tests/gpu.rs`). Today a batch is one of
+//! FASTSIM patches with a wear law (the wear samples, 40–60 % of a pass's
+//! time) or of patches for a saturated creep law; the pass integration
+//! moves behind the same trait next. Each kernel has a CPU twin of its
+//! name here (`fastsim::fastsim_strips`, `creep::creep_forces`).
 //!
-//! `--backend auto` takes a GPU adapter when one with compute exists and
-//! otherwise the CPU, saying so in one line; `--backend gpu` without an
-//! adapter is an error.
+//! `--backend auto` takes a hardware GPU adapter when one with compute
+//! exists and otherwise the CPU, saying so in one line; `--backend gpu`
+//! takes any adapter (Mesa's software llvmpipe too) and is an error
+//! without one.
 
 pub mod creep;
 pub mod fastsim;
