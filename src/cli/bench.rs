@@ -81,32 +81,29 @@ fn fastsim(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     );
     let batch = FastsimBatch::typical(args.patches, 1)?;
     println!("workload fastsim 20x20, {} patches", args.patches);
+    // Solves the batch on one backend, prints its time and rate, returns the rate.
+    let timed = |name: String, solve: &dyn Fn() -> railwear::error::Result<()>| {
+        let start = Instant::now();
+        solve()?;
+        let s = start.elapsed().as_secs_f64();
+        let rate = args.patches as f64 / s;
+        println!("backend {name}: {s:.3} s, patches_per_s {rate:.4e}");
+        anyhow::Ok(rate)
+    };
     let mut rates = [None, None];
     if args.backend != Backend::Gpu {
-        let start = Instant::now();
-        pool.install(|| CpuBackend.fastsim(&batch))?;
-        let s = start.elapsed().as_secs_f64();
-        println!(
-            "backend cpu (rayon, {} threads): {s:.3} s, patches_per_s {:.4e}",
-            pool.current_num_threads(),
-            args.patches as f64 / s
-        );
-        rates[0] = Some(args.patches as f64 / s);
+        let name = format!("cpu (rayon, {} threads)", pool.current_num_threads());
+        rates[0] = Some(timed(name, &|| {
+            pool.install(|| CpuBackend.fastsim(&batch).map(drop))
+        })?);
     }
     if args.backend != Backend::Cpu {
         let gpu = GpuBackend::new()?
             .ok_or_else(|| anyhow::anyhow!("--backend gpu: no GPU adapter with compute found"))?;
         // The first dispatch compiles the pipeline's machine code on some drivers: not timed.
         gpu.fastsim(&FastsimBatch::typical(64, 2)?)?;
-        let start = Instant::now();
-        gpu.fastsim(&batch)?;
-        let s = start.elapsed().as_secs_f64();
-        println!(
-            "backend gpu ({}): {s:.3} s including upload and readback, patches_per_s {:.4e}",
-            gpu.adapter(),
-            args.patches as f64 / s
-        );
-        rates[1] = Some(args.patches as f64 / s);
+        let name = format!("gpu ({}, including upload and readback)", gpu.adapter());
+        rates[1] = Some(timed(name, &|| gpu.fastsim(&batch).map(drop))?);
     }
     if let [Some(cpu), Some(gpu)] = rates {
         println!("gpu_over_cpu {:.3}", gpu / cpu);
