@@ -8,8 +8,10 @@
 
 use railwear::backend::gpu::GpuBackend;
 use railwear::backend::records::{
-    CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, CreepParams, FASTSIM_RECORDS_WGSL, FASTSIM_WGSL,
-    FastsimParams, FastsimTotals, PATCH_WGSL, Patch,
+    AxleTotals, CREEP_LAWS_WGSL, CREEP_RECORDS_WGSL, CREEP_WGSL, ContactPatchRow, CreepOutput,
+    CreepParams, FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimParams, FastsimTotals,
+    PASS_RECORDS_WGSL, PASS_WGSL, PATCH_WGSL, PassBatchParams, PassBody, PassConnection, PassJob,
+    PassProgress, Patch, TrackSegment, WearRecord, WheelProgress,
 };
 use railwear::backend::{
     Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput, FastsimProblem,
@@ -30,7 +32,13 @@ fn shaders() -> Vec<(&'static str, String)> {
         ),
         (
             "creep_forces.wgsl",
-            format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_WGSL}"),
+            format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_LAWS_WGSL}\n{CREEP_WGSL}"),
+        ),
+        (
+            "integrate_pass.wgsl",
+            format!(
+                "{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_LAWS_WGSL}\n{PASS_RECORDS_WGSL}\n{PASS_WGSL}"
+            ),
         ),
     ]
 }
@@ -87,6 +95,7 @@ fn records_match_their_wgsl_structs() {
     let kernels = shaders();
     let fastsim = module("fastsim.wgsl", &kernels[0].1);
     let creep = module("creep_forces.wgsl", &kernels[1].1);
+    let pass = module("integrate_pass.wgsl", &kernels[2].1);
     let records = [
         (
             &fastsim,
@@ -117,6 +126,73 @@ fn records_match_their_wgsl_structs() {
             &creep,
             "CreepParams",
             fields!(CreepParams; n_patches, method, ka, ks),
+        ),
+        (
+            &pass,
+            "PassBody",
+            fields!(PassBody; mass, yaw_inertia, x, guided, wheelset, pad0, pad1, pad2),
+        ),
+        (
+            &pass,
+            "PassConnection",
+            fields!(PassConnection; parent, child, ky, cy, k_yaw, c_yaw, pad0, pad1),
+        ),
+        (
+            &pass,
+            "PassJob",
+            fields!(PassJob; bodies, connections, n_bodies, n_connections, n_wheelsets, n_steps,
+                segment_offset, n_segments, alignment_offset, n_alignment, row_offset, n_rows,
+                wear_offset, wear_capacity, window_offset, window_steps, creep_method,
+                friction_switch, joints, joints_staggered, pad0, pad1, speed, time_step, s0,
+                wear_interval, mu_tread, mu_flange, ka, ks, static_load, sprung_share, cg_height,
+                primary_kz, nominal_radius, shear_modulus, poisson, alignment_step, table_y0,
+                table_step, climb_left, climb_right, nadal_limit, axle_load, initial_shift, pad2,
+                joint_spacing, joint_vertical_depth, joint_vertical_length, joint_lateral_depth,
+                joint_lateral_length, pad3, pad4, pad5),
+        ),
+        (
+            &pass,
+            "TrackSegment",
+            fields!(TrackSegment; start, length, curvature0, curvature1, cant0, cant1, widening0,
+                widening1, top_of_rail_mu, gauge_face_mu, pad0, pad1),
+        ),
+        (
+            &pass,
+            "ContactPatchRow",
+            fields!(ContactPatchRow; present, y_wheel, y_rail, y_track, contact_angle,
+                rolling_radius, gap, a1, b1, approach1, c11, c22, c23, c33, pad0, pad1),
+        ),
+        (
+            &pass,
+            "WheelProgress",
+            fields!(WheelProgress; distance, q_sum, y_sum, yq_sum, cksi_sum, ceta_sum, cphi_sum,
+                t_gamma_sum, t_gamma_flange_sum, arc_distance, arc_t_gamma_sum,
+                arc_t_gamma_no_spin_sum, flange_distance, window_sum, window_count, q_max, q_min,
+                y_max, yq_max, yq_mean_max, normal_max, t_gamma_max),
+        ),
+        (
+            &pass,
+            "AxleTotals",
+            fields!(AxleTotals; sum_y_max, attack_max, lateral_max, pad0),
+        ),
+        (
+            &pass,
+            "PassProgress",
+            fields!(PassProgress; state, wheels, axles, step, samples, evaluations, wear_records,
+                derailment, derail_wheelset, derail_side, done, derail_s, derail_value,
+                derail_limit, pad0),
+        ),
+        (
+            &pass,
+            "WearRecord",
+            fields!(WearRecord; problem, s, wheelset, side, patch_index, y_wheel, y_rail,
+                contact_angle, rolling_radius, weight, second_y_wheel, second_y_rail,
+                second_contact_angle, second_rolling_radius, approach, t_gamma, pad0),
+        ),
+        (
+            &pass,
+            "PassBatchParams",
+            fields!(PassBatchParams; n_passes, steps_per_dispatch, pad0, pad1),
         ),
     ];
     for (m, name, (size, rust)) in records {
@@ -357,4 +433,151 @@ fn creep_kernel_matches_the_cpu() {
             );
         }
     }
+}
+
+/// The pass kernel (f32) against the CPU backend (f64) on one batch: the
+/// standard pass (two-axle wagon, R 300 m, welded rail with medium
+/// irregularities, SHE) and a loaded Y25 bogie wagon (7 bodies, 4
+/// wheelsets) through R 250 m on jointed track (joints 4 mm down and 2 mm
+/// out) with Polach's law and seed 001's friction switch. Per wheel the
+/// wear number, largest Y/Q, its 2 m mean and the flange contact share, per
+/// wheelset the largest lateral displacement and |ΣY|, each within 1e-3 of
+/// itself, and the wear samples' worn mass (each backend solving its own
+/// FASTSIM) binned by 1 mm of wheel profile within 1e-3 of the wheel's
+/// peak bin. f32 resolves the state (~mm) to 1e-7 m and the kernel sums in
+/// two levels; the summaries agree to ~1e-4, the bins to ~5e-4 (a sample
+/// lands one step later where f32 puts s 1e-5 m off). Two GPU runs are
+/// bit-identical. (The swing-bolster Y25 is no test case: its bogies' yaw
+/// is restrained by 144 N m s/rad of damping only, and a 1e-7 m kick moves
+/// its trailing wheelsets' |ΣY| by 5 % on the CPU alone.)
+#[test]
+fn pass_kernel_matches_the_cpu() {
+    use railwear::backend::{PassBatch, solve_wear_samples};
+    use railwear::contact::friction::Friction;
+    use railwear::pass::standard::StandardPass;
+    use railwear::pass::{PassParameters, PassResult, PassSetup};
+    use railwear::track::{Direction, JointDips, Layout};
+    use railwear::vehicle::Vehicle;
+    let Some(gpu) = gpu() else { return };
+    let standard = StandardPass::new().unwrap();
+    let wagon = standard.setup().unwrap();
+    let mut wagon_params = standard.params;
+    wagon_params.defer_wear = true;
+    let bogie = Vehicle::built_in("y25-no-swing-bolster-loaded").unwrap();
+    let curve = Layout::curve(250.0, 0.08, 60.0, 20.0, 30.0, Direction::Left).unwrap();
+    let bogie_setup = PassSetup::new(&bogie, &curve, &standard.track).unwrap();
+    let mut bogie_params = PassParameters::new(
+        50.0 / 3.6,
+        Friction::new(0.35, 0.25).unwrap().switched_by_shift(),
+    );
+    bogie_params.creep = CreepMethod::Polach(PolachParameters { ka: 0.6, ks: 0.8 });
+    bogie_params.joints = Some(JointDips::seed000(4e-3, 2e-3).unwrap());
+    bogie_params.defer_wear = true;
+    let batch = PassBatch {
+        passes: vec![(&wagon, wagon_params), (&bogie_setup, bogie_params)],
+    };
+    let solved = |backend: &dyn Backend| -> Vec<PassResult> {
+        let mut r = backend.passes(&batch).unwrap();
+        solve_wear_samples(
+            backend,
+            &mut r,
+            wagon_params.wear_grid,
+            wagon_params.wear_law,
+        )
+        .unwrap();
+        r
+    };
+    let (cpu, on_gpu) = (solved(&CpuBackend), solved(&gpu));
+    let failures = std::cell::RefCell::new(Vec::new());
+    let worst = std::cell::Cell::new(0.0f64);
+    let close = |what: &str, c: f64, g: f64, scale: f64| {
+        let d = (g - c).abs() / scale.max(f64::MIN_POSITIVE);
+        worst.set(worst.get().max(d));
+        if d > 1e-3 {
+            failures
+                .borrow_mut()
+                .push(format!("{what}: gpu {g} vs cpu {c}"));
+        }
+    };
+    for (c, g) in cpu.iter().zip(&on_gpu) {
+        let (sc, sg) = (c.summary(), g.summary());
+        assert_eq!(sc.derailment, sg.derailment, "{:?}", sg.derailment_reason);
+        close("distance", sc.distance_m, sg.distance_m, sc.distance_m);
+        for (wc, wg) in sc.wheels.iter().zip(&sg.wheels) {
+            let wheel = format!("{} wheelset {} {}", sc.vehicle, wc.wheelset, wc.side);
+            let each = |what: &str, f: fn(&railwear::pass::results::WheelReport) -> f64| {
+                close(&format!("{wheel}: {what}"), f(wc), f(wg), f(wc).abs());
+            };
+            each("wear number", |w| w.wear_number_j_per_m);
+            each("Y/Q max", |w| w.y_over_q_max);
+            each("Y/Q 2 m", |w| w.y_over_q_2m_max);
+            let f = wc.flange_contact_share;
+            close(
+                &format!("{wheel}: flange share"),
+                f,
+                wg.flange_contact_share,
+                1.0,
+            );
+        }
+        for (ac, ag) in sc.axles.iter().zip(&sg.axles) {
+            let axle = format!("{} wheelset {}", sc.vehicle, ac.wheelset);
+            let each = |what: &str, f: fn(&railwear::pass::results::AxleReport) -> f64| {
+                close(&format!("{axle}: {what}"), f(ac), f(ag), f(ac).abs());
+            };
+            each("lateral", |a| a.lateral_displacement_max_mm);
+            each("ΣY", |a| a.sum_y_max_kn);
+        }
+        // Worn mass per wheel and 1 mm of wheel profile [kg/m].
+        type Bins = std::collections::BTreeMap<(usize, usize, i64), f64>;
+        let bins = |r: &PassResult| {
+            let mut b = Bins::new();
+            for s in &r.wear_samples {
+                let key = (
+                    s.wheelset,
+                    s.side as usize,
+                    (s.y_wheel * 1e3).floor() as i64,
+                );
+                *b.entry(key).or_insert(0.0) += s.strip_mass.iter().sum::<f64>();
+            }
+            b
+        };
+        let (bc, bg) = (bins(c), bins(g));
+        for key in bc.keys().chain(bg.keys()) {
+            let wheel_peak = bc
+                .iter()
+                .filter(|(k, _)| (k.0, k.1) == (key.0, key.1))
+                .fold(0.0f64, |a, (_, &v)| a.max(v));
+            let (vc, vg) = (
+                bc.get(key).copied().unwrap_or(0.0),
+                bg.get(key).copied().unwrap_or(0.0),
+            );
+            close(
+                &format!("{} wear at {key:?}", sc.vehicle),
+                vc,
+                vg,
+                wheel_peak,
+            );
+        }
+    }
+    assert!(failures.borrow().is_empty(), "{:#?}", failures.borrow());
+    eprintln!(
+        "largest GPU–CPU difference: {:.1e} of its scale",
+        worst.get()
+    );
+    let again = gpu.passes(&batch).unwrap();
+    let key = |r: &[PassResult]| -> Vec<String> {
+        r.iter()
+            .map(|p| {
+                let samples: Vec<u64> = p
+                    .wear_samples
+                    .iter()
+                    .flat_map(|s| [s.s, s.y_wheel, s.problem.input.fn_, s.problem.input.cksi])
+                    .map(f64::to_bits)
+                    .collect();
+                format!("{:?} {samples:?}", p.summary())
+            })
+            .collect()
+    };
+    let first = gpu.passes(&batch).unwrap();
+    assert_eq!(key(&first), key(&again), "two GPU runs differ");
 }

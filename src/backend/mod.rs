@@ -1,11 +1,12 @@
 //! Backends: where batches of contact problems are solved. [`CpuBackend`]
 //! (rayon, f64 — the reference) and [`gpu::GpuBackend`] (wgpu compute
 //! shaders, f32) implement one trait, [`Backend`], and are tested against
-//! each other on the same batch (`tests/gpu.rs`). Today a batch is one of
-//! FASTSIM patches with a wear law (the wear samples, 40–60 % of a pass's
-//! time) or of patches for a saturated creep law; the pass integration
-//! moves behind the same trait next. Each kernel has a CPU twin of its
-//! name here (`fastsim::fastsim_strips`, `creep::creep_forces`).
+//! each other on the same batch (`tests/gpu.rs`). A batch is one of
+//! passes (vehicles through track sections: their statistics and wear
+//! samples), of FASTSIM patches with a wear law (the wear samples, 40–60 %
+//! of a pass's time on the CPU) or of patches for a saturated creep law.
+//! Each kernel has a CPU twin of its name: `pass::PassSetup::run` for
+//! `integrate_pass`, here `fastsim::fastsim_strips` and `creep::creep_forces`.
 //!
 //! `--backend auto` takes a hardware GPU adapter when one with compute
 //! exists and otherwise the CPU, saying so in one line; `--backend gpu`
@@ -21,6 +22,7 @@ use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
 use crate::contact::fastsim::{FastsimParameters, TractionBound};
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
+use crate::pass::{PassParameters, PassResult, PassSetup};
 use crate::wear::law::WearLaw;
 use rayon::prelude::*;
 use records::{CreepParams, FastsimParams, Patch};
@@ -193,10 +195,21 @@ pub struct FastsimOutput {
     pub strip_mass: Vec<f64>,
 }
 
+/// A batch of passes: each a vehicle on a track section with the contact
+/// model of its wheels (a [`PassSetup`]; several passes may share one),
+/// and the pass's parameters (speed, friction, creep law, wear sampling).
+pub struct PassBatch<'s, 'a> {
+    /// The passes, in the order of the results.
+    pub passes: Vec<(&'s PassSetup<'a>, PassParameters)>,
+}
+
 /// A place where batches are solved.
 pub trait Backend: Send + Sync {
     /// The backend and, for a GPU, its adapter and graphics API.
     fn name(&self) -> String;
+    /// Runs every pass of `batch`: per pass its summary statistics and its
+    /// wear samples (their strips empty where the pass defers its wear).
+    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>>;
     /// Solves every patch of `batch`.
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput>;
     /// The creep forces of every problem of `batch`.
@@ -216,6 +229,14 @@ pub struct CpuBackend;
 impl Backend for CpuBackend {
     fn name(&self) -> String {
         format!("cpu ({} threads)", rayon::current_num_threads())
+    }
+
+    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
+        batch
+            .passes
+            .par_iter()
+            .map(|(setup, params)| setup.run(params))
+            .collect()
     }
 
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
@@ -264,14 +285,14 @@ impl Backend for CpuBackend {
 /// strips, see [`crate::pass::PassParameters::defer_wear`]) on `backend` in
 /// one batch, with FASTSIM grid `grid` and wear law `law`, and fills their
 /// strips (scaled by each sample's weight).
-pub fn solve_wear_samples(
+pub fn solve_wear_samples<'r>(
     backend: &dyn Backend,
-    results: &mut [crate::pass::results::PassResult],
+    results: impl IntoIterator<Item = &'r mut PassResult>,
     grid: FastsimParameters,
     law: WearLaw,
 ) -> Result<()> {
     let mut samples: Vec<&mut crate::pass::results::WearSample> = results
-        .iter_mut()
+        .into_iter()
         .flat_map(|r| r.wear_samples.iter_mut())
         .filter(|s| s.strip_power.is_empty())
         .collect();

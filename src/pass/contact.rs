@@ -118,6 +118,11 @@ impl ContactModel {
         })
     }
 
+    /// The first shift [m], the step [m] and the rows (left, right wheel) of the table.
+    pub(crate) fn rows(&self) -> (f64, f64, &[[WheelGeometry; 2]]) {
+        (self.y0, self.step, &self.rows)
+    }
+
     /// Largest tabulated shift magnitude [m].
     pub fn range(&self) -> (f64, f64) {
         (self.y0, self.y0 + self.step * (self.rows.len() - 1) as f64)

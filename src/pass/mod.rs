@@ -123,15 +123,15 @@ const CLIMB_ANGLE_DROP: f64 = 0.2618;
 
 /// A vehicle on a track section, ready to run passes at various speeds and frictions.
 pub struct PassSetup<'a> {
-    vehicle: &'a Vehicle,
-    layout: &'a Layout,
-    contact: ContactModel,
+    pub(crate) vehicle: &'a Vehicle,
+    pub(crate) layout: &'a Layout,
+    pub(crate) contact: ContactModel,
     /// Shift towards each wheel's rail (left, right) beyond which its flange has climbed [m].
-    climb_shift: [f64; 2],
+    pub(crate) climb_shift: [f64; 2],
     /// Nominal rolling radius: the wheelsets spin at V / r0 [m].
-    nominal_radius: f64,
+    pub(crate) nominal_radius: f64,
     /// Random alignment of the rails, if any.
-    alignment: Option<RandomAlignment>,
+    pub(crate) alignment: Option<RandomAlignment>,
 }
 
 /// The contact model of one wheelset on one track, built once and shared
@@ -263,9 +263,9 @@ impl<'a> PassSetup<'a> {
         Ok(self)
     }
 
-    /// Runs one pass; the vehicle starts at rest laterally with its last
-    /// wheelset at the start of the layout and stops when its first wheelset reaches the end.
-    pub fn run(&self, params: &PassParameters) -> Result<PassResult> {
+    /// Checks `params` against this setup and fixes the pass's time step,
+    /// start and number of steps (every backend integrates this plan).
+    pub fn plan(&self, params: &PassParameters) -> Result<PassPlan> {
         check_range(
             "speed [m/s]",
             params.speed,
@@ -292,7 +292,7 @@ impl<'a> PassSetup<'a> {
             }
         }
         let model = Model::new(self, params);
-        let dt = match params.time_step {
+        let time_step = match params.time_step {
             Some(dt) => check_range("time step [s]", dt, 1e-6, 0.01, "1 µs to 10 ms")?,
             None => model.stable_step(),
         };
@@ -305,7 +305,7 @@ impl<'a> PassSetup<'a> {
             .fold(f64::NEG_INFINITY, f64::max);
         let s0 = -x_min;
         let s_end = self.layout.length() - x_max;
-        let n_steps = ((s_end - s0) / (params.speed * dt)).ceil().max(1.0) as usize;
+        let n_steps = ((s_end - s0) / (params.speed * time_step)).ceil().max(1.0) as usize;
         if n_steps > MAX_STEPS {
             return Err(crate::Error::Parameter {
                 name: "speed [m/s]",
@@ -320,6 +320,22 @@ impl<'a> PassSetup<'a> {
             0.01,
             "within ±10 mm",
         )?;
+        Ok(PassPlan {
+            time_step,
+            s0,
+            n_steps,
+            static_load: model.static_load,
+            sprung_share: model.sprung_share,
+        })
+    }
+
+    /// Runs one pass; the vehicle starts at rest laterally with its last
+    /// wheelset at the start of the layout and stops when its first wheelset reaches the end.
+    pub fn run(&self, params: &PassParameters) -> Result<PassResult> {
+        let plan = self.plan(params)?;
+        let model = Model::new(self, params);
+        let (dt, s0, n_steps) = (plan.time_step, plan.s0, plan.n_steps);
+        let v = self.vehicle;
         let mut state = vec![0.0; 4 * v.bodies.len()];
         for (i, body) in v.bodies.iter().enumerate() {
             if !body.guided {
@@ -371,9 +387,7 @@ impl<'a> PassSetup<'a> {
                 state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
             if state.iter().any(|q| !q.is_finite()) {
-                return Err(crate::Error::Simulation(format!(
-                    "the motion diverged at s = {s:.2} m (time step {dt:.2e} s too large?)"
-                )));
+                return Err(diverged(s, dt));
             }
             // Beyond the contact table the wheel has left the rail: report, stop.
             if wheels
@@ -382,10 +396,7 @@ impl<'a> PassSetup<'a> {
                 .flatten()
                 .any(|w| w.shift.abs() >= TABLE_RANGE)
             {
-                result.derailed(format!(
-                    "a wheelset left the rail (relative shift beyond {:.0} mm) at s = {s:.1} m",
-                    TABLE_RANGE * 1e3
-                ));
+                result.derailed(left_rail(s));
                 break;
             }
         }
@@ -457,6 +468,37 @@ impl<'a> PassSetup<'a> {
             }
         }
     }
+}
+
+/// The error of a pass whose motion diverged at vehicle position `s` [m] with time step `dt` [s].
+pub(crate) fn diverged(s: f64, dt: f64) -> crate::Error {
+    crate::Error::Simulation(format!(
+        "the motion diverged at s = {s:.2} m (time step {dt:.2e} s too large?)"
+    ))
+}
+
+/// The derailment report of a wheelset that left its rail at vehicle position `s` [m].
+pub(crate) fn left_rail(s: f64) -> String {
+    format!(
+        "a wheelset left the rail (relative shift beyond {:.0} mm) at s = {s:.1} m",
+        TABLE_RANGE * 1e3
+    )
+}
+
+/// What a pass integrates: its time step, start and steps, and the loads
+/// of its equations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassPlan {
+    /// Time step [s].
+    pub time_step: f64,
+    /// Vehicle position at the start [m] (its last wheelset at the layout's start).
+    pub s0: f64,
+    /// Time steps: the first wheelset reaches the layout's end.
+    pub n_steps: usize,
+    /// Static wheel load [N].
+    pub static_load: f64,
+    /// Sprung mass per wheelset [kg] (for the quasi-static load transfer).
+    pub sprung_share: f64,
 }
 
 /// The equations of motion of one pass.

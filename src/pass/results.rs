@@ -19,7 +19,7 @@ use std::collections::VecDeque;
 const UNLOADED: f64 = 0.1;
 
 /// Length of the sliding mean of Y/Q for the derailment check [m] (EN 14363).
-const YQ_WINDOW: f64 = 2.0;
+pub(crate) const YQ_WINDOW: f64 = 2.0;
 
 /// FASTSIM's frictional power across one patch at one place (across a
 /// jump of the touching point, a patch's share at each of the two points).
@@ -77,27 +77,59 @@ pub struct TimeSample {
 
 /// Running statistics of one wheel.
 #[derive(Debug, Clone, Default)]
-struct WheelStats {
-    distance: f64,
-    q_sum: f64,
-    q_max: f64,
-    q_min: Option<f64>,
-    y_sum: f64,
-    yq_sum: f64,
-    y_max: f64,
-    yq_max: f64,
-    yq_window: VecDeque<(f64, f64)>,
-    yq_window_sum: (f64, f64),
-    yq_mean_max: f64,
-    normal_max: f64,
-    creep_sum: [f64; 3],
-    t_gamma_sum: f64,
-    t_gamma_flange_sum: f64,
-    arc_distance: f64,
-    arc_t_gamma_sum: f64,
-    arc_t_gamma_no_spin_sum: f64,
-    t_gamma_max: f64,
-    flange_distance: f64,
+pub(crate) struct WheelStats {
+    pub(crate) distance: f64,
+    pub(crate) q_sum: f64,
+    pub(crate) q_max: f64,
+    pub(crate) q_min: Option<f64>,
+    pub(crate) y_sum: f64,
+    pub(crate) yq_sum: f64,
+    pub(crate) y_max: f64,
+    pub(crate) yq_max: f64,
+    pub(crate) yq_window: VecDeque<(f64, f64)>,
+    pub(crate) yq_window_sum: (f64, f64),
+    pub(crate) yq_mean_max: f64,
+    pub(crate) normal_max: f64,
+    pub(crate) creep_sum: [f64; 3],
+    pub(crate) t_gamma_sum: f64,
+    pub(crate) t_gamma_flange_sum: f64,
+    pub(crate) arc_distance: f64,
+    pub(crate) arc_t_gamma_sum: f64,
+    pub(crate) arc_t_gamma_no_spin_sum: f64,
+    pub(crate) t_gamma_max: f64,
+    pub(crate) flange_distance: f64,
+}
+
+/// A derailment criterion a wheel exceeded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Derailment {
+    /// Its load fell below [`UNLOADED`] of the static one (`share` of it).
+    Unloaded { share: f64 },
+    /// The 2 m mean of Y/Q exceeded Nadal's limit.
+    Nadal { mean: f64, limit: f64 },
+    /// The wheelset shifted [m] beyond the flange's climb shift [m].
+    Climbing { shift: f64, climb: f64 },
+}
+
+impl Derailment {
+    /// The report of wheelset `w` (from 0), wheel `side`, at vehicle position `s` [m].
+    pub(crate) fn reason(self, w: usize, side: Side, s: f64) -> String {
+        let wheel = format!("wheelset {} {}", w + 1, side.name());
+        match self {
+            Self::Unloaded { share } => format!(
+                "{wheel}: wheel unloaded to {:.0} % of its static load at s = {s:.1} m",
+                100.0 * share
+            ),
+            Self::Nadal { mean, limit } => {
+                format!("{wheel}: 2 m mean Y/Q {mean:.2} above Nadal's {limit:.2} at s = {s:.1} m")
+            }
+            Self::Climbing { shift, climb } => format!(
+                "{wheel}: flange climbing (shift {:.1} mm beyond {:.1} mm) at s = {s:.1} m",
+                shift * 1e3,
+                climb * 1e3
+            ),
+        }
+    }
 }
 
 /// Summary of one wheel over the pass (JSON keys carry their units).
@@ -210,7 +242,7 @@ pub struct PassSummary {
 }
 
 impl PassResult {
-    pub(super) fn new(
+    pub(crate) fn new(
         vehicle: &Vehicle,
         layout: &Layout,
         params: &PassParameters,
@@ -315,12 +347,8 @@ impl PassResult {
                 st.q_max = st.q_max.max(ws.load);
                 st.q_min = Some(st.q_min.map_or(ws.load, |q| q.min(ws.load)));
                 if ws.load < UNLOADED * 0.5 * self.axle_load && self.derailment.is_none() {
-                    self.derailment = Some(format!(
-                        "wheelset {} {}: wheel unloaded to {:.0} % of its static load at s = {s:.1} m",
-                        w + 1,
-                        side.name(),
-                        100.0 * ws.load / (0.5 * self.axle_load)
-                    ));
+                    let share = ws.load / (0.5 * self.axle_load);
+                    self.derailment = Some(Derailment::Unloaded { share }.reason(w, side, s));
                 }
                 st.y_max = st.y_max.max(y_out);
                 st.y_sum += y_out * ds;
@@ -343,12 +371,9 @@ impl PassResult {
                     let mean = st.yq_window_sum.1 / st.yq_window_sum.0;
                     st.yq_mean_max = st.yq_mean_max.max(mean);
                     if mean > self.nadal_limit && self.derailment.is_none() {
-                        self.derailment = Some(format!(
-                            "wheelset {} {}: 2 m mean Y/Q {mean:.2} above Nadal's {:.2} at s = {s:.1} m",
-                            w + 1,
-                            side.name(),
-                            self.nadal_limit
-                        ));
+                        let limit = self.nadal_limit;
+                        self.derailment =
+                            Some(Derailment::Nadal { mean, limit }.reason(w, side, s));
                     }
                 }
                 if let Some(p) = &ws.patches[0] {
@@ -394,13 +419,9 @@ impl PassResult {
                 }
                 let climb = self.climb_shift[k];
                 if side.sign() * ws.shift > climb && self.derailment.is_none() {
-                    self.derailment = Some(format!(
-                        "wheelset {} {}: flange climbing (shift {:.1} mm beyond {:.1} mm) at s = {s:.1} m",
-                        w + 1,
-                        side.name(),
-                        ws.shift * 1e3,
-                        climb * 1e3
-                    ));
+                    let shift = ws.shift;
+                    self.derailment =
+                        Some(Derailment::Climbing { shift, climb }.reason(w, side, s));
                 }
             }
             // Displacement relative to the rails (their mean lateral position), as a track engineer measures it.
@@ -413,8 +434,24 @@ impl PassResult {
         }
     }
 
+    /// Nadal's limit of the pass's flange [-].
+    pub(crate) fn nadal_limit(&self) -> f64 {
+        self.nadal_limit
+    }
+
+    /// Sets the statistics of wheel `k` (0 left, 1 right) of wheelset `w`,
+    /// as a backend that integrated the pass computed them.
+    pub(crate) fn set_wheel(&mut self, w: usize, k: usize, stats: WheelStats) {
+        self.wheels[w][k] = stats;
+    }
+
+    /// Sets wheelset `w`'s largest |ΣY| [N], |ψ| [rad] and lateral displacement [m].
+    pub(crate) fn set_axle(&mut self, w: usize, extremes: (f64, f64, f64)) {
+        self.axles[w] = extremes;
+    }
+
     /// Marks the pass derailed (the first reason is kept).
-    pub(super) fn derailed(&mut self, reason: String) {
+    pub(crate) fn derailed(&mut self, reason: String) {
         self.derailment.get_or_insert(reason);
     }
 

@@ -333,6 +333,11 @@ impl RandomAlignment {
         (value, slope)
     }
 
+    /// The grid step [m] and the tabulated displacements [m] that `at` interpolates.
+    pub(crate) fn samples(&self) -> (f64, &[f64]) {
+        (self.step, &self.values)
+    }
+
     /// Standard deviation of the tabulated alignment [m].
     pub fn std_dev(&self) -> f64 {
         let n = self.values.len() as f64;

@@ -106,14 +106,21 @@ pub struct TrackPoint {
 
 /// A section with its end values, ready to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Segment {
-    start: f64,
-    length: f64,
-    curvature: (f64, f64),
-    cant_angle: (f64, f64),
-    widening: (f64, f64),
-    top_of_rail_mu: Option<f64>,
-    gauge_face_mu: Option<f64>,
+pub(crate) struct Segment {
+    /// Start [m].
+    pub(crate) start: f64,
+    /// Length [m].
+    pub(crate) length: f64,
+    /// Curvature at the start and end [1/m].
+    pub(crate) curvature: (f64, f64),
+    /// Cant angle at the start and end [rad].
+    pub(crate) cant_angle: (f64, f64),
+    /// Gauge widening at the start and end [m].
+    pub(crate) widening: (f64, f64),
+    /// Friction of friction-modified rail tops [-].
+    pub(crate) top_of_rail_mu: Option<f64>,
+    /// Friction of a lubricated gauge face [-].
+    pub(crate) gauge_face_mu: Option<f64>,
 }
 
 /// A track layout along its centre line.
@@ -320,6 +327,11 @@ impl Layout {
     /// The layout's name.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// The sections with their end values, in order (what the GPU's pass kernel evaluates).
+    pub(crate) fn segments(&self) -> &[Segment] {
+        &self.segments
     }
 
     /// Total length [m].

@@ -26,7 +26,7 @@ use super::distribute::{
 use super::law::WearLaw;
 use super::limits::{Limit, Limits, crossing, reprofiling_cut, reprofilings_left};
 use super::route::{Route, RouteSection};
-use crate::backend::{Backend, CpuBackend, solve_wear_samples};
+use crate::backend::{Backend, CpuBackend, PassBatch, solve_wear_samples};
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimParameters;
@@ -338,18 +338,25 @@ impl<'a> WearLoop<'a> {
         // The passes (their wear samples deferred unless the backend solves
         // them inline); then every deferred sample of the step on the
         // backend in one batch; then each pass's wear laid out.
-        let mut passes: Vec<PassResult> = jobs
+        let setups: Vec<PassSetup> = jobs
             .par_iter()
-            .map(|&(i, k)| -> Result<PassResult> {
+            .map(|&(i, k)| -> Result<PassSetup> {
                 let sec = &self.route.sections[i];
-                let vehicle = &self.vehicles[k].0;
-                let mut setup = PassSetup::with_contact(vehicle, &sec.layout, &contact);
-                if let Some((class, seed)) = sec.irregularities {
-                    setup = setup.with_irregularities(class, seed)?;
+                let setup = PassSetup::with_contact(&self.vehicles[k].0, &sec.layout, &contact);
+                match sec.irregularities {
+                    Some((class, seed)) => setup.with_irregularities(class, seed),
+                    None => Ok(setup),
                 }
-                setup.run(&self.pass_parameters(sec))
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect::<Result<_>>()?;
+        let batch = PassBatch {
+            passes: jobs
+                .iter()
+                .zip(&setups)
+                .map(|(&(i, _), setup)| (setup, self.pass_parameters(&self.route.sections[i])))
+                .collect(),
+        };
+        let mut passes: Vec<PassResult> = self.backend.passes(&batch)?;
         let grid = self
             .route
             .sections

@@ -1,9 +1,11 @@
 //! Host side of the `creep_forces` kernel (`shaders/creep_forces.wgsl`):
 //! one invocation per patch.
 
-use super::GpuBackend;
+use super::{Binding, GpuBackend};
 use crate::backend::CreepBatch;
-use crate::backend::records::{CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, PATCH_WGSL, Patch};
+use crate::backend::records::{
+    CREEP_LAWS_WGSL, CREEP_RECORDS_WGSL, CREEP_WGSL, CreepOutput, PATCH_WGSL, Patch,
+};
 use crate::contact::creep::CreepForces;
 use crate::error::Result;
 
@@ -11,7 +13,7 @@ use crate::error::Result;
 pub(super) fn pipeline(device: &wgpu::Device) -> Result<wgpu::ComputePipeline> {
     super::pipeline(
         device,
-        format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_WGSL}"),
+        format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_LAWS_WGSL}\n{CREEP_WGSL}"),
         "creep_forces",
     )
 }
@@ -26,9 +28,12 @@ pub(super) fn run(gpu: &GpuBackend, batch: &CreepBatch) -> Result<Vec<CreepForce
         let bytes = gpu.dispatch(
             &gpu.creep,
             bytemuck::bytes_of(&batch.params(m)),
-            bytemuck::cast_slice(&records),
-            &[m * size_of::<CreepOutput>()],
+            &[
+                Binding::Input(bytemuck::cast_slice(&records)),
+                Binding::Output(m * size_of::<CreepOutput>()),
+            ],
             m,
+            1,
         )?;
         let forces: Vec<CreepOutput> = bytemuck::pod_collect_to_vec(&bytes[0]);
         out.extend(forces.into_iter().map(|f| CreepForces {

@@ -1,7 +1,7 @@
 //! Host side of the `fastsim_strips` kernel (`shaders/fastsim.wgsl`): one
 //! invocation per patch.
 
-use super::GpuBackend;
+use super::{Binding, GpuBackend};
 use crate::backend::records::{
     FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimTotals, PATCH_WGSL, Patch,
 };
@@ -37,13 +37,14 @@ pub(super) fn run(gpu: &GpuBackend, batch: &FastsimBatch) -> Result<FastsimOutpu
         let bytes = gpu.dispatch(
             &gpu.fastsim,
             bytemuck::bytes_of(&batch.params(m)),
-            bytemuck::cast_slice(&records),
             &[
-                m * size_of::<FastsimTotals>(),
-                m * strip_bytes,
-                m * strip_bytes,
+                Binding::Input(bytemuck::cast_slice(&records)),
+                Binding::Output(m * size_of::<FastsimTotals>()),
+                Binding::Output(m * strip_bytes),
+                Binding::Output(m * strip_bytes),
             ],
             m,
+            1,
         )?;
         let totals: Vec<FastsimTotals> = bytemuck::pod_collect_to_vec(&bytes[0]);
         for t in totals {

@@ -5,10 +5,24 @@
 
 mod creep;
 mod fastsim;
+mod pass;
 
-use super::{Backend, CreepBatch, FastsimBatch, FastsimOutput};
+use super::{Backend, CreepBatch, FastsimBatch, FastsimOutput, PassBatch};
 use crate::contact::creep::{CreepForces, CreepMethod};
 use crate::error::{Error, Result};
+use crate::pass::PassResult;
+
+/// One buffer of a dispatch, bound in order after the uniform.
+enum Binding<'b> {
+    /// Records the kernel reads.
+    Input(&'b [u8]),
+    /// Records the kernel reads and writes, read back after the last dispatch.
+    State(&'b [u8]),
+    /// A zeroed buffer of this many bytes the kernel writes, read back.
+    Output(usize),
+    /// A zeroed buffer of this many bytes the kernel works in, not read back.
+    Scratch(usize),
+}
 
 /// Invocations per workgroup of every kernel (their `@workgroup_size`).
 const WORKGROUP: u32 = 64;
@@ -42,6 +56,7 @@ pub struct GpuBackend {
     limits: wgpu::Limits,
     fastsim: wgpu::ComputePipeline,
     creep: wgpu::ComputePipeline,
+    pass: wgpu::ComputePipeline,
 }
 
 impl GpuBackend {
@@ -79,6 +94,7 @@ impl GpuBackend {
         Ok(Some(Self {
             fastsim: fastsim::pipeline(&device)?,
             creep: creep::pipeline(&device)?,
+            pass: pass::pipeline(&device)?,
             device,
             queue,
             info: adapter.get_info(),
@@ -91,11 +107,18 @@ impl GpuBackend {
         format!("{} ({:?})", self.info.name, self.info.backend)
     }
 
+    /// Bytes one storage binding may hold on this adapter.
+    fn binding_limit(&self) -> usize {
+        self.limits
+            .max_storage_buffer_binding_size
+            .min(self.limits.max_buffer_size) as usize
+    }
+
     /// Items of `item_bytes` per item (each input and output record) that
     /// one dispatch may take: every binding within the adapter's
     /// storage-binding size, the workgroups within its count per dimension.
     fn per_dispatch(&self, item_bytes: &[usize]) -> usize {
-        let binding = self.limits.max_storage_buffer_binding_size as usize;
+        let binding = self.binding_limit();
         item_bytes
             .iter()
             .map(|b| binding / b.max(&1))
@@ -105,43 +128,51 @@ impl GpuBackend {
             .max(1)
     }
 
-    /// One dispatch of `pipeline` over `n` items: binding 0 the uniform
-    /// `params`, 1 the records `input`, 2… fresh output buffers of
-    /// `outputs` bytes each; returns the outputs' bytes.
+    /// `repeat` dispatches of `pipeline` over `n` items in one submission:
+    /// binding 0 the uniform `params`, then `bindings` in order; returns
+    /// the bytes of every [`Binding::State`] and [`Binding::Output`] in
+    /// order, after the last dispatch.
     fn dispatch(
         &self,
         pipeline: &wgpu::ComputePipeline,
         params: &[u8],
-        input: &[u8],
-        outputs: &[usize],
+        bindings: &[Binding],
         n: usize,
+        repeat: usize,
     ) -> Result<Vec<Vec<u8>>> {
         use wgpu::util::DeviceExt;
         let device = &self.device;
-        let init = |label, contents, usage| {
+        let storage = wgpu::BufferUsages::STORAGE;
+        let read_back = storage | wgpu::BufferUsages::COPY_SRC;
+        let init = |contents: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
+                label: None,
                 contents,
                 usage,
             })
         };
-        let uniform = init("params", params, wgpu::BufferUsages::UNIFORM);
-        let input = init("input", input, wgpu::BufferUsages::STORAGE);
-        let outputs: Vec<(wgpu::Buffer, u64)> = outputs
+        // A binding may not be empty: 16 bytes at least.
+        let fresh = |size: usize, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: None,
+                size: size.max(16) as u64,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let uniform = init(params, wgpu::BufferUsages::UNIFORM);
+        // Each binding's buffer and, where it is read back, its size.
+        let buffers: Vec<(wgpu::Buffer, Option<usize>)> = bindings
             .iter()
-            .map(|&size| {
-                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("output"),
-                    size: size as u64,
-                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-                    mapped_at_creation: false,
-                });
-                (buffer, size as u64)
+            .map(|b| match *b {
+                Binding::Input(bytes) => (init(bytes, storage), None),
+                Binding::State(bytes) => (init(bytes, read_back), Some(bytes.len())),
+                Binding::Output(size) => (fresh(size, read_back), Some(size)),
+                Binding::Scratch(size) => (fresh(size, storage), None),
             })
             .collect();
-        let entries: Vec<wgpu::BindGroupEntry> = [&uniform, &input]
-            .into_iter()
-            .chain(outputs.iter().map(|o| &o.0))
+        let entries: Vec<wgpu::BindGroupEntry> = std::iter::once(&uniform)
+            .chain(buffers.iter().map(|b| &b.0))
             .enumerate()
             .map(|(k, b)| wgpu::BindGroupEntry {
                 binding: k as u32,
@@ -155,13 +186,25 @@ impl GpuBackend {
         });
         let mut encoder = device.create_command_encoder(&Default::default());
         {
+            // WebGPU orders the dispatches of a pass and makes each one's
+            // storage writes visible to the next.
             let mut pass = encoder.begin_compute_pass(&Default::default());
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups((n as u32).div_ceil(WORKGROUP), 1, 1);
+            for _ in 0..repeat {
+                pass.dispatch_workgroups((n as u32).div_ceil(WORKGROUP), 1, 1);
+            }
         }
-        let sources: Vec<(&wgpu::Buffer, u64)> = outputs.iter().map(|(b, s)| (b, *s)).collect();
-        self.download(encoder, &sources)
+        let sources: Vec<(&wgpu::Buffer, u64)> = buffers
+            .iter()
+            .filter_map(|(b, size)| size.map(|s| (b, s.max(16) as u64)))
+            .collect();
+        let mut bytes = self.download(encoder, &sources)?;
+        let sizes = buffers.iter().filter_map(|b| b.1);
+        for (b, size) in bytes.iter_mut().zip(sizes) {
+            b.truncate(size);
+        }
+        Ok(bytes)
     }
 
     /// Submits `encoder` after copying each `(buffer, bytes)` to a mapped
@@ -218,6 +261,10 @@ impl GpuBackend {
 impl Backend for GpuBackend {
     fn name(&self) -> String {
         format!("gpu: {}", self.adapter())
+    }
+
+    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
+        pass::run(self, batch)
     }
 
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
