@@ -1,7 +1,15 @@
-//! The standard pass on the CPU (one thread): the workload every speed
-//! comparison uses (`railwear::pass::standard`).
+//! The standard pass (`railwear::pass::standard`), the workload every
+//! speed comparison uses: `cpu_standard_pass_1` (one pass, one thread) and
+//! `{cpu|gpu}_standard_pass_{n}` (a batch of n through `Backend::passes`,
+//! FASTSIM wear samples included; the GPU's returns after its readback, so
+//! each timed call includes the device's work). The batch sizes are 1 000
+//! and 10 000, or those listed in `RAILWEAR_BENCH_PASSES` (e.g. `16,64`: a
+//! batch of 10 000 takes a quarter of an hour per sample on two cores).
+//! The GPU benches are left out, with a message, where no adapter exists.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use railwear::backend::gpu::GpuBackend;
+use railwear::backend::{Backend, CpuBackend, PassBatch};
 use railwear::pass::standard::StandardPass;
 
 fn standard_pass(c: &mut Criterion) {
@@ -13,6 +21,33 @@ fn standard_pass(c: &mut Criterion) {
     g.bench_function("cpu_standard_pass_1", |b| {
         b.iter(|| setup.run(&standard.params).unwrap())
     });
+    let sizes: Vec<usize> = std::env::var("RAILWEAR_BENCH_PASSES")
+        .unwrap_or_else(|_| "1000,10000".into())
+        .split(',')
+        .map(|n| {
+            n.trim()
+                .parse()
+                .expect("RAILWEAR_BENCH_PASSES lists batch sizes")
+        })
+        .collect();
+    let gpu = GpuBackend::new().expect("the GPU backend starts or finds no adapter");
+    if gpu.is_none() {
+        eprintln!("no GPU adapter: the gpu_* benches are left out");
+    }
+    for n in sizes {
+        let batch = PassBatch {
+            passes: vec![(&setup, standard.params); n],
+        };
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_function(format!("cpu_standard_pass_{n}"), |b| {
+            b.iter(|| CpuBackend.passes(&batch).unwrap())
+        });
+        if let Some(gpu) = &gpu {
+            g.bench_function(format!("gpu_standard_pass_{n}"), |b| {
+                b.iter(|| gpu.passes(&batch).unwrap())
+            });
+        }
+    }
     g.finish();
 }
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # GPU check for a machine with an NVIDIA GPU and no network: builds in
-# release, runs the GPU tests (which must find the adapter), the FASTSIM
-# kernel's CPU-vs-GPU benchmark on 1 000 to 1 000 000 patches, the CPU's
-# standard pass, and one wear run on each backend; writes everything to
-# the directory given as the first argument.
+# release, runs the GPU tests (which must find the adapter), the standard
+# pass on both backends for 1 000, 10 000 and 50 000 passes (or the sizes
+# in $PASSES), the FASTSIM kernel's CPU-vs-GPU benchmark on 1 000 to
+# 1 000 000 patches, and one wear run on each backend; writes everything
+# to the directory given as the first argument, each file as it finishes.
 #
 # Without a Vulkan loader on the machine, bring Debian's packages in `.gl/`
 # (see the device README): they are unpacked here first. With cargo and the
@@ -40,10 +41,12 @@ else
     "$tests" --nocapture > "$out/gpu-tests.txt" 2>&1
 fi
 bin=target/release/railwear
+for n in ${PASSES:-1000 10000 50000}; do
+    "$bin" bench --workload standard-pass --backend both --passes "$n" > "$out/bench-standard-pass-$n.txt" 2>&1
+done
 for n in 1000 10000 50000 1000000; do
     "$bin" bench --workload fastsim --backend both --patches "$n"
 done > "$out/bench-fastsim.txt" 2>&1
-"$bin" bench --workload standard-pass --backend cpu --passes 64 > "$out/bench-standard-pass-cpu.txt" 2>&1
 for b in cpu gpu; do
     start=$(date +%s%N)
     "$bin" wear --route mountain --max-km 10000 --backend "$b" --verbose > "$out/wear-mountain-$b.txt" 2>&1

@@ -343,6 +343,23 @@ fn pass_summary_and_errors() {
     }
     assert!(json["axles"][0]["prudhomme_limit_kn"].as_f64().unwrap() > 60.0);
     assert_eq!(json["derailment"], false);
+    let backend = json["backend"].as_str().unwrap();
+    assert!(
+        backend.starts_with("cpu") || backend.starts_with("gpu"),
+        "{backend}"
+    );
+    // The GPU records no time series, and says so (or finds no adapter).
+    let e = fails(&[
+        "pass",
+        "--backend",
+        "gpu",
+        "--timeseries",
+        scratch("g.csv").to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("CPU backend only") || e.contains("no GPU adapter"),
+        "{e}"
+    );
     // The time series: one row per step, units in the header.
     let ts = scratch("ts.csv");
     ok(&[

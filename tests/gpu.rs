@@ -1,7 +1,8 @@
 //! The GPU backend: every shader parses and validates (naga, no adapter
 //! needed); every Pod record has the size and field offsets of its WGSL
-//! struct; the FASTSIM kernel agrees with the CPU backend on a sweep of
-//! Hertzian patches and gives bit-identical results twice. The tests that
+//! struct; the pass, FASTSIM and creep-force kernels agree with the CPU
+//! backend (passes, a sweep of Hertzian patches) and give bit-identical
+//! results twice; the wear loop on either reaches the same limit. The tests that
 //! need an adapter say so and pass where none exists, unless
 //! `RAILWEAR_REQUIRE_GPU` is set (CI sets it and installs Mesa's software
 //! Vulkan driver, llvmpipe, so they run there).
@@ -356,7 +357,7 @@ fn fastsim_kernel_is_deterministic() {
     assert_eq!(bits(&one), bits(&two));
 }
 
-/// The wear loop with its wear samples on the GPU reaches a flange limit
+/// The wear loop with its passes and wear samples on the GPU reaches a flange limit
 /// (Sd 0.3 mm below the new wheel's) on the `mountain` route within 1 %
 /// of the distance the CPU backend gives.
 #[test]

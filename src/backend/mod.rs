@@ -345,7 +345,7 @@ pub fn select(choice: BackendChoice) -> Result<std::sync::Arc<dyn Backend>> {
         BackendChoice::Auto => match gpu::GpuBackend::with_software(false)? {
             Some(g) => Ok(std::sync::Arc::new(g)),
             None => {
-                eprintln!("no hardware GPU adapter: the wear samples run on the CPU");
+                eprintln!("no hardware GPU adapter: running on the CPU");
                 Ok(std::sync::Arc::new(CpuBackend))
             }
         },

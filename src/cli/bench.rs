@@ -2,9 +2,9 @@
 
 use clap::{Args, ValueEnum};
 use railwear::backend::gpu::GpuBackend;
-use railwear::backend::{Backend as _, CpuBackend, FastsimBatch};
+use railwear::backend::{Backend as _, CpuBackend, FastsimBatch, PassBatch};
+use railwear::pass::PassResult;
 use railwear::pass::standard::StandardPass;
-use rayon::prelude::*;
 use std::time::Instant;
 
 /// Options of `railwear bench`.
@@ -29,7 +29,7 @@ pub struct BenchArgs {
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum Workload {
-    /// The standard pass (see `railwear::pass::standard`); CPU only so far.
+    /// The standard pass (see `railwear::pass::standard`) with its FASTSIM wear samples.
     StandardPass,
     /// FASTSIM 20 × 20 on a batch of typical patches (`FastsimBatch::typical`).
     Fastsim,
@@ -62,13 +62,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let pool = pool.build()?;
     match args.workload {
         Workload::Fastsim => fastsim(&args, &pool),
-        Workload::StandardPass => {
-            anyhow::ensure!(
-                args.backend == Backend::Cpu,
-                "the standard pass runs on the CPU backend only so far (the GPU has the FASTSIM kernel: --workload fastsim)"
-            );
-            standard_pass(&args, &pool)
-        }
+        Workload::StandardPass => standard_pass(&args, &pool),
     }
 }
 
@@ -111,36 +105,48 @@ fn fastsim(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Standard passes per second on the CPU.
+/// Standard passes per second on each backend asked for, the same batch
+/// on both (every pass the standard one, FASTSIM wear samples included).
 fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     let standard = StandardPass::new()?;
     let start = Instant::now();
     let setup = standard.setup()?;
-    let setup_time = start.elapsed().as_secs_f64();
-    let start = Instant::now();
-    let results = pool.install(|| {
-        (0..args.passes)
-            .into_par_iter()
-            .map(|_| setup.run(&standard.params))
-            .collect::<Result<Vec<_>, _>>()
-    })?;
-    let elapsed = start.elapsed().as_secs_f64();
-    let evaluations: u64 = results.iter().map(|r| r.contact_evaluations).sum();
-    let samples: usize = results.iter().map(|r| r.wear_samples.len()).sum();
-    println!(
-        "workload standard-pass, backend cpu (rayon, {} threads)",
-        pool.current_num_threads()
-    );
-    println!("setup_s {setup_time:.3}");
-    println!("passes {} in {elapsed:.3} s", args.passes);
-    println!("passes_per_s {:.3}", args.passes as f64 / elapsed);
-    println!(
-        "contact_evaluations_per_s {:.4e}",
-        evaluations as f64 / elapsed
-    );
-    println!(
-        "fastsim_wear_samples_per_s {:.4e}",
-        samples as f64 / elapsed
-    );
+    println!("workload standard-pass, {} passes", args.passes);
+    println!("setup_s {:.3}", start.elapsed().as_secs_f64());
+    let batch = PassBatch {
+        passes: vec![(&setup, standard.params); args.passes],
+    };
+    // Runs the batch on one backend, prints its rates, returns passes per second.
+    let timed = |name: String, run: &dyn Fn() -> railwear::error::Result<Vec<PassResult>>| {
+        let start = Instant::now();
+        let results = run()?;
+        let s = start.elapsed().as_secs_f64();
+        let evaluations: u64 = results.iter().map(|r| r.contact_evaluations).sum();
+        let samples: usize = results.iter().map(|r| r.wear_samples.len()).sum();
+        let rate = args.passes as f64 / s;
+        println!("backend {name}: {s:.3} s");
+        println!("  passes_per_s {rate:.4e}");
+        println!("  contact_evaluations_per_s {:.4e}", evaluations as f64 / s);
+        println!("  fastsim_wear_samples_per_s {:.4e}", samples as f64 / s);
+        anyhow::Ok(rate)
+    };
+    let mut rates = [None, None];
+    if args.backend != Backend::Gpu {
+        let name = format!("cpu (rayon, {} threads)", pool.current_num_threads());
+        rates[0] = Some(timed(name, &|| pool.install(|| CpuBackend.passes(&batch)))?);
+    }
+    if args.backend != Backend::Cpu {
+        let gpu = GpuBackend::new()?
+            .ok_or_else(|| anyhow::anyhow!("--backend gpu: no GPU adapter with compute found"))?;
+        // The first dispatch compiles the pipelines' machine code on some drivers: not timed.
+        gpu.passes(&PassBatch {
+            passes: vec![(&setup, standard.params)],
+        })?;
+        let name = format!("gpu ({}, including upload and readback)", gpu.adapter());
+        rates[1] = Some(timed(name, &|| gpu.passes(&batch))?);
+    }
+    if let [Some(cpu), Some(gpu)] = rates {
+        println!("gpu_over_cpu {:.3}", gpu / cpu);
+    }
     Ok(())
 }

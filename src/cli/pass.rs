@@ -4,6 +4,7 @@ use super::emit;
 use super::profile::builtin_rail;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
+use railwear::backend::{BackendChoice, PassBatch, select};
 use railwear::contact::creep::{CreepMethod, PolachParameters};
 use railwear::contact::fastsim::FastsimParameters;
 use railwear::contact::friction::{Friction, RailCondition};
@@ -79,9 +80,16 @@ pub struct PassArgs {
     /// JSON summary file (standard output if absent).
     #[arg(long)]
     output: Option<PathBuf>,
-    /// Time series CSV, one row per step.
+    /// Time series CSV, one row per step (the CPU backend records it).
     #[arg(long)]
     timeseries: Option<PathBuf>,
+    /// Where the pass runs: a hardware GPU when one exists (the CPU with
+    /// --timeseries), the CPU, or any GPU adapter.
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: BackendChoice,
+    /// Print the backend (and the GPU adapter and graphics API) on standard error.
+    #[arg(long)]
+    verbose: bool,
 }
 
 /// The vehicle: a built-in one or a file.
@@ -233,10 +241,25 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
         })?;
         setup = setup.with_irregularities(class, args.seed)?;
     }
-    let result = setup.run(&params)?;
+    let choice = match args.backend {
+        BackendChoice::Auto if args.timeseries.is_some() => BackendChoice::Cpu,
+        b => b,
+    };
+    let backend = select(choice)?;
+    if args.verbose {
+        eprintln!("backend {}", backend.name());
+    }
+    let result = backend
+        .passes(&PassBatch {
+            passes: vec![(&setup, params)],
+        })?
+        .pop()
+        .context("the backend returned no pass")?;
     if let Some(ts) = &args.timeseries {
         emit(&result.timeseries_csv(), Some(ts))?;
     }
-    let json = serde_json::to_string_pretty(&result.summary()).context("writing the summary")?;
+    let mut summary = serde_json::to_value(result.summary()).context("writing the summary")?;
+    summary["backend"] = backend.name().into();
+    let json = serde_json::to_string_pretty(&summary).context("writing the summary")?;
     emit(&(json + "\n"), args.output.as_deref())
 }

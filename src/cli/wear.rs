@@ -55,7 +55,7 @@ pub struct WearArgs {
     /// Folder for the worn profiles of every step (CSV, mm).
     #[arg(long)]
     profiles_out: Option<PathBuf>,
-    /// Where the wear samples' FASTSIM runs (the passes' dynamics run on the CPU).
+    /// Where the passes and their wear samples' FASTSIM run.
     #[arg(long, value_enum, default_value = "auto")]
     backend: BackendChoice,
     /// Print the backend (and the GPU adapter and graphics API).
