@@ -10,9 +10,10 @@
 use railwear::backend::gpu::GpuBackend;
 use railwear::backend::records::{
     AxleTotals, CREEP_LAWS_WGSL, CREEP_RECORDS_WGSL, CREEP_WGSL, ContactPatchRow, CreepOutput,
-    CreepParams, FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimParams, FastsimTotals,
-    PASS_RECORDS_WGSL, PASS_WGSL, PATCH_WGSL, PassBatchParams, PassBody, PassConnection, PassJob,
-    PassProgress, Patch, TrackSegment, WearRecord, WheelProgress,
+    CreepParams, DISTRIBUTE_WGSL, FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimParams, FastsimTotals,
+    GridRecord, HeightTable, PASS_RECORDS_WGSL, PASS_WGSL, PATCH_WGSL, PassBatchParams, PassBody,
+    PassConnection, PassJob, PassProgress, Patch, TrackSegment, WEAR_RECORDS_WGSL, WearBatchParams,
+    WearPlacement, WearRecord, WheelProgress,
 };
 use railwear::backend::{
     Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput, FastsimProblem,
@@ -34,6 +35,10 @@ fn shaders() -> Vec<(&'static str, String)> {
         (
             "creep_forces.wgsl",
             format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_LAWS_WGSL}\n{CREEP_WGSL}"),
+        ),
+        (
+            "distribute_wear.wgsl",
+            format!("{WEAR_RECORDS_WGSL}\n{DISTRIBUTE_WGSL}"),
         ),
         (
             "integrate_pass.wgsl",
@@ -96,7 +101,8 @@ fn records_match_their_wgsl_structs() {
     let kernels = shaders();
     let fastsim = module("fastsim.wgsl", &kernels[0].1);
     let creep = module("creep_forces.wgsl", &kernels[1].1);
-    let pass = module("integrate_pass.wgsl", &kernels[2].1);
+    let wear = module("distribute_wear.wgsl", &kernels[2].1);
+    let pass = module("integrate_pass.wgsl", &kernels[3].1);
     let records = [
         (
             &fastsim,
@@ -189,6 +195,30 @@ fn records_match_their_wgsl_structs() {
             fields!(WearRecord; problem, s, wheelset, side, patch_index, y_wheel, y_rail,
                 contact_angle, rolling_radius, weight, second_y_wheel, second_y_rail,
                 second_contact_angle, second_rolling_radius, approach, t_gamma, pad0),
+        ),
+        (
+            &wear,
+            "WearPlacement",
+            fields!(WearPlacement; pass_index, side, strips, pad0, y_wheel, y_rail, contact_angle,
+                b, approach, rolling_radius, dx, band_y_wheel, band_y_rail, band_contact_angle,
+                pad1, pad2, pad3, pad4),
+        ),
+        (
+            &wear,
+            "HeightTable",
+            fields!(HeightTable; offset, n, y0, step),
+        ),
+        (
+            &wear,
+            "GridRecord",
+            fields!(GridRecord; offset, n, y0, step),
+        ),
+        (
+            &wear,
+            "WearBatchParams",
+            fields!(WearBatchParams; n_samples, ny, cells_per_pass, pad0, wheel_heights,
+                rail_heights, wheel_grids, rail_grids, quantum, density, gap_search,
+                virtual_penetration, band_step, band_reach, slope_step, pad1),
         ),
         (
             &pass,
@@ -581,4 +611,74 @@ fn pass_kernel_matches_the_cpu() {
     };
     let first = gpu.passes(&batch).unwrap();
     assert_eq!(key(&first), key(&again), "two GPU runs differ");
+}
+
+/// The wear-distribution kernel (f32 geometry, fixed-point cells) against
+/// its CPU twin (f64) on the standard pass's wear samples (solved once, on
+/// the CPU), two passes in one batch: every 0.25 mm cell of both wheels'
+/// and both rails' grids within 1e-3 of its grid's peak cell (measured:
+/// 2e-5), each grid's total within 1e-4 (the cells keep what the strips
+/// bring to 1e-11; the strips' places are f32); two GPU runs bit-identical.
+#[test]
+fn wear_distribution_matches_the_cpu() {
+    use railwear::backend::distribute::{WearBatch, WearSurfaces};
+    use railwear::pass::standard::StandardPass;
+    use railwear::profile::s1002::s1002;
+    use railwear::wear::distribute::{GRID_STEP, Heights, LateralGrid};
+    let Some(gpu) = gpu() else { return };
+    let standard = StandardPass::new().unwrap();
+    let result = standard.setup().unwrap().run(&standard.params).unwrap();
+    let (wheel, track) = (s1002(), &standard.track);
+    let surfaces = WearSurfaces {
+        wheel_heights: [Heights::new(&wheel), Heights::new(&wheel)],
+        rail_heights: [Heights::new(&track.left), Heights::new(&track.right)],
+        wheel_grid: LateralGrid::covering(&wheel, GRID_STEP),
+        rail_grids: [
+            LateralGrid::covering(&track.left, GRID_STEP),
+            LateralGrid::covering(&track.right, GRID_STEP),
+        ],
+    };
+    let samples: Vec<_> = result.wear_samples.iter().collect();
+    let half = samples.len() / 2;
+    let batch = WearBatch {
+        surfaces: &surfaces,
+        passes: vec![(samples.clone(), 0.1), (samples[..half].to_vec(), 0.2)],
+    };
+    let (cpu, on_gpu) = (
+        CpuBackend.distribute(&batch).unwrap(),
+        gpu.distribute(&batch).unwrap(),
+    );
+    assert_eq!(cpu.len(), 2);
+    let mut largest = 0.0f64;
+    for (c, g) in cpu.iter().zip(&on_gpu) {
+        let grids = [
+            ("left wheel", &c.wheels[0], &g.wheels[0]),
+            ("right wheel", &c.wheels[1], &g.wheels[1]),
+            ("left rail", &c.rails[0], &g.rails[0]),
+            ("right rail", &c.rails[1], &g.rails[1]),
+        ];
+        for (name, wc, wg) in grids {
+            let (tc, tg) = (wc.total(), wg.total());
+            let peak = wc.area.iter().fold(0.0f64, |a, &v| a.max(v));
+            assert!(peak > 0.0, "{name}: no wear");
+            let worst = wc
+                .area
+                .iter()
+                .zip(&wg.area)
+                .map(|(a, b)| (a - b).abs() / peak)
+                .fold(0.0, f64::max);
+            largest = largest.max(worst);
+            assert!(
+                worst < 1e-3,
+                "{name}: a cell differs by {worst:.2e} of the peak"
+            );
+            assert!(
+                (tg / tc - 1.0).abs() < 1e-4,
+                "{name}: total {tg:e} vs {tc:e}"
+            );
+        }
+    }
+    eprintln!("largest GPU–CPU difference: {largest:.1e} of the peak");
+    let again = gpu.distribute(&batch).unwrap();
+    assert_eq!(on_gpu, again, "two GPU runs differ");
 }

@@ -14,6 +14,7 @@
 //! without one.
 
 pub mod creep;
+pub mod distribute;
 pub mod fastsim;
 pub mod gpu;
 pub mod records;
@@ -24,6 +25,7 @@ use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
 use crate::pass::{PassParameters, PassResult, PassSetup};
 use crate::wear::law::WearLaw;
+use distribute::{PassWearGrids, WearBatch};
 use rayon::prelude::*;
 use records::{CreepParams, FastsimParams, Patch};
 
@@ -210,6 +212,8 @@ pub trait Backend: Send + Sync {
     /// Runs every pass of `batch`: per pass its summary statistics and its
     /// wear samples (their strips empty where the pass defers its wear).
     fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>>;
+    /// Lays every pass's wear samples of `batch` onto its wheel and rail grids.
+    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>>;
     /// Solves every patch of `batch`.
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput>;
     /// The creep forces of every problem of `batch`.
@@ -237,6 +241,14 @@ impl Backend for CpuBackend {
             .par_iter()
             .map(|(setup, params)| setup.run(params))
             .collect()
+    }
+
+    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
+        Ok(batch
+            .passes
+            .par_iter()
+            .map(|(samples, dx)| distribute::distribute_wear(batch.surfaces, samples, *dx))
+            .collect())
     }
 
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {

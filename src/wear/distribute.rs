@@ -42,9 +42,9 @@ pub fn rail_area_per_passage(mass: f64) -> f64 {
 /// Piotrowski's virtual penetration (Vehicle System Dynamics 1996), ε = 0.55.
 pub const VIRTUAL_PENETRATION: f64 = 0.55;
 /// Step of the band search [m].
-const BAND_STEP: f64 = 0.05e-3;
+pub(crate) const BAND_STEP: f64 = 0.05e-3;
 /// Widest band searched on each side [m].
-const BAND_REACH: f64 = 20e-3;
+pub(crate) const BAND_REACH: f64 = 20e-3;
 
 /// A profile's heights sampled every `BAND_STEP`, for the many gap
 /// evaluations of the band search (linear between samples).
@@ -64,6 +64,11 @@ impl Heights {
             .map(|i| profile.z_at(lo + i as f64 * BAND_STEP).unwrap_or(f64::NAN))
             .collect();
         Self { y0: lo, z }
+    }
+
+    /// The first position [m] and the heights every band step [m] (NaN outside the profile).
+    pub(crate) fn samples(&self) -> (f64, &[f64]) {
+        (self.y0, &self.z)
     }
 
     /// Height at `y` [m], `None` outside the profile.

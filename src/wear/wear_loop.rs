@@ -19,25 +19,22 @@
 //! meets many rails); the rail wear of each curve is reported per MGT,
 //! averaged over the wheel's life.
 
-use super::distribute::{
-    GRID_STEP, Heights, LateralGrid, Placement, ProfileWear, conformal_band, rail_area_per_passage,
-    resampled, side_gaps, wheel_area_per_metre, worn,
-};
+use super::distribute::{GRID_STEP, Heights, LateralGrid, ProfileWear, resampled, worn};
 use super::law::WearLaw;
 use super::limits::{Limit, Limits, crossing, reprofiling_cut, reprofilings_left};
 use super::route::{Route, RouteSection};
+use crate::backend::distribute::{PassWearGrids, WearBatch, WearSurfaces};
 use crate::backend::{Backend, CpuBackend, PassBatch, solve_wear_samples};
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimParameters;
 use crate::contact::geometry::{Track, Wheelset};
 use crate::error::{Error, Result};
-use crate::pass::{PassParameters, PassResult, PassSetup, WheelsetContact};
+use crate::pass::{PassParameters, PassResult, PassSetup, WearSample, WheelsetContact};
 use crate::profile::measure::measure;
 use crate::profile::{Profile, s1002};
 use crate::vehicle::Vehicle;
 use rayon::prelude::*;
-use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Standard deviation of the Gaussian that smooths each step's wear [m].
@@ -46,9 +43,6 @@ pub const SMOOTHING: f64 = 1e-3;
 const TREAD_BAND: (f64, f64) = (-0.020, 0.040);
 /// The flange lies beyond this lateral position [m] (wheel frame).
 const FLANGE_FROM: f64 = -0.020;
-/// Gap up to which the surfaces beside a contact point are searched for
-/// the contact band [m]: above ε times any wheel's elastic approach.
-const GAP_SEARCH: f64 = 0.2e-3;
 /// Steepness of the rail surface beyond which its wear counts as side wear (45°).
 const GAUGE_FACE_SLOPE: f64 = 1.0;
 
@@ -365,13 +359,13 @@ impl<'a> WearLoop<'a> {
                 self.pass_parameters(s).wear_grid
             });
         solve_wear_samples(self.backend.as_ref(), &mut passes, grid, self.params.law)?;
-        let results: Vec<PassWear> = jobs
+        // Per pass: the derailment check, the samples that count and the distance each stands for.
+        let counted: Vec<(Vec<&WearSample>, f64, Option<String>)> = jobs
             .par_iter()
             .zip(&passes)
-            .map(|(&(i, k), result)| -> Result<PassWear> {
+            .map(|(&(i, k), result)| {
                 let sec = &self.route.sections[i];
                 let vehicle = &self.vehicles[k].0;
-                let p = self.pass_parameters(sec);
                 let (lo, hi) = sec.counted;
                 let mut warning = None;
                 if let Some(reason) = result.derailment() {
@@ -389,61 +383,53 @@ impl<'a> WearLoop<'a> {
                     warning = Some(format!("section `{}` ({}): {reason}", sec.name, vehicle.name));
                 }
                 let factor = if sec.wet { self.params.wet_factor } else { 1.0 };
-                let dx = p.wear_interval * factor;
-                let mut wheels = [ProfileWear::new(wheel_grid.clone()), ProfileWear::new(wheel_grid.clone())];
-                let mut rails = [
-                    ProfileWear::new(rail_grids[0].clone()),
-                    ProfileWear::new(rail_grids[1].clone()),
-                ];
+                let dx = self.pass_parameters(sec).wear_interval * factor;
+                let samples = result
+                    .wear_samples
+                    .iter()
+                    .filter(|s| (lo..hi).contains(&(s.s + vehicle.bodies[vehicle.wheelsets[s.wheelset]].x)))
+                    .collect();
+                Ok((samples, dx, warning))
+            })
+            .collect::<Result<_>>()?;
+        let surfaces = WearSurfaces {
+            wheel_heights,
+            rail_heights,
+            wheel_grid: wheel_grid.clone(),
+            rail_grids: rail_grids.clone(),
+        };
+        let grids = self.backend.distribute(&WearBatch {
+            surfaces: &surfaces,
+            passes: counted.iter().map(|(s, dx, _)| (s.clone(), *dx)).collect(),
+        })?;
+        let results: Vec<PassWear> = counted
+            .into_iter()
+            .zip(grids)
+            .zip(&jobs)
+            .map(|(((samples, dx, warning), grids), &(i, k))| {
+                let (lo, hi) = self.route.sections[i].counted;
+                let (length, n) = (hi - lo, self.vehicles[k].0.wheelsets.len() as f64);
+                let PassWearGrids {
+                    mut wheels,
+                    mut rails,
+                } = grids;
                 let mut mass = [0.0; 2];
-                // Gaps beside each contact point, by side and point (to 0.01 mm): the same points recur.
-                let mut gaps: HashMap<(usize, i64, i64), [Vec<f64>; 2]> = HashMap::new();
-                for s in &result.wear_samples {
-                    let x = vehicle.bodies[vehicle.wheelsets[s.wheelset]].x;
-                    if !(lo..hi).contains(&(s.s + x)) {
-                        continue;
-                    }
-                    let (side, dir) = match s.side {
-                        Side::Left => (0, 1.0),
-                        Side::Right => (1, -1.0),
-                    };
-                    let key = (side, (s.y_wheel * 1e5).round() as i64, (s.y_rail * 1e5).round() as i64);
-                    let [below, above] = gaps.entry(key).or_insert_with(|| {
-                        [-1.0, 1.0].map(|sign| {
-                            side_gaps(&wheel_heights[side], &rail_heights[side], s.y_wheel, s.y_rail, s.contact_angle, sign, GAP_SEARCH)
-                        })
-                    });
-                    let band = conformal_band(below, above, s.approach);
-                    let at = |surface| Placement {
-                        y_centre: s.y_wheel,
-                        b: s.b,
-                        angle: s.contact_angle,
-                        direction: dir,
-                        band,
-                        surface,
-                    };
-                    wheels[side].add_patch(&at((&wheel_heights[side], -1.0)), &s.strip_mass, |m| {
-                        wheel_area_per_metre(m, s.rolling_radius) * dx
-                    });
-                    let on_rail = Placement { y_centre: s.y_rail, ..at((&rail_heights[side], 1.0)) };
-                    rails[side].add_patch(&on_rail, &s.strip_mass, |m| rail_area_per_passage(m) * dx);
-                    mass[side] += s.strip_mass.iter().sum::<f64>() * dx;
+                for s in &samples {
+                    mass[s.side as usize] += s.strip_mass.iter().sum::<f64>() * dx;
                 }
-                let length = hi - lo;
-                let n = vehicle.wheelsets.len() as f64;
                 for side in 0..2 {
                     wheels[side].area.iter_mut().for_each(|a| *a /= length * n);
                     rails[side].area.iter_mut().for_each(|a| *a /= length);
                     mass[side] /= length * n;
                 }
-                Ok(PassWear {
+                PassWear {
                     wheels,
                     mass,
                     rails,
                     warning,
-                })
+                }
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect();
         let mut out = RouteWear {
             wheels: [
                 ProfileWear::new(wheel_grid.clone()),

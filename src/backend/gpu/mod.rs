@@ -4,9 +4,11 @@
 //! every readback goes through [`GpuBackend::download`].
 
 mod creep;
+mod distribute;
 mod fastsim;
 mod pass;
 
+use super::distribute::{PassWearGrids, WearBatch};
 use super::{Backend, CreepBatch, FastsimBatch, FastsimOutput, PassBatch};
 use crate::contact::creep::{CreepForces, CreepMethod};
 use crate::error::{Error, Result};
@@ -57,6 +59,7 @@ pub struct GpuBackend {
     fastsim: wgpu::ComputePipeline,
     creep: wgpu::ComputePipeline,
     pass: wgpu::ComputePipeline,
+    distribute: wgpu::ComputePipeline,
 }
 
 impl GpuBackend {
@@ -95,6 +98,7 @@ impl GpuBackend {
             fastsim: fastsim::pipeline(&device)?,
             creep: creep::pipeline(&device)?,
             pass: pass::pipeline(&device)?,
+            distribute: distribute::pipeline(&device)?,
             device,
             queue,
             info: adapter.get_info(),
@@ -265,6 +269,10 @@ impl Backend for GpuBackend {
 
     fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
         pass::run(self, batch)
+    }
+
+    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
+        distribute::run(self, batch)
     }
 
     fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
