@@ -4,8 +4,10 @@
 // element from the leading edge. Its CPU twin is `backend::fastsim_strips`.
 // Writes the patch's forces, frictional power and slip share to `totals`
 // and each strip's frictional power [W] to `strip_power` (ny per patch).
-// The sums over strips are compensated (Kahan): a patch's power adds up
-// to 1e-7 of itself even where strips differ by orders of magnitude.
+// The sums run in two levels, each strip's elements, then the strips (those
+// with Kahan's compensation, though llvmpipe's compiler reassociates it
+// away): with at most a few hundred terms a level, a patch's power keeps
+// ~1e-6 of itself in f32.
 
 @group(0) @binding(0) var<uniform> params: FastsimParams;
 @group(0) @binding(1) var<storage, read> patches: array<Patch>;

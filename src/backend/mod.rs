@@ -3,10 +3,12 @@
 //! shaders, f32) implement one trait, [`Backend`], and are tested against
 //! each other on the same batch (`tests/gpu.rs`). A batch is one of
 //! passes (vehicles through track sections: their statistics and wear
-//! samples), of FASTSIM patches with a wear law (the wear samples, 40–60 %
-//! of a pass's time on the CPU) or of patches for a saturated creep law.
-//! Each kernel has a CPU twin of its name: `pass::PassSetup::run` for
-//! `integrate_pass`, here `fastsim::fastsim_strips` and `creep::creep_forces`.
+//! samples), of solved wear samples to lay onto the wheel and rail grids,
+//! of FASTSIM patches with a wear law (the wear samples, 40–60 % of a
+//! pass's time on the CPU) or of patches for a saturated creep law. Each
+//! kernel has a CPU twin of its name: `pass::PassSetup::run` for
+//! `integrate_pass`, here `distribute::distribute_wear`,
+//! `fastsim::fastsim_strips` and `creep::creep_forces`.
 //!
 //! `--backend auto` takes a hardware GPU adapter when one with compute
 //! exists and otherwise the CPU, saying so in one line; `--backend gpu`
