@@ -105,6 +105,9 @@ fn fastsim(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Passes per `Backend::passes` call in the standard-pass benchmark.
+const CHUNK: usize = 1000;
+
 /// Standard passes per second on each backend asked for, the same batch
 /// on both (every pass the standard one, FASTSIM wear samples included).
 fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
@@ -113,27 +116,37 @@ fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<(
     let setup = standard.setup()?;
     println!("workload standard-pass, {} passes", args.passes);
     println!("setup_s {:.3}", start.elapsed().as_secs_f64());
-    let batch = PassBatch {
-        passes: vec![(&setup, standard.params); args.passes],
-    };
-    // Runs the batch on one backend, prints its rates, returns passes per second.
-    let timed = |name: String, run: &dyn Fn() -> railwear::error::Result<Vec<PassResult>>| {
-        let start = Instant::now();
-        let results = run()?;
-        let s = start.elapsed().as_secs_f64();
-        let evaluations: u64 = results.iter().map(|r| r.contact_evaluations).sum();
-        let samples: usize = results.iter().map(|r| r.wear_samples.len()).sum();
-        let rate = args.passes as f64 / s;
-        println!("backend {name}: {s:.3} s");
-        println!("  passes_per_s {rate:.4e}");
-        println!("  contact_evaluations_per_s {:.4e}", evaluations as f64 / s);
-        println!("  fastsim_wear_samples_per_s {:.4e}", samples as f64 / s);
-        anyhow::Ok(rate)
-    };
+    // Batches of at most CHUNK passes: a standard pass's wear samples take
+    // ~9 MB, and only their counts are kept.
+    let chunks: Vec<PassBatch> = (0..args.passes)
+        .step_by(CHUNK)
+        .map(|first| PassBatch {
+            passes: vec![(&setup, standard.params); CHUNK.min(args.passes - first)],
+        })
+        .collect();
+    // Runs every chunk on one backend, prints its rates, returns passes per second.
+    let timed =
+        |name: String, run: &dyn Fn(&PassBatch) -> railwear::error::Result<Vec<PassResult>>| {
+            let start = Instant::now();
+            let (mut evaluations, mut samples) = (0u64, 0usize);
+            for batch in &chunks {
+                for r in run(batch)? {
+                    evaluations += r.contact_evaluations;
+                    samples += r.wear_samples.len();
+                }
+            }
+            let s = start.elapsed().as_secs_f64();
+            let rate = args.passes as f64 / s;
+            println!("backend {name}: {s:.3} s");
+            println!("  passes_per_s {rate:.4e}");
+            println!("  contact_evaluations_per_s {:.4e}", evaluations as f64 / s);
+            println!("  fastsim_wear_samples_per_s {:.4e}", samples as f64 / s);
+            anyhow::Ok(rate)
+        };
     let mut rates = [None, None];
     if args.backend != Backend::Gpu {
         let name = format!("cpu (rayon, {} threads)", pool.current_num_threads());
-        rates[0] = Some(timed(name, &|| pool.install(|| CpuBackend.passes(&batch)))?);
+        rates[0] = Some(timed(name, &|b| pool.install(|| CpuBackend.passes(b)))?);
     }
     if args.backend != Backend::Cpu {
         let gpu = GpuBackend::new()?
@@ -143,7 +156,7 @@ fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<(
             passes: vec![(&setup, standard.params)],
         })?;
         let name = format!("gpu ({}, including upload and readback)", gpu.adapter());
-        rates[1] = Some(timed(name, &|| gpu.passes(&batch))?);
+        rates[1] = Some(timed(name, &|b| gpu.passes(b))?);
     }
     if let [Some(cpu), Some(gpu)] = rates {
         println!("gpu_over_cpu {:.3}", gpu / cpu);
