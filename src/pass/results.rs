@@ -100,6 +100,13 @@ pub(crate) struct WheelStats {
     pub(crate) flange_distance: f64,
 }
 
+/// Nadal's limit [-] for the flange's largest contact angle (the S1002
+/// flank, ~70°) and the flange friction `mu` [-].
+pub(crate) fn nadal_limit(mu: f64) -> f64 {
+    let t = 70f64.to_radians().tan();
+    (t - mu) / (1.0 + mu * t)
+}
+
 /// A derailment criterion a wheel exceeded.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Derailment {
@@ -249,15 +256,13 @@ impl PassResult {
         time_step: f64,
         climb_shift: [f64; 2],
     ) -> Self {
-        // Nadal with the flange's largest contact angle (the S1002 flank, ~70°) and flange friction.
-        let (t, mu) = (70f64.to_radians().tan(), params.friction.flange);
         let n = vehicle.wheelsets.len();
         Self {
             vehicle: vehicle.name.clone(),
             track: layout.name().to_string(),
             speed: params.speed,
             time_step,
-            nadal_limit: (t - mu) / (1.0 + mu * t),
+            nadal_limit: nadal_limit(params.friction.flange),
             climb_shift,
             axle_load: 2.0 * vehicle.static_wheel_load(),
             wheelset_bodies: vehicle.wheelsets.clone(),
@@ -432,11 +437,6 @@ impl PassResult {
             axle.1 = axle.1.max(psi.abs());
             axle.2 = axle.2.max(relative.abs());
         }
-    }
-
-    /// Nadal's limit of the pass's flange [-].
-    pub(crate) fn nadal_limit(&self) -> f64 {
-        self.nadal_limit
     }
 
     /// Sets the statistics of wheel `k` (0 left, 1 right) of wheelset `w`,

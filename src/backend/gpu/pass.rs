@@ -18,7 +18,7 @@ use crate::contact::friction::FlangeSwitch;
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
 use crate::pass::contact::PatchGeometry;
-use crate::pass::results::{Derailment, WearSample, WheelStats, YQ_WINDOW};
+use crate::pass::results::{Derailment, WearSample, WheelStats, YQ_WINDOW, nadal_limit};
 use crate::pass::{PassParameters, PassPlan, PassResult, PassSetup, diverged, left_rail};
 use std::collections::HashMap;
 
@@ -482,15 +482,17 @@ pub(super) fn run(gpu: &GpuBackend, batch: &PassBatch) -> Result<Vec<PassResult>
     while let Some(&first) = pending.first() {
         let key = |i: usize| (batch.passes[i].1.wear_grid, batch.passes[i].1.wear_law);
         let (grid, law) = key(first);
-        let (group, rest): (Vec<usize>, Vec<usize>) =
-            pending.iter().partition(|&&i| key(i) == (grid, law));
-        let selected = results
+        let mut in_group = vec![false; results.len()];
+        pending.retain(|&i| {
+            in_group[i] = key(i) == (grid, law);
+            !in_group[i]
+        });
+        let group = results
             .iter_mut()
-            .enumerate()
-            .filter(|(i, _)| group.contains(i))
-            .map(|(_, r)| r);
-        solve_wear_samples(gpu, selected, grid, law)?;
-        pending = rest;
+            .zip(&in_group)
+            .filter(|(_, g)| **g)
+            .map(|(r, _)| r);
+        solve_wear_samples(gpu, group, grid, law)?;
     }
     Ok(results)
 }
@@ -509,8 +511,7 @@ fn dispatch(
         let (setup, params) = &batch.passes[i];
         let p = &prepared[i];
         let place = inputs.place(setup);
-        let limit =
-            PassResult::new(setup.vehicle, setup.layout, params, 1.0, [0.0; 2]).nadal_limit();
+        let limit = nadal_limit(params.friction.flange);
         jobs.push(job(
             setup,
             params,
