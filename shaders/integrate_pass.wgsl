@@ -83,26 +83,24 @@ fn fold(acc: vec2<f32>) -> vec2<f32> {
 // Every wheel's partial sums into its totals.
 fn fold_sums() {
     for (var w = 0u; w < 8u; w++) {
-        stats[w].distance = fold(stats[w].distance);
-        stats[w].q_sum = fold(stats[w].q_sum);
-        stats[w].y_sum = fold(stats[w].y_sum);
-        stats[w].yq_sum = fold(stats[w].yq_sum);
-        stats[w].cksi_sum = fold(stats[w].cksi_sum);
-        stats[w].ceta_sum = fold(stats[w].ceta_sum);
-        stats[w].cphi_sum = fold(stats[w].cphi_sum);
-        stats[w].t_gamma_sum = fold(stats[w].t_gamma_sum);
-        stats[w].t_gamma_flange_sum = fold(stats[w].t_gamma_flange_sum);
-        stats[w].arc_distance = fold(stats[w].arc_distance);
-        stats[w].arc_t_gamma_sum = fold(stats[w].arc_t_gamma_sum);
-        stats[w].arc_t_gamma_no_spin_sum = fold(stats[w].arc_t_gamma_no_spin_sum);
-        stats[w].flange_distance = fold(stats[w].flange_distance);
-        stats[w].window_sum = fold(stats[w].window_sum);
+        outcome.wheels[w].distance = fold(outcome.wheels[w].distance);
+        outcome.wheels[w].q_sum = fold(outcome.wheels[w].q_sum);
+        outcome.wheels[w].y_sum = fold(outcome.wheels[w].y_sum);
+        outcome.wheels[w].yq_sum = fold(outcome.wheels[w].yq_sum);
+        outcome.wheels[w].cksi_sum = fold(outcome.wheels[w].cksi_sum);
+        outcome.wheels[w].ceta_sum = fold(outcome.wheels[w].ceta_sum);
+        outcome.wheels[w].cphi_sum = fold(outcome.wheels[w].cphi_sum);
+        outcome.wheels[w].t_gamma_sum = fold(outcome.wheels[w].t_gamma_sum);
+        outcome.wheels[w].t_gamma_flange_sum = fold(outcome.wheels[w].t_gamma_flange_sum);
+        outcome.wheels[w].arc_distance = fold(outcome.wheels[w].arc_distance);
+        outcome.wheels[w].arc_t_gamma_sum = fold(outcome.wheels[w].arc_t_gamma_sum);
+        outcome.wheels[w].arc_t_gamma_no_spin_sum = fold(outcome.wheels[w].arc_t_gamma_no_spin_sum);
+        outcome.wheels[w].flange_distance = fold(outcome.wheels[w].flange_distance);
+        outcome.wheels[w].window_sum = fold(outcome.wheels[w].window_sum);
     }
 }
 
 // The pass's progress, loaded at the start of a dispatch and stored at its end.
-var<private> stats: array<WheelProgress, 8>;
-var<private> axles: array<AxleTotals, 4>;
 var<private> outcome: PassProgress;
 
 // Track geometry at one position (track::TrackPoint).
@@ -583,7 +581,7 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
         var sum_y = 0.0;
         var relative = 0.0;
         for (var k = 0u; k < 2u; k++) {
-            let st = &stats[w * 2u + k];
+            let st = &outcome.wheels[w * 2u + k];
             let wheel = wheels[w * 2u + k];
             let sigma = sign_of(k);
             var lateral = 0.0;
@@ -665,9 +663,9 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
             relative += wheel.shift;
         }
         relative *= 0.5;
-        axles[w].sum_y_max = max(axles[w].sum_y_max, abs(sum_y));
-        axles[w].attack_max = max(axles[w].attack_max, abs(psi));
-        axles[w].lateral_max = max(axles[w].lateral_max, abs(relative));
+        outcome.axles[w].sum_y_max = max(outcome.axles[w].sum_y_max, abs(sum_y));
+        outcome.axles[w].attack_max = max(outcome.axles[w].attack_max, abs(psi));
+        outcome.axles[w].lateral_max = max(outcome.axles[w].lateral_max, abs(relative));
     }
 }
 
@@ -740,8 +738,6 @@ fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     state = outcome.state;
-    stats = outcome.wheels;
-    axles = outcome.axles;
     let dt = jobs[job_index].time_step;
     let speed = jobs[job_index].speed;
     let n_steps = jobs[job_index].n_steps;
@@ -792,7 +788,5 @@ fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     fold_sums();
     outcome.state = state;
-    outcome.wheels = stats;
-    outcome.axles = axles;
     progress[job_index] = outcome;
 }
