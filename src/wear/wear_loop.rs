@@ -398,15 +398,22 @@ impl<'a> WearLoop<'a> {
             wheel_grid: wheel_grid.clone(),
             rail_grids: rail_grids.clone(),
         };
-        let grids = self.backend.distribute(&WearBatch {
-            surfaces: &surfaces,
-            passes: counted.iter().map(|(s, dx, _)| (s.clone(), *dx)).collect(),
-        })?;
-        let results: Vec<PassWear> = counted
+        let (passes, warnings): (Vec<_>, Vec<_>) = counted
             .into_iter()
+            .map(|(samples, dx, warning)| ((samples, dx), warning))
+            .unzip();
+        let batch = WearBatch {
+            surfaces: &surfaces,
+            passes,
+        };
+        let grids = self.backend.distribute(&batch)?;
+        let results: Vec<PassWear> = batch
+            .passes
+            .iter()
+            .zip(warnings)
             .zip(grids)
             .zip(&jobs)
-            .map(|(((samples, dx, warning), grids), &(i, k))| {
+            .map(|((((samples, dx), warning), grids), &(i, k))| {
                 let (lo, hi) = self.route.sections[i].counted;
                 let (length, n) = (hi - lo, self.vehicles[k].0.wheelsets.len() as f64);
                 let PassWearGrids {
@@ -414,7 +421,7 @@ impl<'a> WearLoop<'a> {
                     mut rails,
                 } = grids;
                 let mut mass = [0.0; 2];
-                for s in &samples {
+                for s in samples {
                     mass[s.side as usize] += s.strip_mass.iter().sum::<f64>() * dx;
                 }
                 for side in 0..2 {
