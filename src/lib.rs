@@ -13,6 +13,8 @@ pub mod backend;
 pub mod contact;
 pub mod csv;
 pub mod error;
+pub mod export;
+pub mod fleet;
 pub mod pass;
 pub mod profile;
 pub mod track;

@@ -395,9 +395,9 @@ fn wear_loop_on_the_gpu_matches_the_cpu() {
     use railwear::contact::geometry::Track;
     use railwear::profile::rail::RailHead;
     use railwear::vehicle::Vehicle;
-    use railwear::wear::limits::Limits;
-    use railwear::wear::route::Route;
-    use railwear::wear::wear_loop::{LoopParameters, WearLoop};
+    use railwear::fleet::limits::Limits;
+    use railwear::fleet::route::Route;
+    use railwear::fleet::wear_loop::{LoopParameters, WearLoop};
     use std::sync::Arc;
     let Some(gpu) = gpu() else { return };
     let route = Route::load("mountain").unwrap();

@@ -6,9 +6,9 @@ use railwear::contact::geometry::Track;
 use railwear::profile::rail::RailHead;
 use railwear::vehicle::Vehicle;
 use railwear::wear::law::{STEEL_DENSITY, WearLaw};
-use railwear::wear::limits::{Limit, Limits};
-use railwear::wear::route::Route;
-use railwear::wear::wear_loop::{Evolution, LoopParameters, WearLoop, removed_volume};
+use railwear::fleet::limits::{Limit, Limits};
+use railwear::fleet::route::Route;
+use railwear::fleet::wear_loop::{Evolution, LoopParameters, WearLoop, removed_volume};
 
 fn track() -> Track {
     Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435)

@@ -25,6 +25,9 @@ pub struct BenchArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Fleet file (forecast; default: the built-in demo fleet).
+    #[arg(long)]
+    fleet: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -33,6 +36,8 @@ enum Workload {
     StandardPass,
     /// FASTSIM 20 × 20 on a batch of typical patches (`FastsimBatch::typical`).
     Fastsim,
+    /// The fleet forecast of the demo fleet (or `--fleet`), exports left out.
+    Forecast,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -63,7 +68,51 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     match args.workload {
         Workload::Fastsim => fastsim(&args, &pool),
         Workload::StandardPass => standard_pass(&args, &pool),
+        Workload::Forecast => forecast(&args, &pool),
     }
+}
+
+/// The forecast on each backend asked for: wheelsets, trajectories, wear
+/// steps and passes per second, the same fleet on both.
+fn forecast(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
+    use super::forecast::{Show, load_fleet, run_forecast};
+    use railwear::fleet::forecast::ForecastParameters;
+    let fleet = load_fleet(args.fleet.as_ref())?;
+    let params = ForecastParameters::default();
+    println!(
+        "workload forecast, fleet `{}`, {} wheelsets",
+        fleet.name,
+        fleet.wheelsets.len()
+    );
+    let timed = |name: String, backend: &dyn railwear::backend::Backend| {
+        let start = Instant::now();
+        let f = run_forecast(&fleet, &params, backend, Show::Quiet)?;
+        let s = start.elapsed().as_secs_f64();
+        let steps: usize = f.trajectories.iter().map(|t| t.steps.len() - 1).sum();
+        println!("backend {name}: {s:.3} s");
+        println!("  wheelsets_per_s {:.4e}", fleet.wheelsets.len() as f64 / s);
+        println!("  trajectories {}", f.trajectories.len());
+        println!("  lockstep_steps {}", f.lockstep_steps);
+        println!("  trajectory_wear_steps {steps}");
+        println!("  passes {}", f.passes);
+        println!("  passes_per_s {:.4e}", f.passes as f64 / s);
+        anyhow::Ok(s)
+    };
+    let mut times = [None, None];
+    if args.backend != Backend::Gpu {
+        let name = format!("cpu (rayon, {} threads)", pool.current_num_threads());
+        times[0] = Some(pool.install(|| timed(name, &CpuBackend))?);
+    }
+    if args.backend != Backend::Cpu {
+        let gpu = GpuBackend::new()?
+            .ok_or_else(|| anyhow::anyhow!("--backend gpu: no GPU adapter with compute found"))?;
+        let name = format!("gpu ({})", gpu.adapter());
+        times[1] = Some(timed(name, &gpu)?);
+    }
+    if let [Some(cpu), Some(gpu)] = times {
+        println!("gpu_over_cpu {:.3}", cpu / gpu);
+    }
+    Ok(())
 }
 
 /// FASTSIM patches per second on each backend asked for, the same batch on both.

@@ -2,6 +2,7 @@
 
 mod bench;
 mod contact;
+mod forecast;
 mod pass;
 mod profile;
 mod wear;
@@ -20,6 +21,10 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Every wheelset of a fleet (the built-in demo by default): reprofiling dates, the maintenance plan, rail wear; Parquet or CSV exports.
+    Forecast(forecast::ForecastArgs),
+    /// The columns of every file `forecast` writes, with types and units.
+    Schema,
     /// Wheel and rail profiles: export, measure.
     #[command(subcommand)]
     Profile(profile::ProfileCommand),
@@ -37,6 +42,14 @@ enum Command {
 /// Runs one parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Forecast(args) => forecast::run(args),
+        Command::Schema => {
+            print!(
+                "{}",
+                railwear::export::schema_markdown(&railwear::export::forecast::ALL)
+            );
+            Ok(())
+        }
         Command::Profile(cmd) => profile::run(cmd),
         Command::Contact(cmd) => contact::run(cmd),
         Command::Pass(args) => pass::run(args),

@@ -7,9 +7,9 @@ use clap::{Args, ValueEnum};
 use railwear::backend::{BackendChoice, select};
 use railwear::profile::import;
 use railwear::wear::law::WearLaw;
-use railwear::wear::limits::Limits;
-use railwear::wear::route::Route;
-use railwear::wear::wear_loop::{LoopParameters, StepRecord, WearLoop};
+use railwear::fleet::limits::Limits;
+use railwear::fleet::route::Route;
+use railwear::fleet::wear_loop::{LoopParameters, StepRecord, WearLoop};
 use std::io::Write;
 use std::path::PathBuf;
 

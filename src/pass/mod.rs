@@ -85,6 +85,29 @@ pub struct PassParameters {
     /// their problem and empty strips, which
     /// [`crate::backend::solve_wear_samples`] fills for many passes at once.
     pub defer_wear: bool,
+    /// Where wear samples are taken (`None`: every wheelset, the whole
+    /// layout): a wear loop counts only a section's own stretch and the
+    /// wheelsets it follows, and FASTSIM elsewhere would be thrown away.
+    pub wear_window: Option<WearWindow>,
+}
+
+/// The wheelsets and the stretch of layout whose wear samples a pass takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WearWindow {
+    /// A wheelset's own position along the layout (vehicle position plus
+    /// its offset) from which it is sampled [m].
+    pub from: f64,
+    /// ... and up to which (exclusive) [m].
+    pub to: f64,
+    /// The sampled wheelsets: bit i for wheelset i (leading first).
+    pub wheelsets: u32,
+}
+
+impl WearWindow {
+    /// Whether wheelset `w` at its own position `s` [m] is sampled.
+    pub fn takes(&self, w: usize, s: f64) -> bool {
+        w < 32 && self.wheelsets & (1 << w) != 0 && (self.from..self.to).contains(&s)
+    }
 }
 
 impl PassParameters {
@@ -108,6 +131,7 @@ impl PassParameters {
             record_timeseries: false,
             wear_law: WearLaw::Brr,
             defer_wear: false,
+            wear_window: None,
         }
     }
 }
@@ -141,6 +165,8 @@ pub struct WheelsetContact {
     model: ContactModel,
     climb_shift: [f64; 2],
     nominal_radius: f64,
+    /// The table's rolling-radius difference Δr(y) [m] at each shift [m].
+    delta_r: Vec<(f64, f64)>,
 }
 
 impl WheelsetContact {
@@ -177,7 +203,13 @@ impl WheelsetContact {
             model: ContactModel::new(&table, Elastic::STEEL)?,
             climb_shift,
             nominal_radius: 0.5 * (ws.left_radius + ws.right_radius),
+            delta_r: table.delta_r(),
         })
+    }
+
+    /// The rolling-radius difference Δr(y) [m] at each tabulated shift y [m].
+    pub fn delta_r(&self) -> &[(f64, f64)] {
+        &self.delta_r
     }
 }
 
@@ -254,13 +286,21 @@ impl<'a> PassSetup<'a> {
     }
 
     /// Adds a random alignment of FRA `class` over the layout, reproducible for `seed`.
-    pub fn with_irregularities(mut self, class: FraClass, seed: u64) -> Result<Self> {
-        self.alignment = Some(RandomAlignment::generate(
-            class,
-            self.layout.length() + 10.0,
-            seed,
-        )?);
-        Ok(self)
+    pub fn with_irregularities(self, class: FraClass, seed: u64) -> Result<Self> {
+        let alignment = Self::alignment_for(self.layout, class, seed)?;
+        Ok(self.with_alignment(alignment))
+    }
+
+    /// The random alignment `with_irregularities` gives `layout` (generated
+    /// once, for the many passes of one section a wear loop runs).
+    pub fn alignment_for(layout: &Layout, class: FraClass, seed: u64) -> Result<RandomAlignment> {
+        RandomAlignment::generate(class, layout.length() + 10.0, seed)
+    }
+
+    /// Adds the random alignment `alignment` (from [`Self::alignment_for`]).
+    pub fn with_alignment(mut self, alignment: RandomAlignment) -> Self {
+        self.alignment = Some(alignment);
+        self
     }
 
     /// Checks `params` against this setup and fixes the pass's time step,
@@ -413,6 +453,10 @@ impl<'a> PassSetup<'a> {
         result: &mut PassResult,
     ) {
         for (w, sides) in wheels.iter().enumerate() {
+            let own = s + self.vehicle.bodies[self.vehicle.wheelsets[w]].x;
+            if params.wear_window.is_some_and(|win| !win.takes(w, own)) {
+                continue;
+            }
             for (side, state) in Side::BOTH.iter().zip(sides) {
                 let Some(state) = state else { continue };
                 for (patch_index, patch) in state.patches.iter().enumerate() {

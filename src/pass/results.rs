@@ -451,6 +451,11 @@ impl PassResult {
     }
 
     /// Marks the pass derailed (the first reason is kept).
+    /// Distance the vehicle travelled [m] (to its end, or to where it derailed).
+    pub fn distance(&self) -> f64 {
+        self.wheels.first().map_or(0.0, |w| w[0].distance)
+    }
+
     pub(crate) fn derailed(&mut self, reason: String) {
         self.derailment.get_or_insert(reason);
     }

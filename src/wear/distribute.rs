@@ -261,7 +261,9 @@ impl ProfileWear {
     /// on the root side of the band; the patch's total is kept.
     pub fn add_patch(&mut self, at: &Placement, mass: &[f64], area_of: impl Fn(f64) -> f64) {
         let n = mass.len() as f64;
-        let half = at.b * at.angle.cos().abs();
+        let cos_abs = at.angle.cos().abs();
+        let tan_centre = at.angle.tan();
+        let half = at.b * cos_abs;
         let (below, above) = ((-at.band.0).max(half) / half, at.band.1.max(half) / half);
         let (surface, sign) = at.surface;
         let (c0, s0) = (at.angle.cos(), at.angle.sin());
@@ -272,10 +274,10 @@ impl ProfileWear {
             .filter(|m| *m.1 > 0.0)
             .map(|(j, &m)| {
                 let t = -at.b + (j as f64 + 0.5) * 2.0 * at.b / n;
-                let u = at.direction * t * at.angle.cos().abs();
+                let u = at.direction * t * cos_abs;
                 let stretch = if u < 0.0 { below } else { above };
                 let y = at.y_centre + u * stretch;
-                let tan = surface.slope(y).map_or(at.angle.tan(), |d| {
+                let tan = surface.slope(y).map_or(tan_centre, |d| {
                     (sign * d).clamp(-MAX_TAN_ANGLE, MAX_TAN_ANGLE)
                 });
                 (y, 2.0 * half / n * stretch, m, (c0 + s0 * tan).max(0.0))

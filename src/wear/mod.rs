@@ -1,9 +1,6 @@
-//! Wear and profile evolution: wear laws, the wear distribution on the
-//! wheel and rail profiles, routes, the wear loop, and the limits that
-//! decide when a wheelset must be reprofiled.
+//! Wear physics: the wear laws and the wear distribution on the wheel and
+//! rail profiles. The loop that applies them over a route, the routes and
+//! the limits live in [`crate::fleet`].
 
 pub mod distribute;
 pub mod law;
-pub mod limits;
-pub mod route;
-pub mod wear_loop;

@@ -1,0 +1,283 @@
+//! `railwear forecast`: every wheelset of a fleet (the built-in demo by
+//! default), its reprofiling dates and the maintenance plan, the rails of
+//! every curve; Parquet (or CSV) exports and a readable summary.
+
+use anyhow::Context;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use railwear::backend::{Backend, BackendChoice, select};
+use railwear::export::{Format, RunMetadata, write_table};
+use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Progress, forecast};
+use railwear::fleet::inputs::Fleet;
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Options of `railwear forecast`.
+#[derive(Debug, Args)]
+pub struct ForecastArgs {
+    /// Fleet file (TOML); without it, the built-in demo fleet.
+    #[arg(long)]
+    fleet: Option<PathBuf>,
+    /// Folder for the exports (created if missing).
+    #[arg(long, default_value = "railwear-out")]
+    output_dir: PathBuf,
+    /// Where the passes run.
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: BackendChoice,
+    /// File format of the exports.
+    #[arg(long, value_enum, default_value = "parquet")]
+    format: Format,
+    /// Most wear one step removes anywhere on a wheel, normal to the surface [mm].
+    #[arg(long, default_value_t = 0.1)]
+    max_step_mm: f64,
+    /// No progress and no summary; errors only.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// The fleet the options name.
+pub fn load_fleet(path: Option<&PathBuf>) -> anyhow::Result<Fleet> {
+    Ok(match path {
+        Some(p) => Fleet::from_file(p)?,
+        None => Fleet::demo()?,
+    })
+}
+
+/// How progress is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Show {
+    /// A bar with ETA on a terminal, plain lines otherwise.
+    Progress,
+    /// Nothing.
+    Quiet,
+}
+
+/// Runs the forecast of `fleet` on `backend`, showing progress on standard error.
+pub fn run_forecast(
+    fleet: &Fleet,
+    params: &ForecastParameters,
+    backend: &dyn Backend,
+    show: Show,
+) -> anyhow::Result<FleetForecast> {
+    let started = Instant::now();
+    let bar = (show == Show::Progress && std::io::stderr().is_terminal()).then(|| {
+        let bar = ProgressBar::new(1000);
+        bar.set_style(
+            ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent:>3}% ETA {eta} {msg}")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        bar
+    });
+    let mut last_line = Instant::now();
+    let describe = |p: &Progress| {
+        format!(
+            "step {}: {}/{} trajectories running, {} passes",
+            p.step, p.running, p.trajectories, p.passes
+        )
+    };
+    let result = forecast(fleet, params, backend, |p| {
+        if let Some(bar) = &bar {
+            bar.set_position((p.done * 1000.0) as u64);
+            bar.set_message(describe(p));
+        } else if show == Show::Progress
+            && (last_line.elapsed() >= Duration::from_secs(5) || p.running == 0)
+        {
+            last_line = Instant::now();
+            eprintln!(
+                "{:>6.1} s  {:>3.0} %  {}",
+                started.elapsed().as_secs_f64(),
+                p.done * 100.0,
+                describe(p)
+            );
+        }
+    });
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    Ok(result?)
+}
+
+pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    // Everything is read and checked before anything is written.
+    let fleet = load_fleet(args.fleet.as_ref())?;
+    anyhow::ensure!(
+        args.max_step_mm > 0.0 && args.max_step_mm <= 2.0,
+        "--max-step-mm must be more than 0 and at most 2 (got {})",
+        args.max_step_mm
+    );
+    let backend = select(args.backend)?;
+    let mut params = ForecastParameters::default();
+    params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
+    let show = if args.quiet { Show::Quiet } else { Show::Progress };
+    let result = run_forecast(&fleet, &params, backend.as_ref(), show)?;
+    let command = std::env::args().collect::<Vec<_>>().join(" ");
+    let inputs: Vec<(String, String)> = fleet
+        .inputs
+        .iter()
+        .map(|i| (i.name.clone(), i.sha256.clone()))
+        .collect();
+    let meta = RunMetadata::new(&backend.name(), &command, &inputs);
+    std::fs::create_dir_all(&args.output_dir)
+        .with_context(|| format!("creating {}", args.output_dir.display()))?;
+    let mut written = Vec::new();
+    for table in railwear::export::forecast::tables(&fleet, &result) {
+        written.extend(write_table(&table, &args.output_dir, args.format, &meta)?);
+    }
+    if !args.quiet {
+        print!(
+            "{}",
+            summary(&fleet, &result, &backend.name(), started.elapsed().as_secs_f64())
+        );
+        println!(
+            "exports ({}): {}",
+            args.format.extension(),
+            written
+                .iter()
+                .filter(|p| p.extension().is_some_and(|e| e != "json"))
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// Thousands separated by a space.
+fn grouped(n: f64) -> String {
+    let digits = format!("{:.0}", n.max(0.0));
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The readable summary of a forecast.
+pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) -> String {
+    use chrono::Datelike;
+    let mut out = String::new();
+    let measured = f
+        .trajectories
+        .iter()
+        .filter(|t| t.start != railwear::fleet::forecast::Start::Design)
+        .count();
+    out += &format!(
+        "fleet `{}`: {} wheelsets, {} vehicle types, {} routes; from {} over {} years\n",
+        fleet.name,
+        grouped(fleet.wheelsets.len() as f64),
+        fleet.vehicle_types.len(),
+        fleet.routes.len(),
+        fleet.start_date,
+        fleet.horizon_years
+    );
+    out += &format!(
+        "{} trajectories ({} shared, {} from measured profiles), {} lockstep wear steps, {} passes on {backend} in {seconds:.0} s\n",
+        f.trajectories.len(),
+        f.trajectories.len() - measured,
+        measured,
+        f.lockstep_steps,
+        grouped(f.passes as f64),
+    );
+    // Events per quarter over the horizon.
+    let mut quarters: BTreeMap<(i32, u32), (usize, usize)> = BTreeMap::new();
+    for w in &f.wheelsets {
+        for e in &w.events {
+            let q = quarters
+                .entry((e.date.year(), (e.date.month() - 1) / 3 + 1))
+                .or_default();
+            match e.kind {
+                EventKind::Reprofile => q.0 += 1,
+                EventKind::Replace => q.1 += 1,
+            }
+        }
+    }
+    out += "\nwheelsets due per quarter (reprofile / replace):\n";
+    let mut line = String::new();
+    for (i, ((y, q), (r, x))) in quarters.iter().enumerate() {
+        line += &format!("  {y}-Q{q} {r:>4} / {x:<3}");
+        if i % 4 == 3 {
+            out += line.trim_end();
+            out += "\n";
+            line.clear();
+        }
+    }
+    if !line.is_empty() {
+        out += line.trim_end();
+        out += "\n";
+    }
+    if quarters.is_empty() {
+        out += "  none within the horizon\n";
+    }
+    // The ten earliest.
+    let mut next: Vec<_> = f
+        .wheelsets
+        .iter()
+        .filter_map(|w| w.next.as_ref().map(|e| (w, e)))
+        .collect();
+    next.sort_by(|a, b| a.1.years.total_cmp(&b.1.years));
+    out += "\nten earliest:\n  wheelset     vehicle type     route        due         in km  criterion\n";
+    for (w, e) in next.iter().take(10) {
+        let ws = &fleet.wheelsets[w.wheelset];
+        out += &format!(
+            "  {:<12} {:<16} {:<12} {}  {:>8}  {} ({} wheel){}\n",
+            ws.id,
+            fleet.vehicle_types[ws.vehicle_type].name,
+            fleet.routes[ws.route].name,
+            e.date,
+            grouped(e.distance_from_start / 1e3),
+            e.criterion,
+            if e.side == 0 { "left" } else { "right" },
+            if w.overdue { ", overdue" } else { "" }
+        );
+    }
+    // Counts by criterion of the next event within the horizon.
+    let mut by: BTreeMap<String, usize> = BTreeMap::new();
+    for w in &f.wheelsets {
+        let key = match w.events.first() {
+            Some(e) => e.criterion.clone(),
+            None => "none within the horizon".into(),
+        };
+        *by.entry(key).or_default() += 1;
+    }
+    out += "\nnext event by criterion:";
+    for (k, n) in &by {
+        out += &format!("  {k}: {n};");
+    }
+    out.pop();
+    out += "\n";
+    // Rail sections due within the horizon.
+    let horizon_end = railwear::fleet::forecast::date_after(fleet.start_date, fleet.horizon_years);
+    let due: Vec<_> = f
+        .rails
+        .iter()
+        .filter(|r| r.limit_date.zip(horizon_end).is_some_and(|(d, end)| d <= end))
+        .collect();
+    out += &format!(
+        "\nrail sections due within the horizon (side wear 10 mm): {} of {}\n",
+        due.len(),
+        f.rails.len()
+    );
+    for r in due {
+        let w = &r.wear;
+        out += &format!(
+            "  {:<12} {:<10} side wear {:.3} mm/MGT, limit after {:.0} MGT, on {}\n",
+            fleet.routes[r.route].name,
+            w.section,
+            w.side_wear_per_mgt[0].max(w.side_wear_per_mgt[1]) * 1e3,
+            w.mgt_to_limit,
+            r.limit_date.map_or(String::new(), |d| d.to_string())
+        );
+    }
+    let warnings: usize = f.trajectories.iter().map(|t| t.warnings.len()).sum();
+    if warnings > 0 {
+        out += &format!("{warnings} derailment warnings in passes (see `railwear wear` for a trajectory's)\n");
+    }
+    out
+}

@@ -1,0 +1,280 @@
+//! The fleet forecast's five tables: `wheelsets`, `plan`, `evolution`,
+//! `profiles`, `rails` — their schemas (what `railwear schema` prints) and
+//! their rows from a [`FleetForecast`].
+
+use super::{ColumnSpec, ColumnType, Table, TableSchema, Value};
+use crate::fleet::forecast::{FleetForecast, Start};
+use crate::fleet::inputs::Fleet;
+use crate::fleet::limits::Limit;
+
+const fn col(name: &'static str, kind: ColumnType, nullable: bool, doc: &'static str) -> ColumnSpec {
+    ColumnSpec {
+        name,
+        kind,
+        nullable,
+        doc,
+    }
+}
+
+use ColumnType::{Date, Float, Int, Text};
+
+/// One row per wheelset.
+pub static WHEELSETS: TableSchema = TableSchema {
+    name: "wheelsets",
+    doc: "wheelset: its next reprofiling, what triggers it, what is left",
+    columns: &[
+        col("wheelset_id", Text, false, "the wheelset's id, as in the wheelset list"),
+        col("vehicle_id", Text, false, "the vehicle it runs under"),
+        col("vehicle_type", Text, false, "its vehicle type (the fleet file's name)"),
+        col("axle_position", Int, false, "axle position in the vehicle, 1 = leading"),
+        col("route", Text, false, "its route (the fleet file's name)"),
+        col("trajectory_id", Text, false, "the wear trajectory it is on now (`evolution`, `profiles`)"),
+        col("position_km", Float, false, "where it sits on that trajectory now (km since reprofiling, or placed by measured Sd/Sh/qR)"),
+        col("annual_km", Float, false, "distance per year"),
+        col("diameter_mm", Float, false, "wheel diameter now"),
+        col("overdue", Int, false, "1 if a limit is already crossed at its position (due on the start date), else 0"),
+        col("next_reprofiling_in_km", Float, true, "distance still to run until the next reprofiling or replacement; empty if none is reached"),
+        col("next_reprofiling_date", Date, true, "the date it falls due"),
+        col("next_event", Text, true, "`reprofile` or `replace` (the cut would go below the scrap diameter)"),
+        col("limiting_criterion", Text, true, "the limit that triggers it, at the wheel's diameter then (`qR < 6.5 mm`, `Sd < 22.0 mm`, …)"),
+        col("limiting_code", Text, true, "the same as a code: `sd_min`, `sd_max`, `sh_max`, `qr_min`"),
+        col("limiting_wheel", Text, true, "`left` or `right`"),
+        col("next_cut_mm", Float, true, "radial cut that restores the design profile then"),
+        col("diameter_after_next_mm", Float, true, "diameter after the next event"),
+        col("reprofilings_left", Int, true, "reprofilings the diameter allows after the next one, at its cut depth"),
+        col("events_in_horizon", Int, false, "reprofilings and replacements within the horizon (`plan`)"),
+        col("scrap_date", Date, true, "when it is replaced (reaches the scrap diameter), where the projection reaches it"),
+    ],
+};
+
+/// One row per (wheelset, event).
+pub static PLAN: TableSchema = TableSchema {
+    name: "plan",
+    doc: "(wheelset, event) within the horizon: the maintenance plan",
+    columns: &[
+        col("wheelset_id", Text, false, "the wheelset"),
+        col("vehicle_id", Text, false, "its vehicle"),
+        col("vehicle_type", Text, false, "its vehicle type"),
+        col("route", Text, false, "its route"),
+        col("event_number", Int, false, "1 for its next event, 2 for the one after, …"),
+        col("date", Date, false, "the date it falls due"),
+        col("month", Text, false, "the same as `YYYY-MM`, for grouping by month"),
+        col("event", Text, false, "`reprofile` or `replace`"),
+        col("criterion", Text, false, "the limit that triggers it"),
+        col("criterion_code", Text, false, "`sd_min`, `sd_max`, `sh_max`, `qr_min`"),
+        col("wheel", Text, false, "`left` or `right`"),
+        col("km_from_start", Float, false, "distance the wheelset runs from the forecast's start to the event"),
+        col("km_in_cycle", Float, false, "distance since its last reprofiling (or since new) at the event"),
+        col("cut_depth_mm", Float, false, "radial cut that restores the design profile (a replacement: the cut that was not possible)"),
+        col("diameter_before_mm", Float, false, "wheel diameter when it falls due"),
+        col("diameter_after_mm", Float, false, "wheel diameter after it (a replacement: the new wheel's)"),
+        col("sd_limit_mm", Float, false, "EN 15313's least flange thickness at the diameter before"),
+    ],
+};
+
+/// One row per (trajectory, step).
+pub static EVOLUTION: TableSchema = TableSchema {
+    name: "evolution",
+    doc: "(trajectory, wear step): the gauges as the wheels wear",
+    columns: &[
+        col("trajectory_id", Text, false, "the trajectory"),
+        col("vehicle_type", Text, false, "its vehicle type"),
+        col("route", Text, false, "its route"),
+        col("axle_position", Int, false, "its axle position (the lower of the mirrored pair)"),
+        col("start", Text, false, "`design`, or the measured profile file it starts from"),
+        col("step", Int, false, "wear step, 0 = the start"),
+        col("km", Float, false, "distance run on the trajectory"),
+        col("gross_mtkm", Float, false, "gross tonne-km the vehicle has run, in millions"),
+        col("passes", Int, false, "passes simulated so far"),
+        col("left_sd_mm", Float, false, "flange thickness Sd, left wheel"),
+        col("left_sh_mm", Float, false, "flange height Sh, left wheel"),
+        col("left_qr_mm", Float, false, "flange slope qR, left wheel"),
+        col("left_diameter_mm", Float, false, "diameter at the taping line, left wheel"),
+        col("left_hollow_mm", Float, false, "tread hollow depth, left wheel"),
+        col("left_flange_wear_mm", Float, false, "deepest flange wear normal to the surface, left wheel"),
+        col("right_sd_mm", Float, false, "flange thickness Sd, right wheel"),
+        col("right_sh_mm", Float, false, "flange height Sh, right wheel"),
+        col("right_qr_mm", Float, false, "flange slope qR, right wheel"),
+        col("right_diameter_mm", Float, false, "diameter at the taping line, right wheel"),
+        col("right_hollow_mm", Float, false, "tread hollow depth, right wheel"),
+        col("right_flange_wear_mm", Float, false, "deepest flange wear normal to the surface, right wheel"),
+        col("equivalent_conicity", Float, true, "EN 15302 equivalent conicity at 3 mm amplitude on 60E1 1:40, 1435 mm"),
+        col("cut_mm", Float, false, "radial cut that would restore the design profile (the larger wheel's)"),
+    ],
+};
+
+/// One row per (trajectory, step, wheel, point).
+pub static PROFILES: TableSchema = TableSchema {
+    name: "profiles",
+    doc: "(trajectory, wear step, wheel, point): the worn profiles every 0.5 mm",
+    columns: &[
+        col("trajectory_id", Text, false, "the trajectory"),
+        col("step", Int, false, "wear step, 0 = the start"),
+        col("wheel", Text, false, "`left` or `right`"),
+        col("y_mm", Float, false, "lateral position from the taping line, field side positive"),
+        col("z_mm", Float, false, "radial height above the taping line of the design (flange tip positive)"),
+    ],
+};
+
+/// One row per (route, section).
+pub static RAILS: TableSchema = TableSchema {
+    name: "rails",
+    doc: "(route, section): rail wear under the fleet's traffic",
+    columns: &[
+        col("route", Text, false, "the route (the fleet file's name)"),
+        col("section", Text, false, "the route section"),
+        col("radius_m", Float, true, "curve radius; empty on straight track"),
+        col("high_rail", Text, true, "`left` or `right`: the curve's outer rail"),
+        col("left_side_wear_mm_per_mgt", Float, false, "side wear of the left rail (surface steeper than 45°), normal to the surface, per MGT of the fleet's traffic"),
+        col("right_side_wear_mm_per_mgt", Float, false, "side wear of the right rail, per MGT"),
+        col("left_top_wear_mm_per_mgt", Float, false, "top wear of the left rail, per MGT"),
+        col("right_top_wear_mm_per_mgt", Float, false, "top wear of the right rail, per MGT"),
+        col("mgt_to_side_wear_limit", Float, true, "MGT until the worse rail's side wear reaches the limit (10 mm); empty if it wears none"),
+        col("annual_traffic_mgt", Float, false, "the route's gross tonnage per year"),
+        col("years_to_side_wear_limit", Float, true, "years until then"),
+        col("side_wear_limit_date", Date, true, "the date, from the forecast's start"),
+    ],
+};
+
+/// Every table of the forecast, in the order they are written.
+pub static ALL: [&TableSchema; 5] = [&WHEELSETS, &PLAN, &EVOLUTION, &PROFILES, &RAILS];
+
+/// The code of a limit in the exports.
+pub fn limit_code(l: Limit) -> &'static str {
+    match l {
+        Limit::SdMin => "sd_min",
+        Limit::SdMax => "sd_max",
+        Limit::ShMax => "sh_max",
+        Limit::QrMin => "qr_min",
+    }
+}
+
+fn side_name(side: usize) -> &'static str {
+    if side == 0 { "left" } else { "right" }
+}
+
+/// The forecast's tables, in the order of [`ALL`].
+pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
+    let mut wheelsets = Table::new(&WHEELSETS);
+    let mut plan = Table::new(&PLAN);
+    for wf in &f.wheelsets {
+        let ws = &fleet.wheelsets[wf.wheelset];
+        let (ty, route) = (
+            &fleet.vehicle_types[ws.vehicle_type].name,
+            &fleet.routes[ws.route].name,
+        );
+        let next = wf.next.as_ref();
+        wheelsets.push(vec![
+            ws.id.as_str().into(),
+            ws.vehicle_id.as_str().into(),
+            ty.as_str().into(),
+            ws.axle_position.into(),
+            route.as_str().into(),
+            f.trajectories[wf.trajectory].id.as_str().into(),
+            (wf.position / 1e3).into(),
+            (ws.annual_distance / 1e3).into(),
+            (ws.diameter * 1e3).into(),
+            i64::from(wf.overdue).into(),
+            next.map(|e| e.distance_from_start / 1e3).into(),
+            next.map(|e| e.date).into(),
+            next.map(|e| e.kind.name()).into(),
+            next.map(|e| e.criterion.clone()).into(),
+            next.map(|e| limit_code(e.limit)).into(),
+            next.map(|e| side_name(e.side)).into(),
+            next.map(|e| e.cut * 1e3).into(),
+            next.map(|e| e.diameter_after * 1e3).into(),
+            wf.reprofilings_left.map(|n| i64::from(n.min(9999))).into(),
+            wf.events.len().into(),
+            wf.scrap_date.into(),
+        ]);
+        for (i, e) in wf.events.iter().enumerate() {
+            plan.push(vec![
+                ws.id.as_str().into(),
+                ws.vehicle_id.as_str().into(),
+                ty.as_str().into(),
+                route.as_str().into(),
+                (i + 1).into(),
+                e.date.into(),
+                e.date.format("%Y-%m").to_string().into(),
+                e.kind.name().into(),
+                e.criterion.clone().into(),
+                limit_code(e.limit).into(),
+                side_name(e.side).into(),
+                (e.distance_from_start / 1e3).into(),
+                (e.distance_in_cycle / 1e3).into(),
+                (e.cut * 1e3).into(),
+                (e.diameter_before * 1e3).into(),
+                (e.diameter_after * 1e3).into(),
+                (e.sd_limit * 1e3).into(),
+            ]);
+        }
+    }
+    let mut evolution = Table::new(&EVOLUTION);
+    let mut profiles = Table::new(&PROFILES);
+    for t in &f.trajectories {
+        let start = match &t.start {
+            Start::Design => "design".to_string(),
+            Start::Measured { file, .. } => file.clone(),
+        };
+        for r in &t.steps {
+            let mut row: Vec<Value> = vec![
+                t.id.as_str().into(),
+                fleet.vehicle_types[t.vehicle_type].name.as_str().into(),
+                fleet.routes[t.route].name.as_str().into(),
+                t.axle_position.into(),
+                start.as_str().into(),
+                r.step.into(),
+                (r.distance / 1e3).into(),
+                r.gross_mtkm.into(),
+                r.passes.into(),
+            ];
+            for w in &r.wheels {
+                row.extend([
+                    (w.sd * 1e3).into(),
+                    (w.sh * 1e3).into(),
+                    (w.qr * 1e3).into(),
+                    (w.diameter * 1e3).into(),
+                    (w.hollow_depth * 1e3).into(),
+                    (w.flange_depth * 1e3).into(),
+                ]);
+            }
+            row.push(r.conicity.into());
+            row.push((r.cut[0].max(r.cut[1]) * 1e3).into());
+            evolution.push(row);
+        }
+        for (step, sides) in t.profiles.iter().enumerate() {
+            for (side, points) in sides.iter().enumerate() {
+                for &(y, z) in points {
+                    profiles.push(vec![
+                        t.id.as_str().into(),
+                        step.into(),
+                        side_name(side).into(),
+                        (y * 1e3).into(),
+                        (z * 1e3).into(),
+                    ]);
+                }
+            }
+        }
+    }
+    let mut rails = Table::new(&RAILS);
+    for r in &f.rails {
+        let w = &r.wear;
+        let route = &fleet.routes[r.route];
+        let finite = |v: f64| v.is_finite().then_some(v);
+        rails.push(vec![
+            route.name.as_str().into(),
+            w.section.as_str().into(),
+            w.radius.into(),
+            w.high_rail.map(|s| side_name(s as usize)).into(),
+            (w.side_wear_per_mgt[0] * 1e3).into(),
+            (w.side_wear_per_mgt[1] * 1e3).into(),
+            (w.top_wear_per_mgt[0] * 1e3).into(),
+            (w.top_wear_per_mgt[1] * 1e3).into(),
+            finite(w.mgt_to_limit).into(),
+            route.route.annual_traffic_mgt.into(),
+            finite(w.years_to_limit).into(),
+            r.limit_date.into(),
+        ]);
+    }
+    vec![wheelsets, plan, evolution, profiles, rails]
+}

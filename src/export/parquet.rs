@@ -1,0 +1,119 @@
+//! A [`Table`] as a Parquet file: one row group, a column chunk per
+//! column, snappy-compressed; text as UTF-8 `BYTE_ARRAY (STRING)`,
+//! integers as `INT64`, floats as `DOUBLE`, dates as `INT32 (DATE)`;
+//! empty cells as nulls of `OPTIONAL` columns; the run's metadata as the
+//! file's key-value metadata.
+
+use super::{ColumnType, RunMetadata, Table, Values};
+use crate::error::{Error, Result};
+use parquet::basic::Compression;
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int32Type, Int64Type};
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::parser::parse_message_type;
+use std::sync::Arc;
+
+/// Days from 0001-01-01 (chrono's day 1) to the Unix epoch, Parquet's day 0.
+const EPOCH_FROM_CE: i32 = 719_163;
+
+fn parquet_error(table: &Table, e: parquet::errors::ParquetError) -> Error {
+    Error::Simulation(format!("writing `{}` as Parquet: {e}", table.schema.name))
+}
+
+/// The Parquet message type of `table`'s schema.
+pub fn message_type(table: &Table) -> String {
+    let fields: Vec<String> = table
+        .schema
+        .columns
+        .iter()
+        .map(|c| {
+            let repetition = if c.nullable { "OPTIONAL" } else { "REQUIRED" };
+            let physical = match c.kind {
+                ColumnType::Text => "BYTE_ARRAY",
+                ColumnType::Int => "INT64",
+                ColumnType::Float => "DOUBLE",
+                ColumnType::Date => "INT32",
+            };
+            let logical = match c.kind {
+                ColumnType::Text => " (STRING)",
+                ColumnType::Date => " (DATE)",
+                _ => "",
+            };
+            format!("{repetition} {physical} {}{logical};", c.name)
+        })
+        .collect();
+    format!("message {} {{ {} }}", table.schema.name, fields.join(" "))
+}
+
+/// Definition levels and the present values of a nullable column.
+fn split<T: Clone, U>(cells: &[Option<T>], f: impl Fn(&T) -> U) -> (Vec<i16>, Vec<U>) {
+    let levels = cells.iter().map(|c| i16::from(c.is_some())).collect();
+    let values = cells.iter().flatten().map(f).collect();
+    (levels, values)
+}
+
+/// The bytes of `table` as a Parquet file with `meta`.
+pub fn to_bytes(table: &Table, meta: &RunMetadata) -> Result<Vec<u8>> {
+    let err = |e| parquet_error(table, e);
+    let schema = Arc::new(parse_message_type(&message_type(table)).map_err(err)?);
+    let props = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_key_value_metadata(Some(
+            meta.entries
+                .iter()
+                .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+                .collect(),
+        ))
+        .build();
+    let mut buffer = Vec::new();
+    let mut writer = SerializedFileWriter::new(&mut buffer, schema, Arc::new(props)).map_err(err)?;
+    let mut group = writer.next_row_group().map_err(err)?;
+    let mut k = 0;
+    while let Some(mut column) = group.next_column().map_err(err)? {
+        let spec = &table.schema.columns[k];
+        let nullable = spec.nullable;
+        match &table.columns[k] {
+            Values::Text(cells) => {
+                let (levels, values) = split(cells, |s: &String| ByteArray::from(s.as_str()));
+                column
+                    .typed::<ByteArrayType>()
+                    .write_batch(&values, nullable.then_some(&levels[..]), None)
+                    .map_err(err)?;
+            }
+            Values::Int(cells) => {
+                let (levels, values) = split(cells, |v: &i64| *v);
+                column
+                    .typed::<Int64Type>()
+                    .write_batch(&values, nullable.then_some(&levels[..]), None)
+                    .map_err(err)?;
+            }
+            Values::Float(cells) => {
+                let (levels, values) = split(cells, |v: &f64| *v);
+                column
+                    .typed::<DoubleType>()
+                    .write_batch(&values, nullable.then_some(&levels[..]), None)
+                    .map_err(err)?;
+            }
+            Values::Date(cells) => {
+                use chrono::Datelike;
+                let (levels, values) =
+                    split(cells, |d: &chrono::NaiveDate| d.num_days_from_ce() - EPOCH_FROM_CE);
+                column
+                    .typed::<Int32Type>()
+                    .write_batch(&values, nullable.then_some(&levels[..]), None)
+                    .map_err(err)?;
+            }
+        }
+        column.close().map_err(err)?;
+        k += 1;
+    }
+    group.close().map_err(err)?;
+    writer.close().map_err(err)?;
+    Ok(buffer)
+}
+
+/// A Parquet date (days since the Unix epoch) as a calendar date.
+pub fn date_from_days(days: i32) -> Option<chrono::NaiveDate> {
+    chrono::NaiveDate::from_num_days_from_ce_opt(days + EPOCH_FROM_CE)
+}

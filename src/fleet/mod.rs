@@ -1,0 +1,11 @@
+//! The fleet layer, above the physics: routes (what a wheelset runs
+//! through), limits (when it must be reprofiled), the wear loop (its
+//! profiles worn step by step) and the fleet forecast (every wheelset of a
+//! fleet, its trajectories in lockstep, the maintenance plan, the rails).
+//! Nothing below this layer imports it.
+
+pub mod forecast;
+pub mod inputs;
+pub mod limits;
+pub mod route;
+pub mod wear_loop;
