@@ -393,11 +393,11 @@ fn fastsim_kernel_is_deterministic() {
 #[test]
 fn wear_loop_on_the_gpu_matches_the_cpu() {
     use railwear::contact::geometry::Track;
-    use railwear::profile::rail::RailHead;
-    use railwear::vehicle::Vehicle;
     use railwear::fleet::limits::Limits;
     use railwear::fleet::route::Route;
     use railwear::fleet::wear_loop::{LoopParameters, WearLoop};
+    use railwear::profile::rail::RailHead;
+    use railwear::vehicle::Vehicle;
     use std::sync::Arc;
     let Some(gpu) = gpu() else { return };
     let route = Route::load("mountain").unwrap();

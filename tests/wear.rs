@@ -3,12 +3,12 @@
 //! radius (seeds 000, 001, 003), and plausibility against field figures.
 
 use railwear::contact::geometry::Track;
-use railwear::profile::rail::RailHead;
-use railwear::vehicle::Vehicle;
-use railwear::wear::law::{STEEL_DENSITY, WearLaw};
 use railwear::fleet::limits::{Limit, Limits};
 use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{Evolution, LoopParameters, WearLoop, removed_volume};
+use railwear::profile::rail::RailHead;
+use railwear::vehicle::Vehicle;
+use railwear::wear::law::{STEEL_DENSITY, WearLaw};
 
 fn track() -> Track {
     Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435)

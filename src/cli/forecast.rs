@@ -65,9 +65,11 @@ pub fn run_forecast(
     let bar = (show == Show::Progress && std::io::stderr().is_terminal()).then(|| {
         let bar = ProgressBar::new(1000);
         bar.set_style(
-            ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent:>3}% ETA {eta} {msg}")
-                .expect("a valid template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {percent:>3}% ETA {eta} {msg}",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
         );
         bar
     });
@@ -112,7 +114,11 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     let backend = select(args.backend)?;
     let mut params = ForecastParameters::default();
     params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
-    let show = if args.quiet { Show::Quiet } else { Show::Progress };
+    let show = if args.quiet {
+        Show::Quiet
+    } else {
+        Show::Progress
+    };
     let result = run_forecast(&fleet, &params, backend.as_ref(), show)?;
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     let inputs: Vec<(String, String)> = fleet
@@ -130,7 +136,12 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     if !args.quiet {
         print!(
             "{}",
-            summary(&fleet, &result, &backend.name(), started.elapsed().as_secs_f64())
+            summary(
+                &fleet,
+                &result,
+                &backend.name(),
+                started.elapsed().as_secs_f64()
+            )
         );
         println!(
             "exports ({}): {}",
@@ -257,7 +268,11 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
     let due: Vec<_> = f
         .rails
         .iter()
-        .filter(|r| r.limit_date.zip(horizon_end).is_some_and(|(d, end)| d <= end))
+        .filter(|r| {
+            r.limit_date
+                .zip(horizon_end)
+                .is_some_and(|(d, end)| d <= end)
+        })
         .collect();
     out += &format!(
         "\nrail sections due within the horizon (side wear 10 mm): {} of {}\n",
@@ -275,9 +290,18 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
             r.limit_date.map_or(String::new(), |d| d.to_string())
         );
     }
+    for t in f.trajectories.iter().filter(|t| t.stopped.is_some()) {
+        out += &format!(
+            "trajectory {} {}; its wheelsets have no forecast beyond it\n",
+            t.id,
+            t.stopped.as_deref().unwrap_or_default()
+        );
+    }
     let warnings: usize = f.trajectories.iter().map(|t| t.warnings.len()).sum();
     if warnings > 0 {
-        out += &format!("{warnings} derailment warnings in passes (see `railwear wear` for a trajectory's)\n");
+        out += &format!(
+            "{warnings} derailment warnings in passes (see `railwear wear` for a trajectory's)\n"
+        );
     }
     out
 }

@@ -5,18 +5,18 @@ use super::pass::{RailArgs, VehicleArgs};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use railwear::backend::{BackendChoice, select};
-use railwear::profile::import;
-use railwear::wear::law::WearLaw;
 use railwear::fleet::limits::Limits;
 use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{LoopParameters, StepRecord, WearLoop};
+use railwear::profile::import;
+use railwear::wear::law::WearLaw;
 use std::io::Write;
 use std::path::PathBuf;
 
 /// Options of `railwear wear`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Built-in routes (datasets/routes/*.toml): mainline, mountain, mining; or a route file."
+    after_help = "Built-in routes (datasets/routes/*.toml): mainline, mountain, mining, metro; or a route file."
 )]
 pub struct WearArgs {
     /// The vehicle (built-in ones: `railwear pass --help`).
@@ -55,6 +55,11 @@ pub struct WearArgs {
     /// Folder for the worn profiles of every step (CSV, mm).
     #[arg(long)]
     profiles_out: Option<PathBuf>,
+    /// Follow the wheels of one axle position (1 = leading; with its mirror
+    /// n + 1 − p, since vehicles run both ways), as the fleet forecast's
+    /// trajectories do; default: the mean over all wheelsets.
+    #[arg(long)]
+    axle_position: Option<usize>,
     /// Where the passes and their wear samples' FASTSIM run.
     #[arg(long, value_enum, default_value = "auto")]
     backend: BackendChoice,
@@ -134,6 +139,7 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         flange_mu: args.flange_mu,
         wet_factor: args.wet_factor,
         limits,
+        axle_position: args.axle_position,
         ..LoopParameters::default()
     };
     anyhow::ensure!(

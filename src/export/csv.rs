@@ -7,9 +7,11 @@ use crate::error::{Error, Result};
 
 /// The bytes of `table` as CSV.
 pub fn to_bytes(table: &Table) -> Result<Vec<u8>> {
-    let err = |e: ::csv::Error| Error::Simulation(format!("writing `{}` as CSV: {e}", table.schema.name));
+    let err =
+        |e: ::csv::Error| Error::Simulation(format!("writing `{}` as CSV: {e}", table.schema.name));
     let mut w = ::csv::Writer::from_writer(Vec::new());
-    w.write_record(table.schema.columns.iter().map(|c| c.name)).map_err(err)?;
+    w.write_record(table.schema.columns.iter().map(|c| c.name))
+        .map_err(err)?;
     for i in 0..table.len() {
         let row: Vec<String> = table
             .columns

@@ -177,7 +177,11 @@ impl Table {
     pub fn new(schema: &'static TableSchema) -> Self {
         Self {
             schema,
-            columns: schema.columns.iter().map(|c| Values::empty(c.kind)).collect(),
+            columns: schema
+                .columns
+                .iter()
+                .map(|c| Values::empty(c.kind))
+                .collect(),
         }
     }
 
@@ -318,7 +322,12 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// Writes `table` into `dir` as `NAME.EXT` in `format`, with `meta`.
 /// Returns the files written.
-pub fn write_table(table: &Table, dir: &Path, format: Format, meta: &RunMetadata) -> Result<Vec<PathBuf>> {
+pub fn write_table(
+    table: &Table,
+    dir: &Path,
+    format: Format,
+    meta: &RunMetadata,
+) -> Result<Vec<PathBuf>> {
     let path = dir.join(format!("{}.{}", table.schema.name, format.extension()));
     match format {
         Format::Parquet => {

@@ -67,7 +67,8 @@ pub fn to_bytes(table: &Table, meta: &RunMetadata) -> Result<Vec<u8>> {
         ))
         .build();
     let mut buffer = Vec::new();
-    let mut writer = SerializedFileWriter::new(&mut buffer, schema, Arc::new(props)).map_err(err)?;
+    let mut writer =
+        SerializedFileWriter::new(&mut buffer, schema, Arc::new(props)).map_err(err)?;
     let mut group = writer.next_row_group().map_err(err)?;
     let mut k = 0;
     while let Some(mut column) = group.next_column().map_err(err)? {
@@ -97,8 +98,9 @@ pub fn to_bytes(table: &Table, meta: &RunMetadata) -> Result<Vec<u8>> {
             }
             Values::Date(cells) => {
                 use chrono::Datelike;
-                let (levels, values) =
-                    split(cells, |d: &chrono::NaiveDate| d.num_days_from_ce() - EPOCH_FROM_CE);
+                let (levels, values) = split(cells, |d: &chrono::NaiveDate| {
+                    d.num_days_from_ce() - EPOCH_FROM_CE
+                });
                 column
                     .typed::<Int32Type>()
                     .write_batch(&values, nullable.then_some(&levels[..]), None)

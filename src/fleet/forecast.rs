@@ -68,14 +68,17 @@ pub struct ForecastParameters {
 pub enum Start {
     /// The design profile.
     Design,
-    /// A wheelset's measured profile.
+    /// A wheelset's measured profiles.
     Measured {
         /// Index of the wheelset in the fleet.
         wheelset: usize,
-        /// The profile file.
+        /// The profile file (or `LEFT + RIGHT` where the wheels have one each).
         file: String,
     },
 }
+
+/// A wheelset's two profiles (left, right) as points (y, z) [m].
+pub type ProfilePair = [Vec<(f64, f64)>; 2];
 
 /// One wear trajectory of the forecast.
 #[derive(Debug, Clone)]
@@ -94,13 +97,17 @@ pub struct TrajectoryOutcome {
     /// Every step, the start first.
     pub steps: Vec<StepRecord>,
     /// Each step's profiles (left, right), points (y, z) [m] every [`PROFILE_EXPORT_STEP`].
-    pub profiles: Vec<[Vec<(f64, f64)>; 2]>,
+    pub profiles: Vec<ProfilePair>,
     /// The first limit crossed (at the trajectory's own diameter).
     pub forecast: Option<Forecast>,
     /// Passes run.
     pub passes: usize,
     /// Derailment notes of passes (they still count).
     pub warnings: Vec<String>,
+    /// What stopped it before a limit or its distance, if something did
+    /// (a derailed or diverged pass, wheels out of contact): its steps
+    /// stand, and its wheelsets have no event beyond them.
+    pub stopped: Option<String>,
 }
 
 impl TrajectoryOutcome {
@@ -268,7 +275,10 @@ fn group_id(fleet: &Fleet, t: usize, r: usize, p: usize) -> String {
 
 /// The track every trajectory runs on: 60E1 (UIC60) rails inclined 1:40 at 1435 mm.
 pub fn standard_track() -> Result<Track> {
-    Ok(Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435))
+    Ok(Track::symmetric(
+        RailHead::Uic60.inclined(Some(40.0))?,
+        1.435,
+    ))
 }
 
 /// Runs the forecast of `fleet` on `backend`; `on_progress` sees every lockstep step.
@@ -304,7 +314,7 @@ pub fn forecast(
     let groups = plans.len();
     let mut own_of = vec![None; fleet.wheelsets.len()];
     for (w, ws) in fleet.wheelsets.iter().enumerate() {
-        if let Measured::Profile { file, .. } = &ws.measured {
+        if let Measured::Profile { files, .. } = &ws.measured {
             let g = &plans[group_of[w]];
             own_of[w] = Some(plans.len());
             plans.push(Plan {
@@ -314,7 +324,11 @@ pub fn forecast(
                 axle_position: g.axle_position,
                 start: Start::Measured {
                     wheelset: w,
-                    file: file.clone(),
+                    file: if files[0] == files[1] {
+                        files[0].clone()
+                    } else {
+                        format!("{} + {}", files[0], files[1])
+                    },
                 },
             });
         }
@@ -344,15 +358,19 @@ pub fn forecast(
         let mut t = match &plan.start {
             Start::Design => wl.trajectory()?,
             Start::Measured { wheelset, .. } => match &fleet.wheelsets[*wheelset].measured {
-                Measured::Profile { profile, .. } => {
-                    wl.trajectory_from([(**profile).clone(), (**profile).clone()])?
-                }
+                Measured::Profile { profiles, .. } => wl.trajectory_from((**profiles).clone())?,
                 _ => unreachable!("a measured start has a profile"),
             },
         };
         // Who rides on it, and how far each needs it.
         let riders: Vec<usize> = (0..fleet.wheelsets.len())
-            .filter(|&w| if k < groups { group_of[w] == k } else { own_of[w] == Some(k) })
+            .filter(|&w| {
+                if k < groups {
+                    group_of[w] == k
+                } else {
+                    own_of[w] == Some(k)
+                }
+            })
             .collect();
         let mut reach: f64 = 0.0;
         let mut to_limit = false;
@@ -388,8 +406,10 @@ pub fn forecast(
         .zip(&loops)
         .map(|(t, wl)| margins(&t.steps[0], wl))
         .collect();
-    let mut profiles: Vec<Vec<[Vec<(f64, f64)>; 2]>> =
-        trajectories.iter().map(|t| vec![export_points(t)]).collect();
+    let mut profiles: Vec<Vec<ProfilePair>> = trajectories
+        .iter()
+        .map(|t| vec![export_points(t)])
+        .collect();
     let mut lockstep_steps = 0;
     loop {
         let batch_passes: usize = trajectories
@@ -434,6 +454,12 @@ pub fn forecast(
         .zip(trajectories)
         .zip(profiles)
         .map(|((plan, t), profiles)| TrajectoryOutcome {
+            stopped: t.failure.as_ref().map(|e| {
+                format!(
+                    "stopped at {:.0} km: {e}",
+                    t.steps.last().map_or(0.0, |s| s.distance) / 1e3
+                )
+            }),
             id: plan.id,
             vehicle_type: plan.vehicle_type,
             route: plan.route,
@@ -459,7 +485,7 @@ pub fn forecast(
 }
 
 /// The profiles of a trajectory's current step, every [`PROFILE_EXPORT_STEP`].
-fn export_points(t: &Trajectory) -> [Vec<(f64, f64)>; 2] {
+fn export_points(t: &Trajectory) -> ProfilePair {
     t.profiles().clone().map(|p| {
         let every = (PROFILE_EXPORT_STEP / crate::wear::distribute::GRID_STEP).round() as usize;
         p.points().iter().step_by(every.max(1)).copied().collect()
@@ -527,7 +553,8 @@ fn rail_wear(
                 .map(|j| loops[j].followed_wheelsets().0.len())
                 .sum();
             let n = loops[k].followed_wheelsets().1;
-            let weight = tonne_km[t] / total * n as f64 / followed as f64
+            let weight = tonne_km[t] / total * n as f64
+                / followed as f64
                 / trajectories[k].distance.max(f64::MIN_POSITIVE);
             for (i, sums) in trajectories[k].rail_sums().iter().enumerate() {
                 if mixed.len() <= i {
@@ -556,7 +583,7 @@ fn rail_wear(
 
 /// The date `years` after `start`.
 pub fn date_after(start: NaiveDate, years: f64) -> Option<NaiveDate> {
-    if !(years >= 0.0 && years < 1000.0) {
+    if !(0.0..1000.0).contains(&years) {
         return None;
     }
     start.checked_add_days(chrono::Days::new((years * DAYS_PER_YEAR).round() as u64))
@@ -661,7 +688,11 @@ fn project(
             side: c.side,
             cut: c.cut,
             diameter_before: before,
-            diameter_after: if kind == EventKind::Replace { nominal } else { after },
+            diameter_after: if kind == EventKind::Replace {
+                nominal
+            } else {
+                after
+            },
             sd_limit: limits.sd_min_at(before),
         };
         if n == 0 {

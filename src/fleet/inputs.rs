@@ -29,22 +29,38 @@ pub mod demo {
     /// The wheelset list.
     pub const WHEELSETS: &str = include_str!("../../datasets/fleet/wheelsets.csv");
     /// The measured profiles the wheelset list names, by file name.
-    pub const PROFILES: [(&str, &str); 4] = [
+    pub const PROFILES: [(&str, &str); 8] = [
         (
-            "profiles/wagon-worn-1.csv",
-            include_str!("../../datasets/fleet/profiles/wagon-worn-1.csv"),
+            "profiles/wagon-100k-left.csv",
+            include_str!("../../datasets/fleet/profiles/wagon-100k-left.csv"),
         ),
         (
-            "profiles/wagon-worn-2.csv",
-            include_str!("../../datasets/fleet/profiles/wagon-worn-2.csv"),
+            "profiles/wagon-100k-right.csv",
+            include_str!("../../datasets/fleet/profiles/wagon-100k-right.csv"),
         ),
         (
-            "profiles/lrv-worn-1.csv",
-            include_str!("../../datasets/fleet/profiles/lrv-worn-1.csv"),
+            "profiles/wagon-200k-left.csv",
+            include_str!("../../datasets/fleet/profiles/wagon-200k-left.csv"),
         ),
         (
-            "profiles/y25-worn-1.csv",
-            include_str!("../../datasets/fleet/profiles/y25-worn-1.csv"),
+            "profiles/wagon-200k-right.csv",
+            include_str!("../../datasets/fleet/profiles/wagon-200k-right.csv"),
+        ),
+        (
+            "profiles/lrv-50k-left.csv",
+            include_str!("../../datasets/fleet/profiles/lrv-50k-left.csv"),
+        ),
+        (
+            "profiles/lrv-50k-right.csv",
+            include_str!("../../datasets/fleet/profiles/lrv-50k-right.csv"),
+        ),
+        (
+            "profiles/y25-6k-left.csv",
+            include_str!("../../datasets/fleet/profiles/y25-6k-left.csv"),
+        ),
+        (
+            "profiles/y25-6k-right.csv",
+            include_str!("../../datasets/fleet/profiles/y25-6k-right.csv"),
         ),
     ];
 }
@@ -128,12 +144,12 @@ pub struct FleetRoute {
 pub enum Measured {
     /// Nothing: the wheelset sits on its group's trajectory at its distance.
     Nothing,
-    /// A measured worn profile (both wheels): the wheelset gets its own trajectory.
+    /// Measured worn profiles: the wheelset gets its own trajectory.
     Profile {
-        /// The file, as the list names it.
-        file: String,
-        /// The profile.
-        profile: Box<Profile>,
+        /// The files (left, right wheel), as the list names them.
+        files: [String; 2],
+        /// The profiles (left, right wheel), smoothed.
+        profiles: Box<[Profile; 2]>,
     },
     /// Measured gauges: the wheelset is placed at the nearest point of its group's trajectory.
     Gauges {
@@ -276,8 +292,8 @@ impl Fleet {
             name: file.to_string(),
             sha256: sha256_hex(text.as_bytes()),
         }];
-        let start_date = chrono::NaiveDate::parse_from_str(&f.start_date, "%Y-%m-%d")
-            .map_err(|e| {
+        let start_date =
+            chrono::NaiveDate::parse_from_str(&f.start_date, "%Y-%m-%d").map_err(|e| {
                 input_error(
                     file,
                     0,
@@ -298,9 +314,8 @@ impl Fleet {
             None | Some("en15313") => Limits::default(),
             Some(name) => {
                 let (bytes, shown) = source.read(name)?;
-                let text = String::from_utf8(bytes).map_err(|_| {
-                    input_error(&shown, 0, "limits", "not UTF-8 text".into())
-                })?;
+                let text = String::from_utf8(bytes)
+                    .map_err(|_| input_error(&shown, 0, "limits", "not UTF-8 text".into()))?;
                 inputs.push(InputFile {
                     name: shown.clone(),
                     sha256: sha256_hex(text.as_bytes()),
@@ -379,9 +394,21 @@ impl Fleet {
         } else {
             RawTable::from_csv(&bytes, &shown)?
         };
-        let wheelsets = wheelset_rows(&table, &vehicle_types, &routes, &limits, &source, &mut inputs)?;
+        let wheelsets = wheelset_rows(
+            &table,
+            &vehicle_types,
+            &routes,
+            &limits,
+            &source,
+            &mut inputs,
+        )?;
         if wheelsets.is_empty() {
-            return Err(input_error(&shown, 0, "rows", "the wheelset list has no rows".into()));
+            return Err(input_error(
+                &shown,
+                0,
+                "rows",
+                "the wheelset list has no rows".into(),
+            ));
         }
         Ok(Self {
             name: f.name,
@@ -419,7 +446,11 @@ fn load_vehicle(src: &str, source: &Source) -> Result<(Vehicle, InputFile)> {
     ))
 }
 
-fn load_route(src: &str, source: &Source, scenario: &FrictionScenario) -> Result<(Route, InputFile)> {
+fn load_route(
+    src: &str,
+    source: &Source,
+    scenario: &FrictionScenario,
+) -> Result<(Route, InputFile)> {
     let (text, shown) = match super::route::BUILT_IN.iter().find(|(n, _)| *n == src) {
         Some((_, text)) => (text.to_string(), format!("<built-in route {src}>")),
         None => {
@@ -438,7 +469,8 @@ fn load_route(src: &str, source: &Source, scenario: &FrictionScenario) -> Result
     if scenario.is_empty() {
         return Ok((route, input));
     }
-    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| crate::error::toml_error(&text, &shown, &e))?;
+    let mut doc: toml::Table =
+        toml::from_str(&text).map_err(|e| crate::error::toml_error(&text, &shown, &e))?;
     if let Some(toml::Value::Array(sections)) = doc.get_mut("section") {
         for sec in sections.iter_mut().filter_map(toml::Value::as_table_mut) {
             if let Some(mu) = scenario.flange_mu {
@@ -455,9 +487,20 @@ fn load_route(src: &str, source: &Source, scenario: &FrictionScenario) -> Result
         }
     }
     let edited = toml::to_string(&doc).map_err(|e| {
-        input_error(&shown, 0, "route", format!("could not apply the friction scenario: {e}"))
+        input_error(
+            &shown,
+            0,
+            "route",
+            format!("could not apply the friction scenario: {e}"),
+        )
     })?;
-    Ok((Route::from_toml(&edited, &format!("{shown} with the fleet's friction scenario"))?, input))
+    Ok((
+        Route::from_toml(
+            &edited,
+            &format!("{shown} with the fleet's friction scenario"),
+        )?,
+        input,
+    ))
 }
 
 /// One cell of the wheelset list.
@@ -568,7 +611,10 @@ impl RawTable {
                             file,
                             i + 1,
                             name,
-                            format!("(row {}) a {other:?} value; expected text or a number", i + 1),
+                            format!(
+                                "(row {}) a {other:?} value; expected text or a number",
+                                i + 1
+                            ),
                         ));
                     }
                 };
@@ -610,7 +656,9 @@ impl RawTable {
     fn text<'c>(&self, row: &'c (usize, Vec<Cell>), k: usize) -> Result<&'c str> {
         match &row.1[k] {
             Cell::Text(s) if !s.trim().is_empty() => Ok(s.trim()),
-            Cell::Number(_) => Err(self.error(row.0, &self.columns[k], "a number; expected text".into())),
+            Cell::Number(_) => {
+                Err(self.error(row.0, &self.columns[k], "a number; expected text".into()))
+            }
             _ => Err(self.error(row.0, &self.columns[k], "empty; expected a value".into())),
         }
     }
@@ -633,7 +681,14 @@ impl RawTable {
     }
 
     /// A required number in `[lo, hi]` (`unit` names the expected unit).
-    fn ranged(&self, row: &(usize, Vec<Cell>), k: usize, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+    fn ranged(
+        &self,
+        row: &(usize, Vec<Cell>),
+        k: usize,
+        lo: f64,
+        hi: f64,
+        unit: &str,
+    ) -> Result<f64> {
         let name = &self.columns[k];
         let v = self
             .number(row, k)?
@@ -652,6 +707,9 @@ const SD_RANGE_MM: (f64, f64) = (15.0, 40.0);
 const SH_RANGE_MM: (f64, f64) = (20.0, 45.0);
 /// Range of the measured flange slope qR accepted [mm].
 const QR_RANGE_MM: (f64, f64) = (2.0, 15.0);
+/// Smoothing of measured profiles [m]: the 1 mm the profile commands use
+/// (see [`Profile::smoothed`]: gauge noise off the curvatures, Sd moved ~0.01 mm).
+pub const MEASURED_SMOOTHING: f64 = 1e-3;
 /// A new wheel may measure a little above its nominal diameter [mm].
 const DIAMETER_OVER_NOMINAL_MM: f64 = 5.0;
 
@@ -674,8 +732,9 @@ fn wheelset_rows(
         c("diameter_mm")?,
         c("km_since_reprofiling")?,
     );
-    let (c_profile, c_sd, c_sh, c_qr) = (
+    let (c_profile, c_right, c_sd, c_sh, c_qr) = (
         t.column("profile_file"),
+        t.column("right_profile_file"),
         t.column("sd_mm"),
         t.column("sh_mm"),
         t.column("qr_mm"),
@@ -689,76 +748,120 @@ fn wheelset_rows(
             return Err(t.error(
                 row.0,
                 "wheelset_id",
-                format!("`{id}` again (first at {} {first}); expected unique ids", t.row_word),
+                format!(
+                    "`{id}` again (first at {} {first}); expected unique ids",
+                    t.row_word
+                ),
             ));
         }
         let vehicle_id = t.text(row, c_vehicle)?.to_string();
         let type_name = t.text(row, c_type)?;
-        let vehicle_type = types.iter().position(|v| v.name == type_name).ok_or_else(|| {
-            t.error(
-                row.0,
-                "vehicle_type",
-                format!(
-                    "unknown vehicle type `{type_name}`; the fleet file has [{}]",
-                    types.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ")
-                ),
-            )
-        })?;
+        let vehicle_type = types
+            .iter()
+            .position(|v| v.name == type_name)
+            .ok_or_else(|| {
+                t.error(
+                    row.0,
+                    "vehicle_type",
+                    format!(
+                        "unknown vehicle type `{type_name}`; the fleet file has [{}]",
+                        types
+                            .iter()
+                            .map(|v| v.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                )
+            })?;
         let vehicle = &types[vehicle_type].vehicle;
         let n = vehicle.wheelsets.len();
         let axle = t.ranged(row, c_axle, 1.0, n as f64, "")?;
         if axle.fract() != 0.0 {
-            return Err(t.error(row.0, "axle_position", format!("{axle}; expected a whole number 1 to {n}")));
+            return Err(t.error(
+                row.0,
+                "axle_position",
+                format!("{axle}; expected a whole number 1 to {n}"),
+            ));
         }
         let route_name = t.text(row, c_route)?;
-        let route = routes.iter().position(|r| r.name == route_name).ok_or_else(|| {
-            t.error(
-                row.0,
-                "route",
-                format!(
-                    "unknown route `{route_name}`; the fleet file has [{}]",
-                    routes.iter().map(|r| r.name.as_str()).collect::<Vec<_>>().join(", ")
-                ),
-            )
-        })?;
+        let route = routes
+            .iter()
+            .position(|r| r.name == route_name)
+            .ok_or_else(|| {
+                t.error(
+                    row.0,
+                    "route",
+                    format!(
+                        "unknown route `{route_name}`; the fleet file has [{}]",
+                        routes
+                            .iter()
+                            .map(|r| r.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                )
+            })?;
         let annual_km = t.ranged(row, c_annual, 1.0, 1e6, "km")?;
         let nominal = 2e3 * vehicle.wheel_radius;
         let scrap = nominal - limits.diameter_allowance * 1e3;
-        let diameter_mm = t.ranged(row, c_diameter, scrap, nominal + DIAMETER_OVER_NOMINAL_MM, "mm (the vehicle type's scrap to new diameter)")?;
+        let diameter_mm = t.ranged(
+            row,
+            c_diameter,
+            scrap,
+            nominal + DIAMETER_OVER_NOMINAL_MM,
+            "mm (the vehicle type's scrap to new diameter)",
+        )?;
         let since_km = t.ranged(row, c_since, 0.0, 1e7, "km")?;
-        let profile_file = match c_profile {
-            Some(k) => match &row.1[k] {
-                Cell::Null => None,
-                _ => Some(t.text(row, k)?.to_string()),
-            },
-            None => None,
+        let optional_text = |k: Option<usize>| -> Result<Option<String>> {
+            match k {
+                Some(k) if row.1[k] != Cell::Null => Ok(Some(t.text(row, k)?.to_string())),
+                _ => Ok(None),
+            }
         };
+        let (profile_file, right_file) = (optional_text(c_profile)?, optional_text(c_right)?);
+        if right_file.is_some() && profile_file.is_none() {
+            return Err(t.error(
+                row.0,
+                "right_profile_file",
+                "given without profile_file; expected profile_file (the left wheel, or both) too"
+                    .into(),
+            ));
+        }
         let gauges = [c_sd, c_sh, c_qr]
             .map(|k| k.map(|k| t.number(row, k)).transpose().map(Option::flatten));
-        let measured = if let Some(file) = profile_file {
-            let profile = match profiles.get(&file) {
-                Some(p) => p.clone(),
-                None => {
-                    let (bytes, shown) = source.read(&file).map_err(|e| {
-                        t.error(row.0, "profile_file", format!("`{file}` could not be read: {e}"))
-                    })?;
-                    let text = String::from_utf8(bytes).map_err(|_| {
-                        t.error(row.0, "profile_file", format!("`{file}` is not UTF-8 text; expected a profile CSV (y_mm,z_mm)"))
-                    })?;
-                    let p = import::parse_csv(&text, &shown, ProfileKind::Wheel).map_err(|e| {
-                        t.error(row.0, "profile_file", format!("`{file}`: {e}"))
-                    })?;
-                    inputs.push(InputFile {
-                        name: shown,
-                        sha256: sha256_hex(text.as_bytes()),
-                    });
-                    profiles.insert(file.clone(), p.clone());
-                    p
+        let measured = if let Some(left) = profile_file {
+            let right = right_file.unwrap_or_else(|| left.clone());
+            let mut read = |file: &str, column: &str| -> Result<Profile> {
+                if let Some(p) = profiles.get(file) {
+                    return Ok(p.clone());
                 }
+                let (bytes, shown) = source.read(file).map_err(|e| {
+                    t.error(row.0, column, format!("`{file}` could not be read: {e}"))
+                })?;
+                let text = String::from_utf8(bytes).map_err(|_| {
+                    t.error(
+                        row.0,
+                        column,
+                        format!("`{file}` is not UTF-8 text; expected a profile CSV (y_mm,z_mm)"),
+                    )
+                })?;
+                let p = import::parse_csv(&text, &shown, ProfileKind::Wheel)
+                    .and_then(|p| p.smoothed(MEASURED_SMOOTHING))
+                    .map_err(|e| t.error(row.0, column, format!("`{file}`: {e}")))?;
+                inputs.push(InputFile {
+                    name: shown,
+                    sha256: sha256_hex(text.as_bytes()),
+                });
+                profiles.insert(file.to_string(), p.clone());
+                Ok(p)
             };
+            let pair = [
+                read(&left, "profile_file")?,
+                read(&right, "right_profile_file")?,
+            ];
             Measured::Profile {
-                file,
-                profile: Box::new(profile),
+                files: [left, right],
+                profiles: Box::new(pair),
             }
         } else {
             let [sd, sh, qr] = gauges;
@@ -771,7 +874,11 @@ fn wheelset_rows(
                         ("qr_mm", qr, QR_RANGE_MM),
                     ] {
                         if !(v >= lo && v <= hi) {
-                            return Err(t.error(row.0, name, format!("{v}; expected {lo} to {hi} mm")));
+                            return Err(t.error(
+                                row.0,
+                                name,
+                                format!("{v}; expected {lo} to {hi} mm"),
+                            ));
                         }
                     }
                     Measured::Gauges {

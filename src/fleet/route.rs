@@ -24,7 +24,7 @@ pub const LEAD_IN: f64 = 30.0;
 pub const LEAD_OUT: f64 = 10.0;
 
 /// The built-in routes, by name.
-pub const BUILT_IN: [(&str, &str); 3] = [
+pub const BUILT_IN: [(&str, &str); 4] = [
     (
         "mainline",
         include_str!("../../datasets/routes/mainline.toml"),
@@ -34,6 +34,7 @@ pub const BUILT_IN: [(&str, &str); 3] = [
         include_str!("../../datasets/routes/mountain.toml"),
     ),
     ("mining", include_str!("../../datasets/routes/mining.toml")),
+    ("metro", include_str!("../../datasets/routes/metro.toml")),
 ];
 
 #[derive(Debug, Deserialize)]

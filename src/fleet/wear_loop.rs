@@ -26,25 +26,23 @@
 //! forecast runs its trajectories in lockstep with it, and
 //! [`WearLoop::run`] is the same call with one trajectory.
 
-use crate::wear::distribute::{GRID_STEP, Heights, LateralGrid, ProfileWear, resampled, worn};
-use crate::wear::law::WearLaw;
 use super::limits::{Limit, Limits, crossing, reprofiling_cut, reprofilings_left};
 use super::route::{Route, RouteSection};
-use crate::contact::conicity::{KinematicWheelset, equivalent_conicity};
 use crate::backend::distribute::{PassWearGrids, WearBatch, WearSurfaces};
 use crate::backend::{Backend, CpuBackend, PassBatch, solve_wear_samples};
 use crate::contact::Side;
+use crate::contact::conicity::{KinematicWheelset, equivalent_conicity};
 use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimParameters;
 use crate::contact::geometry::{Track, Wheelset};
 use crate::error::{Error, Result};
-use crate::pass::{
-    PassParameters, PassResult, PassSetup, WearSample, WearWindow, WheelsetContact,
-};
+use crate::pass::{PassParameters, PassResult, PassSetup, WearSample, WearWindow, WheelsetContact};
 use crate::profile::measure::measure;
 use crate::profile::{Profile, s1002};
 use crate::track::RandomAlignment;
 use crate::vehicle::Vehicle;
+use crate::wear::distribute::{GRID_STEP, Heights, LateralGrid, ProfileWear, resampled, worn};
+use crate::wear::law::WearLaw;
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -259,7 +257,7 @@ struct PassWear {
 /// One wear history: the profiles and gauges of a wheelset type's wheels,
 /// step by step, from a start (the design, or a measured profile) until a
 /// limit or its stopping distance.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Trajectory {
     /// The profiles the wear is taken from (resampled on the wear grid).
     start: [Profile; 2],
@@ -286,13 +284,23 @@ pub struct Trajectory {
     /// a trajectory shared by wheels of several diameters stops at the
     /// loosest limit any of them sees.
     pub limit_diameter_shift: f64,
-    /// No further steps: a limit crossed, the distance or the step count reached.
+    /// No further steps: a limit crossed, the distance or the step count
+    /// reached, or the trajectory stopped by an error.
     pub done: bool,
+    /// What stopped the trajectory before its end, if something did: its
+    /// wheels no longer make contact, a pass derailed before the end of
+    /// its section or diverged. The steps before it stand.
+    pub failure: Option<Error>,
 }
 
 impl WearLoop {
     /// Prepares the loop of `vehicle`'s wheels (its built-in profile) on `route` and `track`.
-    pub fn new(vehicle: &Vehicle, route: &Route, track: Track, params: LoopParameters) -> Result<Self> {
+    pub fn new(
+        vehicle: &Vehicle,
+        route: &Route,
+        track: Track,
+        params: LoopParameters,
+    ) -> Result<Self> {
         let design = match vehicle.wheel_profile.to_ascii_lowercase().as_str() {
             "s1002" => s1002::s1002(),
             other => {
@@ -737,6 +745,7 @@ impl WearLoop {
             max_distance: self.params.max_distance,
             limit_diameter_shift: 0.0,
             done: false,
+            failure: None,
         })
     }
 
@@ -811,8 +820,14 @@ impl WearLoop {
         let mut t = self.trajectory()?;
         on_step(&t.steps[0], &t.profiles)?;
         while !t.done {
+            let steps = t.steps.len();
             advance(&mut [(self, &mut t)], self.backend.as_ref())?;
-            on_step(t.steps.last().expect("a step was taken"), &t.profiles)?;
+            if let Some(e) = t.failure.take() {
+                return Err(e);
+            }
+            if t.steps.len() > steps {
+                on_step(t.steps.last().expect("a step was taken"), &t.profiles)?;
+            }
         }
         Ok(self.evolution(t))
     }
@@ -847,9 +862,7 @@ impl WearLoop {
             date,
             limit: c.limit,
             side: Side::BOTH[c.side],
-            description: c
-                .limit
-                .describe(&self.params.limits, c.diameter + shift),
+            description: c.limit.describe(&self.params.limits, c.diameter + shift),
             cut: c.cut,
             reprofilings_left: reprofilings_left(c.cut, self.params.limits.diameter_allowance),
         })
@@ -910,6 +923,11 @@ impl WearLoop {
 }
 
 impl Trajectory {
+    fn stop_with(&mut self, e: Error) {
+        self.done = true;
+        self.failure = Some(e);
+    }
+
     /// The current profiles (left, right).
     pub fn profiles(&self) -> &[Profile; 2] {
         &self.profiles
@@ -941,8 +959,25 @@ pub struct Crossing {
 /// The first limit of `limits` crossed along `steps` beyond distance
 /// `from` [m], with the Sd minimum read at each step's diameter plus
 /// `shift` [m] (a wheel of another diameter on the same trajectory);
-/// linear between steps. A limit already crossed at `from` is crossed there.
+/// linear between steps. A limit already crossed before `from` is crossed
+/// at `from` (a wheel that is overdue), with the cut where it was crossed.
 pub fn first_crossing(
+    steps: &[StepRecord],
+    limits: &Limits,
+    from: f64,
+    shift: f64,
+) -> Option<Crossing> {
+    let first = crossing_after(steps, limits, 0.0, shift)?;
+    if first.distance >= from {
+        return crossing_after(steps, limits, from, shift);
+    }
+    Some(Crossing {
+        distance: from,
+        ..first
+    })
+}
+
+fn crossing_after(
     steps: &[StepRecord],
     limits: &Limits,
     from: f64,
@@ -1010,56 +1045,100 @@ pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend
             items[i].0.route.name
         )));
     }
-    // The contact models, the conicity of the profiles they were built on, the passes' setups.
-    let contacts: Vec<WheelsetContact> = active
+    // The contact models (a trajectory whose wheels no longer make contact stops there).
+    let built: Vec<Result<WheelsetContact>> = active
         .par_iter()
         .map(|&i| items[i].0.contact(&items[i].1.profiles))
-        .collect::<Result<_>>()?;
-    for (&i, contact) in active.iter().zip(&contacts) {
-        let conicity = items[i].0.conicity(contact);
-        items[i].1.steps.last_mut().expect("a start record").conicity = conicity;
+        .collect();
+    let mut ready = Vec::with_capacity(active.len());
+    let mut contacts = Vec::with_capacity(active.len());
+    for (&i, c) in active.iter().zip(built) {
+        match c {
+            Ok(c) => {
+                let conicity = items[i].0.conicity(&c);
+                items[i]
+                    .1
+                    .steps
+                    .last_mut()
+                    .expect("a start record")
+                    .conicity = conicity;
+                ready.push(i);
+                contacts.push(c);
+            }
+            Err(e) => items[i].1.stop_with(e),
+        }
     }
-    let setups: Vec<Vec<PassSetup>> = active
+    // Every trajectory's passes in one batch; should the batch fail, each
+    // trajectory's alone, so that one trajectory's failure stops only it.
+    let setups: Vec<Vec<PassSetup>> = ready
         .iter()
         .zip(&contacts)
         .map(|(&i, c)| items[i].0.setups(c))
         .collect();
     let inline = backend.solves_inline();
+    let batch_of = |k: usize| {
+        let wl = items[ready[k]].0;
+        wl.jobs()
+            .into_iter()
+            .zip(&setups[k])
+            .map(move |((sec, _), s)| (s, wl.pass_parameters(&wl.route.sections[sec], inline)))
+    };
     let batch = PassBatch {
-        passes: active
-            .iter()
-            .zip(&setups)
-            .flat_map(|(&i, setups)| {
-                let wl = items[i].0;
-                wl.jobs()
-                    .into_iter()
-                    .zip(setups)
-                    .map(move |((sec, _), s)| (s, wl.pass_parameters(&wl.route.sections[sec], inline)))
+        passes: (0..ready.len()).flat_map(batch_of).collect(),
+    };
+    let per_trajectory: Vec<Result<Vec<PassResult>>> = match backend.passes(&batch) {
+        Ok(results) => {
+            let mut rest = results.into_iter();
+            ready
+                .iter()
+                .map(|&i| Ok(rest.by_ref().take(items[i].0.jobs().len()).collect()))
+                .collect()
+        }
+        Err(_) => (0..ready.len())
+            .map(|k| {
+                backend.passes(&PassBatch {
+                    passes: batch_of(k).collect(),
+                })
             })
             .collect(),
     };
-    let mut results = backend.passes(&batch)?;
-    solve_wear_samples(backend, &mut results, grid, law)?;
     drop(batch);
-    drop(setups);
-    // Each trajectory's share of the results, in order.
-    let mut per_trajectory = Vec::with_capacity(active.len());
-    let mut rest = results.into_iter();
-    for &i in &active {
-        per_trajectory.push(rest.by_ref().take(items[i].0.jobs().len()).collect::<Vec<_>>());
+    let mut solved: Vec<(usize, Vec<PassResult>)> = Vec::with_capacity(ready.len());
+    for (&i, r) in ready.iter().zip(per_trajectory) {
+        match r {
+            Ok(passes) => solved.push((i, passes)),
+            Err(e) => items[i].1.stop_with(e),
+        }
     }
-    let wears: Vec<RouteWear> = active
-        .par_iter()
-        .zip(per_trajectory)
-        .map(|(&i, passes)| items[i].0.collect_wear(backend, &items[i].1.profiles, passes))
-        .collect::<Result<_>>()?;
-    for (&i, wear) in active.iter().zip(wears) {
+    solve_wear_samples(
+        backend,
+        solved.iter_mut().flat_map(|(_, p)| p.iter_mut()),
+        grid,
+        law,
+    )?;
+    drop(setups);
+    let wears: Vec<(usize, Result<RouteWear>)> = solved
+        .into_par_iter()
+        .map(|(i, passes)| {
+            (
+                i,
+                items[i]
+                    .0
+                    .collect_wear(backend, &items[i].1.profiles, passes),
+            )
+        })
+        .collect();
+    for (i, wear) in wears {
         let (wl, t) = &mut items[i];
-        wl.apply(t, wear)?;
+        if let Err(e) = wear.and_then(|w| wl.apply(t, w)) {
+            t.stop_with(e);
+            continue;
+        }
         if t.done {
             // The conicity of the last profiles.
-            let contact = wl.contact(&t.profiles)?;
-            t.steps.last_mut().expect("a record").conicity = wl.conicity(&contact);
+            if let Ok(contact) = wl.contact(&t.profiles) {
+                t.steps.last_mut().expect("a record").conicity = wl.conicity(&contact);
+            }
         }
     }
     Ok(())

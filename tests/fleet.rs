@@ -1,0 +1,718 @@
+//! The fleet forecast: trajectories shared and run in lockstep (the same
+//! result as alone, bit for bit on the CPU), the projection's physics
+//! order (sharper curves earlier, lubrication later, cuts lowering the
+//! diameter to a replacement, a wheelset part-way along its trajectory due
+//! that much earlier), the group's first reprofiling against `railwear
+//! wear`, the exports read back by the parquet crate and by pyarrow, and
+//! bad fleet inputs refused with row and column named.
+//!
+//! The test fleet runs the two-axle wagon on short two-section routes with
+//! limits close to the new wheel (a limits file), so that every trajectory
+//! reaches its limit in a few wear steps of the default 0.1 mm.
+
+use railwear::backend::CpuBackend;
+use railwear::export::{Format, RunMetadata, Values, write_table};
+use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Start, forecast};
+use railwear::fleet::inputs::Fleet;
+use railwear::fleet::wear_loop::{LoopParameters, WearLoop, advance};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir()
+        .join(format!("railwear-fleet-{}", std::process::id()))
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A route of straight track and one dry curve of `radius` [m], half the distance each, the wagon loaded.
+fn route_toml(radius: f64) -> String {
+    format!(
+        r#"name = "test R{radius}"
+description = "half curve, half straight"
+annual_distance_km = 60000
+annual_traffic_mgt = 20
+[[load]]
+state = "loaded"
+share = 1.0
+[[section]]
+name = "straight"
+share = 0.5
+speed_kmh = 50
+length_m = 40
+[[section]]
+name = "R{radius}"
+share = 0.5
+speed_kmh = 50
+radius_m = {radius}
+direction = "right"
+cant_mm = 100
+arc_m = 50
+transition_m = 20
+"#
+    )
+}
+
+/// Limits close to the new S1002 (Sd 32.5, Sh 28.0, qR 10.8 mm), and a
+/// 20 mm diameter allowance: a few steps to each limit, a few cuts to the scrap diameter.
+const LIMITS: &str = "qr_min_mm = 10.3\nsh_max_mm = 28.5\ndiameter_allowance_mm = 20\n[[sd_min]]\ndiameter_from_mm = 0\nsd_mm = 32.0\n";
+
+const HEADER: &str = "wheelset_id,vehicle_id,vehicle_type,axle_position,route,annual_km,diameter_mm,km_since_reprofiling,sd_mm,sh_mm,qr_mm\n";
+
+/// The test fleet in `dir`: routes R 300 m, R 150 m and R 150 m with
+/// flange lubrication; on each a new wheelset and one 250 km along; on
+/// R 150 m one with measured gauges.
+fn write_fleet(dir: &Path) -> PathBuf {
+    std::fs::write(dir.join("r300.toml"), route_toml(300.0)).unwrap();
+    std::fs::write(dir.join("r150.toml"), route_toml(150.0)).unwrap();
+    std::fs::write(dir.join("limits.toml"), LIMITS).unwrap();
+    let mut rows = String::from(HEADER);
+    for (route, tag) in [("r300", "A"), ("r150", "B"), ("r150-lubricated", "C")] {
+        rows += &format!("{tag}-new,{tag}1,wagon,1,{route},40000,1000,0,,,\n");
+        rows += &format!("{tag}-half,{tag}2,wagon,2,{route},40000,1000,250,,,\n");
+    }
+    rows += "B-gauged,B3,wagon,1,r150,40000,995,0,32.3,28.0,10.6\n";
+    std::fs::write(dir.join("wheelsets.csv"), rows).unwrap();
+    let fleet = dir.join("fleet.toml");
+    std::fs::write(
+        &fleet,
+        r#"name = "test fleet"
+start_date = "2027-01-01"
+horizon_years = 2
+limits = "limits.toml"
+wheelsets = "wheelsets.csv"
+[vehicle_types]
+wagon = "two-axle-wagon"
+[routes.r300]
+route = "r300.toml"
+[routes.r150]
+route = "r150.toml"
+[routes.r150-lubricated]
+route = "r150.toml"
+flange_mu = 0.1
+"#,
+    )
+    .unwrap();
+    fleet
+}
+
+struct Run {
+    dir: PathBuf,
+    fleet: Fleet,
+    forecast: FleetForecast,
+}
+
+/// The test fleet's forecast on the CPU, run once for the tests that read it.
+fn run() -> &'static Run {
+    static RUN: OnceLock<Run> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = scratch("fleet");
+        let fleet = Fleet::from_file(&write_fleet(&dir)).unwrap();
+        let forecast =
+            forecast(&fleet, &ForecastParameters::default(), &CpuBackend, |_| {}).unwrap();
+        Run {
+            dir,
+            fleet,
+            forecast,
+        }
+    })
+}
+
+fn trajectory<'a>(
+    f: &'a FleetForecast,
+    id: &str,
+) -> &'a railwear::fleet::forecast::TrajectoryOutcome {
+    f.trajectories
+        .iter()
+        .find(|t| t.id == id)
+        .unwrap_or_else(|| panic!("no trajectory {id}"))
+}
+
+fn wheelset<'a>(r: &'a Run, id: &str) -> &'a railwear::fleet::forecast::WheelsetForecast {
+    r.forecast
+        .wheelsets
+        .iter()
+        .find(|w| r.fleet.wheelsets[w.wheelset].id == id)
+        .unwrap()
+}
+
+/// Wheelsets of one type, axle pair and route share one trajectory (the
+/// wagon's axles 1 and 2 are one pair): three routes, three trajectories.
+/// The sharper curve reaches its limit earlier, flange lubrication (μ 0.1
+/// on the flange) later, by more than a tenth.
+#[test]
+fn shared_trajectories_and_physics_order() {
+    let f = &run().forecast;
+    assert_eq!(f.trajectories.len(), 3);
+    assert!(f.trajectories.iter().all(|t| t.start == Start::Design));
+    let km = |id: &str| {
+        trajectory(f, id)
+            .forecast
+            .as_ref()
+            .expect("reaches its limit")
+            .distance
+    };
+    let (r300, r150, lubricated) = (
+        km("wagon/r300/axle1"),
+        km("wagon/r150/axle1"),
+        km("wagon/r150-lubricated/axle1"),
+    );
+    assert!(r150 < 0.9 * r300, "R150 {r150} m vs R300 {r300} m");
+    assert!(
+        lubricated > 1.1 * r150,
+        "lubricated {lubricated} m vs dry {r150} m"
+    );
+}
+
+/// A wheelset 250 km along its trajectory is due 250 km (to 1 %)
+/// sooner than a new one on it; a wheelset with measured Sd/Sh/qR sits at
+/// the trajectory's point nearest its gauges, which lie between the new
+/// wheel and the limit.
+#[test]
+fn position_on_the_trajectory() {
+    let r = run();
+    for tag in ["A", "B", "C"] {
+        let new = wheelset(r, &format!("{tag}-new"))
+            .next
+            .as_ref()
+            .unwrap()
+            .distance_from_start;
+        let half = wheelset(r, &format!("{tag}-half"))
+            .next
+            .as_ref()
+            .unwrap()
+            .distance_from_start;
+        assert!(
+            ((new - half) - 250e3).abs() < 0.01 * 250e3,
+            "{tag}: new due in {new} m, 250 km along in {half} m"
+        );
+    }
+    let g = wheelset(r, "B-gauged");
+    let t = &r.forecast.trajectories[g.trajectory];
+    let limit = t.forecast.as_ref().unwrap().distance;
+    assert!(
+        g.position > 0.0 && g.position < limit,
+        "{} of {limit} m",
+        g.position
+    );
+    // The point it sits at measures close to its gauges (the nearer wheel, within 0.3 mm).
+    let k = t
+        .steps
+        .partition_point(|s| s.distance <= g.position)
+        .min(t.steps.len() - 1);
+    let near = t.steps[k]
+        .wheels
+        .iter()
+        .map(|w| (w.sd - 0.0323).abs().max((w.qr - 0.0106).abs()))
+        .fold(f64::INFINITY, f64::min);
+    assert!(near < 0.3e-3, "{near} m off the gauges");
+}
+
+/// Repeated reprofilings lower the diameter by twice each cut until the
+/// next cut would go below the scrap diameter (1000 − 20 mm): then a
+/// replacement, after which the wheel is new again; dates advance.
+#[test]
+fn reprofilings_until_replacement() {
+    let r = run();
+    let w = wheelset(r, "B-new");
+    assert!(w.events.len() >= 3, "{} events", w.events.len());
+    let replace = w
+        .events
+        .iter()
+        .position(|e| e.kind == EventKind::Replace)
+        .expect("a replacement within the horizon");
+    for e in &w.events[..replace] {
+        assert_eq!(e.kind, EventKind::Reprofile);
+        assert!((e.diameter_before - e.diameter_after - 2.0 * e.cut).abs() < 1e-9);
+        assert!(e.diameter_after >= 0.980 - 1e-9);
+    }
+    let x = &w.events[replace];
+    assert!(x.diameter_before - 2.0 * x.cut < 0.980 && (x.diameter_after - 1.0).abs() < 1e-9);
+    assert!(
+        w.events
+            .windows(2)
+            .all(|p| p[1].date >= p[0].date && p[1].diameter_before <= p[0].diameter_after + 1e-9)
+    );
+    assert_eq!(w.scrap_date, Some(x.date));
+}
+
+/// The same trajectory alone (`WearLoop::run`) and inside a lockstep
+/// batch with two others of other routes: every step record identical,
+/// bit for bit (CPU).
+#[test]
+fn lockstep_equals_alone() {
+    let dir = scratch("lockstep");
+    let fleet = Fleet::from_file(&write_fleet(&dir)).unwrap();
+    let track = railwear::fleet::forecast::standard_track().unwrap();
+    let v = &fleet.vehicle_types[0].vehicle;
+    let params = |route: usize| LoopParameters {
+        limits: fleet.limits.clone(),
+        flange_mu: fleet.routes[route].scenario.flange_mu,
+        axle_position: Some(1),
+        ..LoopParameters::default()
+    };
+    let loops: Vec<WearLoop> = (0..3)
+        .map(|r| WearLoop::new(v, &fleet.routes[r].route, track.clone(), params(r)).unwrap())
+        .collect();
+    let alone = loops[1].run(|_, _| Ok(())).unwrap();
+    let mut ts: Vec<_> = loops.iter().map(|l| l.trajectory().unwrap()).collect();
+    while ts.iter().any(|t| !t.done) {
+        let mut items: Vec<_> = loops.iter().zip(ts.iter_mut()).collect();
+        advance(&mut items, &CpuBackend).unwrap();
+    }
+    assert!(alone.steps.len() > 2);
+    assert_eq!(alone.steps, ts[1].steps);
+}
+
+/// The forecast's trajectory of a group reaches its first limit where
+/// `railwear wear` on the same vehicle, route and limits does (0.1 %).
+#[test]
+fn group_equals_railwear_wear() {
+    let r = run();
+    let out = Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args([
+            "wear",
+            "--route",
+            r.dir.join("r300.toml").to_str().unwrap(),
+            "--limits",
+            r.dir.join("limits.toml").to_str().unwrap(),
+            "--backend",
+            "cpu",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("reprofiling due at"))
+        .expect(&text);
+    let km: f64 = line["reprofiling due at ".len()..]
+        .split(" km")
+        .next()
+        .unwrap()
+        .replace(' ', "")
+        .parse()
+        .unwrap();
+    let ours = trajectory(&r.forecast, "wagon/r300/axle1")
+        .forecast
+        .as_ref()
+        .unwrap()
+        .distance
+        / 1e3;
+    assert!(
+        (ours / km - 1.0).abs() < 1e-3,
+        "forecast {ours} km, railwear wear {km} km"
+    );
+}
+
+/// Exports as Parquet, read back with the parquet crate: each file's
+/// columns are the documented schema's, in order, with its types, and
+/// every value equals the in-memory table's; the metadata names the
+/// version, backend, command and input hashes. CSV has the same columns.
+#[test]
+fn parquet_reads_back() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let r = run();
+    let dir = scratch("exports");
+    let meta = RunMetadata::new(
+        "cpu (test)",
+        "railwear forecast --test",
+        &[("fleet.toml".into(), "abc".into())],
+    );
+    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast);
+    for table in &tables {
+        assert!(!table.is_empty(), "{} is empty", table.schema.name);
+        write_table(table, &dir, Format::Parquet, &meta).unwrap();
+        write_table(table, &dir, Format::Csv, &meta).unwrap();
+        let file = std::fs::File::open(dir.join(format!("{}.parquet", table.schema.name))).unwrap();
+        let reader = SerializedFileReader::new(file).unwrap();
+        let md = reader.metadata().file_metadata();
+        let kv = md.key_value_metadata().unwrap();
+        for key in [
+            "railwear.version",
+            "railwear.backend",
+            "railwear.command",
+            "railwear.inputs",
+        ] {
+            assert!(kv.iter().any(|k| k.key == key), "{key} missing");
+        }
+        let names: Vec<String> = md
+            .schema_descr()
+            .columns()
+            .iter()
+            .map(|c| c.name().to_string())
+            .collect();
+        let expected: Vec<&str> = table.schema.columns.iter().map(|c| c.name).collect();
+        assert_eq!(names, expected);
+        let csv = std::fs::read_to_string(dir.join(format!("{}.csv", table.schema.name))).unwrap();
+        assert_eq!(csv.lines().next().unwrap(), expected.join(","));
+        assert_eq!(csv.lines().count(), table.len() + 1);
+        let mut n = 0;
+        for (i, row) in reader.get_row_iter(None).unwrap().enumerate() {
+            let row = row.unwrap();
+            for (k, (_, field)) in row.get_column_iter().enumerate() {
+                let ok = match (&table.columns[k], field) {
+                    (c, Field::Null) => c.is_null(i),
+                    (Values::Text(v), Field::Str(s)) => v[i].as_deref() == Some(s.as_str()),
+                    (Values::Int(v), Field::Long(x)) => v[i] == Some(*x),
+                    (Values::Float(v), Field::Double(x)) => v[i] == Some(*x),
+                    (Values::Date(v), Field::Date(d)) => {
+                        v[i] == railwear::export::parquet::date_from_days(*d)
+                    }
+                    (_, f) => panic!("{}: column {k} holds {f:?}", table.schema.name),
+                };
+                assert!(
+                    ok,
+                    "{} row {i} column {}",
+                    table.schema.name, table.schema.columns[k].name
+                );
+            }
+            n += 1;
+        }
+        assert_eq!(n, table.len());
+    }
+}
+
+/// pyarrow reads every Parquet file: the row counts, the column names,
+/// the date column as a date, and a value. Skips with a reason where
+/// Python or pyarrow is missing, except in CI (`CI` set), where it fails.
+#[test]
+fn pyarrow_reads_the_exports() {
+    let r = run();
+    let dir = scratch("pyarrow");
+    let meta = RunMetadata::new("cpu (test)", "test", &[]);
+    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast);
+    for t in &tables {
+        write_table(t, &dir, Format::Parquet, &meta).unwrap();
+    }
+    let have = Command::new("python3")
+        .args(["-c", "import pyarrow"])
+        .output();
+    if !have.as_ref().is_ok_and(|o| o.status.success()) {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must have python3 with pyarrow (.ci/run installs it)"
+        );
+        println!("skipped: python3 with pyarrow is not installed (pip install pyarrow)");
+        return;
+    }
+    let wheelsets = &tables[0];
+    let first_id = match wheelsets.column("wheelset_id").unwrap() {
+        Values::Text(v) => v[0].clone().unwrap(),
+        _ => unreachable!(),
+    };
+    let counts: Vec<String> = tables
+        .iter()
+        .map(|t| format!("'{}': {}", t.schema.name, t.len()))
+        .collect();
+    let script = format!(
+        r#"
+import sys, datetime, pyarrow.parquet as pq, pyarrow as pa
+d = sys.argv[1]
+counts = {{{counts}}}
+for name, n in counts.items():
+    t = pq.read_table(f"{{d}}/{{name}}.parquet")
+    assert t.num_rows == n, (name, t.num_rows, n)
+w = pq.read_table(f"{{d}}/wheelsets.parquet")
+assert w.schema.field("next_reprofiling_date").type == pa.date32(), w.schema
+assert w.column("wheelset_id")[0].as_py() == "{first_id}"
+md = pq.read_metadata(f"{{d}}/plan.parquet").metadata
+assert b"railwear.version" in md, md
+p = pq.read_table(f"{{d}}/plan.parquet")
+assert isinstance(p.column("date")[0].as_py(), datetime.date)
+print("pyarrow ok")
+"#,
+        counts = counts.join(", ")
+    );
+    let out = Command::new("python3")
+        .args(["-c", &script, dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "pyarrow: {}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The built-in demo fleet: at least 1 000 wheelsets of at least four
+/// vehicle types on at least three routes, a few measured profiles and gauges.
+#[test]
+fn demo_fleet_loads() {
+    use railwear::fleet::inputs::Measured;
+    let f = Fleet::demo().unwrap();
+    assert!(f.wheelsets.len() >= 1000, "{}", f.wheelsets.len());
+    assert!(f.vehicle_types.len() >= 4 && f.routes.len() >= 3);
+    let profiles = f
+        .wheelsets
+        .iter()
+        .filter(|w| matches!(w.measured, Measured::Profile { .. }))
+        .count();
+    let gauges = f
+        .wheelsets
+        .iter()
+        .filter(|w| matches!(w.measured, Measured::Gauges { .. }))
+        .count();
+    assert!(
+        profiles >= 3 && gauges >= 5,
+        "{profiles} profiles, {gauges} gauged"
+    );
+}
+
+/// A Parquet wheelset list reads as the same wheelsets as the CSV it was written from.
+#[test]
+fn parquet_wheelset_list() {
+    use railwear::export::{ColumnSpec, ColumnType, Table, TableSchema, Value};
+    static LIST: TableSchema = TableSchema {
+        name: "wheelsets",
+        doc: "wheelset",
+        columns: &[
+            ColumnSpec {
+                name: "wheelset_id",
+                kind: ColumnType::Text,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "vehicle_id",
+                kind: ColumnType::Text,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "vehicle_type",
+                kind: ColumnType::Text,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "axle_position",
+                kind: ColumnType::Int,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "route",
+                kind: ColumnType::Text,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "annual_km",
+                kind: ColumnType::Float,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "diameter_mm",
+                kind: ColumnType::Float,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "km_since_reprofiling",
+                kind: ColumnType::Float,
+                nullable: false,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "sd_mm",
+                kind: ColumnType::Float,
+                nullable: true,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "sh_mm",
+                kind: ColumnType::Float,
+                nullable: true,
+                doc: "",
+            },
+            ColumnSpec {
+                name: "qr_mm",
+                kind: ColumnType::Float,
+                nullable: true,
+                doc: "",
+            },
+        ],
+    };
+    let dir = scratch("parquet-list");
+    let fleet_file = write_fleet(&dir);
+    let csv = Fleet::from_file(&fleet_file).unwrap();
+    let mut t = Table::new(&LIST);
+    for w in &csv.wheelsets {
+        let gauges: [Value; 3] = match w.measured {
+            railwear::fleet::inputs::Measured::Gauges { sd, sh, qr } => {
+                [sd, sh, qr].map(|g| Value::Float(g * 1e3))
+            }
+            _ => [Value::Null, Value::Null, Value::Null],
+        };
+        let mut row: Vec<Value> = vec![
+            w.id.as_str().into(),
+            w.vehicle_id.as_str().into(),
+            csv.vehicle_types[w.vehicle_type].name.as_str().into(),
+            w.axle_position.into(),
+            csv.routes[w.route].name.as_str().into(),
+            (w.annual_distance / 1e3).into(),
+            (w.diameter * 1e3).into(),
+            (w.since_reprofiling / 1e3).into(),
+        ];
+        row.extend(gauges);
+        t.push(row);
+    }
+    write_table(&t, &dir, Format::Parquet, &RunMetadata::new("", "", &[])).unwrap();
+    let text = std::fs::read_to_string(&fleet_file)
+        .unwrap()
+        .replace("wheelsets.csv", "wheelsets.parquet");
+    let pq_file = dir.join("fleet-parquet.toml");
+    std::fs::write(&pq_file, text).unwrap();
+    let pq = Fleet::from_file(&pq_file).unwrap();
+    assert_eq!(pq.wheelsets.len(), csv.wheelsets.len());
+    for (a, b) in pq.wheelsets.iter().zip(&csv.wheelsets) {
+        assert_eq!(
+            (&a.id, a.axle_position, a.route, a.vehicle_type),
+            (&b.id, b.axle_position, b.route, b.vehicle_type)
+        );
+        assert!(
+            (a.annual_distance - b.annual_distance).abs() < 1e-6
+                && (a.diameter - b.diameter).abs() < 1e-9
+        );
+        assert!((a.since_reprofiling - b.since_reprofiling).abs() < 1e-6);
+    }
+}
+
+/// Bad fleet inputs: one clear error each (file, row and column named),
+/// a non-zero exit, no panic, and no output folder left behind.
+#[test]
+fn bad_inputs_are_refused() {
+    let dir = scratch("bad");
+    let fleet = write_fleet(&dir);
+    let good = std::fs::read_to_string(dir.join("wheelsets.csv")).unwrap();
+    let row2 = |edit: &dyn Fn(&str) -> String| {
+        let mut lines: Vec<String> = good.lines().map(str::to_string).collect();
+        lines[2] = edit(&lines[2]);
+        lines.join("\n") + "\n"
+    };
+    let with_profile: String = good
+        .lines()
+        .enumerate()
+        .map(|(i, l)| match i {
+            0 => format!("{l},profile_file"),
+            2 => format!("{l},nowhere.csv"),
+            _ => format!("{l},"),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n";
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        (
+            "unknown route",
+            row2(&|l| l.replace("r300", "atlantis")),
+            vec!["line 3", "route", "atlantis", "r150"],
+        ),
+        (
+            "unknown vehicle type",
+            row2(&|l| l.replace("wagon", "tram")),
+            vec!["line 3", "vehicle_type", "tram"],
+        ),
+        (
+            "missing column",
+            good.replace("annual_km,", "").replace(",40000,", ","),
+            vec!["annual_km", "missing column"],
+        ),
+        (
+            "negative km",
+            row2(&|l| l.replace(",1000,250,", ",1000,-250,")),
+            vec!["line 3", "km_since_reprofiling", "-250", "expected"],
+        ),
+        (
+            "duplicate id",
+            row2(&|l| l.replace("A-half", "A-new")),
+            vec!["line 3", "wheelset_id", "A-new", "line 2"],
+        ),
+        (
+            "unreadable profile",
+            with_profile,
+            vec!["line 3", "profile_file", "nowhere.csv"],
+        ),
+        (
+            "garbage bytes",
+            String::from_utf8_lossy(&[0xff, 0xfe, 0x00, 0x12, 0x9c, 0x80]).into_owned(),
+            vec!["wheelsets.csv"],
+        ),
+    ];
+    for (what, text, needles) in cases {
+        let bytes = if what == "garbage bytes" {
+            vec![0xff, 0xfe, 0x00, 0x12, 0x9c, 0x80]
+        } else {
+            text.into_bytes()
+        };
+        std::fs::write(dir.join("wheelsets.csv"), bytes).unwrap();
+        let out_dir = dir.join(format!("out-{}", what.replace(' ', "-")));
+        let out = Command::new(env!("CARGO_BIN_EXE_railwear"))
+            .args([
+                "forecast",
+                "--fleet",
+                fleet.to_str().unwrap(),
+                "--output-dir",
+                out_dir.to_str().unwrap(),
+                "--backend",
+                "cpu",
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{what}: should fail");
+        assert!(!err.contains("panicked"), "{what}: panicked: {err}");
+        assert_eq!(
+            err.lines().filter(|l| l.starts_with("error")).count(),
+            1,
+            "{what}: {err}"
+        );
+        for n in needles {
+            assert!(err.contains(n), "{what}: `{n}` not in: {err}");
+        }
+        assert!(
+            !out_dir.exists(),
+            "{what}: {} was created",
+            out_dir.display()
+        );
+    }
+    // A garbage Parquet list names the file too.
+    std::fs::write(dir.join("wheelsets.parquet"), b"PAR1 not really").unwrap();
+    let pq_fleet = dir.join("fleet-pq.toml");
+    std::fs::write(
+        &pq_fleet,
+        std::fs::read_to_string(&fleet)
+            .unwrap()
+            .replace("wheelsets.csv", "wheelsets.parquet"),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args([
+            "forecast",
+            "--fleet",
+            pq_fleet.to_str().unwrap(),
+            "--output-dir",
+            dir.join("out-pq").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.contains("wheelsets.parquet")
+            && err.contains("Parquet")
+            && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(!dir.join("out-pq").exists());
+}
