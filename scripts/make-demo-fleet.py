@@ -2,6 +2,7 @@
 """Writes the built-in demo fleet's wheelset list and measured profiles.
 
     python3 scripts/make-demo-fleet.py [--railwear target/release/railwear] [--profiles]
+    python3 scripts/make-demo-fleet.py --copies 10 --out /tmp/big/wheelsets.csv   # 10 200 wheelsets
 
 - datasets/fleet/wheelsets.csv: the vehicles of each type on their route
   (see datasets/fleet/demo.toml), every axle a row; annual distance per
@@ -29,9 +30,9 @@ OUT = os.path.join(ROOT, "datasets", "fleet")
 #        km since reprofiling up to)
 TYPES = {
     "wagon": ("two-axle-wagon", "mainline", 250, 2, 1000.0, 60000, 8000, 300000),
-    "y25": ("y25-no-swing-bolster-loaded", "mining", 45, 4, 920.0, 50000, 6000, 20000),
+    "y25": ("y25-no-swing-bolster-loaded", "mining", 45, 4, 920.0, 50000, 6000, 15000),
     "y25-swing": ("y25-swing-bolster-loaded", "mountain", 45, 4, 920.0, 60000, 8000, 40000),
-    "lrv": ("light-rail-motor-car", "metro", 40, 4, 860.0, 80000, 6000, 100000),
+    "lrv": ("light-rail-motor-car", "metro", 40, 4, 860.0, 80000, 6000, 60000),
 }
 
 # Measured profile pairs: file stem -> (vehicle, route, distance km).
@@ -75,10 +76,11 @@ def make_profiles(railwear):
                         g.write(f"{y:.3f},{z:.3f}\n")
 
 
-def make_wheelsets():
+def make_wheelsets(copies=1, out=None):
     rng = random.Random(20270101)
     rows = []
     for name, (_, route, vehicles, axles, nominal, annual, sd, since_max) in TYPES.items():
+        vehicles *= copies
         prefix = {"wagon": "WAG", "y25": "Y25", "y25-swing": "Y25S", "lrv": "LRV"}[name]
         for v in range(1, vehicles + 1):
             vehicle_id = f"{prefix}-{v:04d}"
@@ -113,7 +115,7 @@ def make_wheelsets():
                     row["sh_mm"] = round(rng.uniform(28.0, 29.0), 2)
                     row["qr_mm"] = round(rng.uniform(8.0, 10.7), 2)
                 rows.append(row)
-    with open(os.path.join(OUT, "wheelsets.csv"), "w", newline="") as f:
+    with open(out or os.path.join(OUT, "wheelsets.csv"), "w", newline="") as f:
         f.write("# The demo fleet's wheelsets (scripts/make-demo-fleet.py, seed 20270101)\n")
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()), lineterminator="\n")
         w.writeheader()
@@ -125,12 +127,15 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--railwear", default=os.path.join(ROOT, "target", "release", "railwear"))
     p.add_argument("--profiles", action="store_true", help="regenerate the measured profiles too")
+    p.add_argument("--copies", type=int, default=1,
+                   help="a fleet this many times the demo's vehicles (a full-size fleet to time)")
+    p.add_argument("--out", help="write the list here instead of datasets/fleet/wheelsets.csv")
     a = p.parse_args()
     if a.profiles:
         if not shutil.which(a.railwear) and not os.path.exists(a.railwear):
             raise SystemExit(f"{a.railwear} not found: cargo build --release first")
         make_profiles(a.railwear)
-    make_wheelsets()
+    make_wheelsets(a.copies, a.out)
 
 
 if __name__ == "__main__":

@@ -25,6 +25,8 @@ use railwear::contact::kalker::KalkerCoefficients;
 use railwear::wear::law::{ArchardMap, WearLaw};
 use std::mem::offset_of;
 
+mod fleet_data;
+
 /// Each kernel with the shared records it is compiled with.
 fn shaders() -> Vec<(&'static str, String)> {
     vec![
@@ -425,6 +427,36 @@ fn wear_loop_on_the_gpu_matches_the_cpu() {
         (gpu / cpu - 1.0).abs() < 0.01,
         "gpu {gpu:.0} m vs cpu {cpu:.0} m"
     );
+}
+
+/// The fleet forecast of the small test fleet (three routes, one batch per
+/// wear step) with the GPU backend: the same trajectories, and each one's
+/// first limit within 2 % of the CPU's distance (the loop's f32 spread on
+/// a limit this close to the new wheel, as in the wear-loop test above).
+#[test]
+fn forecast_on_the_gpu_matches_the_cpu() {
+    use railwear::fleet::forecast::{ForecastParameters, forecast};
+    use railwear::fleet::inputs::Fleet;
+    let Some(gpu) = gpu() else { return };
+    let dir = std::env::temp_dir().join(format!("railwear-gpu-fleet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fleet = Fleet::from_file(&fleet_data::write_fleet(&dir)).unwrap();
+    let run =
+        |b: &dyn Backend| forecast(&fleet, &ForecastParameters::default(), b, |_| {}).unwrap();
+    let (cpu, on_gpu) = (run(&CpuBackend), run(&gpu));
+    assert_eq!(cpu.trajectories.len(), on_gpu.trajectories.len());
+    for (c, g) in cpu.trajectories.iter().zip(&on_gpu.trajectories) {
+        assert_eq!(c.id, g.id);
+        let (kc, kg) = (
+            c.forecast.as_ref().unwrap().distance,
+            g.forecast.as_ref().unwrap().distance,
+        );
+        assert!(
+            (kg / kc - 1.0).abs() < 0.02,
+            "{}: gpu {kg:.0} m vs cpu {kc:.0} m",
+            c.id
+        );
+    }
 }
 
 /// The creep-force kernel (f32) against the CPU backend (f64) on the sweep

@@ -14,6 +14,8 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use super::grouped;
+
 /// Options of `railwear forecast`.
 #[derive(Debug, Args)]
 pub struct ForecastArgs {
@@ -155,19 +157,6 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-/// Thousands separated by a space.
-fn grouped(n: f64) -> String {
-    let digits = format!("{:.0}", n.max(0.0));
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
 }
 
 /// The readable summary of a forecast.

@@ -72,3 +72,16 @@ fn emit(text: &str, path: Option<&Path>) -> anyhow::Result<()> {
         }
     }
 }
+
+/// Thousands separated by a space, as maintenance reports print distances.
+pub(crate) fn grouped(x: f64) -> String {
+    let digits = format!("{:.0}", x.max(0.0));
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}

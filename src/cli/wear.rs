@@ -1,6 +1,7 @@
 //! `railwear wear`: one wheelset type on one route, worn until it is due
 //! for reprofiling; one line per step, the forecast, the rail wear.
 
+use super::grouped;
 use super::pass::{RailArgs, VehicleArgs};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
@@ -103,19 +104,6 @@ fn csv_row(r: &StepRecord) -> String {
         );
     }
     row + "\n"
-}
-
-/// Thousands separated by a space, as maintenance reports print distances.
-fn grouped(x: f64) -> String {
-    let digits = format!("{:.0}", x.max(0.0));
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
 }
 
 pub fn run(args: WearArgs) -> anyhow::Result<()> {

@@ -592,6 +592,9 @@ pub fn date_after(start: NaiveDate, years: f64) -> Option<NaiveDate> {
 /// Where on `t` a wheelset measured at (Sd, Sh, qR) sits [m]: the point of
 /// the trajectory's path in (Sd, Sh, qR) nearest the measurement, on the wheel nearer to it.
 pub fn nearest_position(t: &TrajectoryOutcome, sd: f64, sh: f64, qr: f64) -> f64 {
+    if t.steps.len() < 2 {
+        return 0.0;
+    }
     let m = [sd, sh, qr];
     let point = |r: &StepRecord, side: usize| {
         let w = &r.wheels[side];
@@ -614,9 +617,6 @@ pub fn nearest_position(t: &TrajectoryOutcome, sd: f64, sh: f64, qr: f64) -> f64
                 best = (dist, a.distance + u * (b.distance - a.distance));
             }
         }
-    }
-    if t.steps.len() == 1 {
-        return 0.0;
     }
     best.1
 }

@@ -1,0 +1,78 @@
+//! The small test fleet of the forecast tests: the two-axle wagon on
+//! short two-section routes (R 300 m, R 150 m, and R 150 m with flange
+//! lubrication), with limits close to the new wheel (a limits file), so
+//! that every trajectory reaches its limit in a few wear steps of the
+//! default 0.1 mm.
+
+use std::path::{Path, PathBuf};
+
+/// A route of straight track and one dry curve of `radius` [m], half the distance each, the wagon loaded.
+fn route_toml(radius: f64) -> String {
+    format!(
+        r#"name = "test R{radius}"
+description = "half curve, half straight"
+annual_distance_km = 60000
+annual_traffic_mgt = 20
+[[load]]
+state = "loaded"
+share = 1.0
+[[section]]
+name = "straight"
+share = 0.5
+speed_kmh = 50
+length_m = 40
+[[section]]
+name = "R{radius}"
+share = 0.5
+speed_kmh = 50
+radius_m = {radius}
+direction = "right"
+cant_mm = 100
+arc_m = 50
+transition_m = 20
+"#
+    )
+}
+
+/// Limits close to the new S1002 (Sd 32.5, Sh 28.0, qR 10.8 mm), and a
+/// 20 mm diameter allowance: a few steps to each limit, a few cuts to the scrap diameter.
+const LIMITS: &str = "qr_min_mm = 10.3\nsh_max_mm = 28.5\ndiameter_allowance_mm = 20\n[[sd_min]]\ndiameter_from_mm = 0\nsd_mm = 32.0\n";
+
+const HEADER: &str = "wheelset_id,vehicle_id,vehicle_type,axle_position,route,annual_km,diameter_mm,km_since_reprofiling,sd_mm,sh_mm,qr_mm\n";
+
+/// The test fleet in `dir`: routes R 300 m, R 150 m and R 150 m with
+/// flange lubrication; on each a new wheelset and one 250 km along; on
+/// R 150 m one with measured gauges.
+pub fn write_fleet(dir: &Path) -> PathBuf {
+    std::fs::write(dir.join("r300.toml"), route_toml(300.0)).unwrap();
+    std::fs::write(dir.join("r150.toml"), route_toml(150.0)).unwrap();
+    std::fs::write(dir.join("limits.toml"), LIMITS).unwrap();
+    let mut rows = String::from(HEADER);
+    for (route, tag) in [("r300", "A"), ("r150", "B"), ("r150-lubricated", "C")] {
+        rows += &format!("{tag}-new,{tag}1,wagon,1,{route},40000,1000,0,,,\n");
+        rows += &format!("{tag}-half,{tag}2,wagon,2,{route},40000,1000,250,,,\n");
+    }
+    rows += "B-gauged,B3,wagon,1,r150,40000,995,0,32.3,28.0,10.6\n";
+    std::fs::write(dir.join("wheelsets.csv"), rows).unwrap();
+    let fleet = dir.join("fleet.toml");
+    std::fs::write(
+        &fleet,
+        r#"name = "test fleet"
+start_date = "2027-01-01"
+horizon_years = 2
+limits = "limits.toml"
+wheelsets = "wheelsets.csv"
+[vehicle_types]
+wagon = "two-axle-wagon"
+[routes.r300]
+route = "r300.toml"
+[routes.r150]
+route = "r150.toml"
+[routes.r150-lubricated]
+route = "r150.toml"
+flange_mu = 0.1
+"#,
+    )
+    .unwrap();
+    fleet
+}
