@@ -680,6 +680,28 @@ impl RawTable {
         }
     }
 
+    /// The index of `name` among `names` (the fleet file's `what`s), or an
+    /// error in `column` listing them.
+    fn lookup<'n>(
+        &self,
+        row: &(usize, Vec<Cell>),
+        column: &str,
+        what: &str,
+        name: &str,
+        names: impl Iterator<Item = &'n str> + Clone,
+    ) -> Result<usize> {
+        names.clone().position(|n| n == name).ok_or_else(|| {
+            self.error(
+                row.0,
+                column,
+                format!(
+                    "unknown {what} `{name}`; the fleet file has [{}]",
+                    names.collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })
+    }
+
     /// A required number in `[lo, hi]` (`unit` names the expected unit).
     fn ranged(
         &self,
@@ -756,23 +778,13 @@ fn wheelset_rows(
         }
         let vehicle_id = t.text(row, c_vehicle)?.to_string();
         let type_name = t.text(row, c_type)?;
-        let vehicle_type = types
-            .iter()
-            .position(|v| v.name == type_name)
-            .ok_or_else(|| {
-                t.error(
-                    row.0,
-                    "vehicle_type",
-                    format!(
-                        "unknown vehicle type `{type_name}`; the fleet file has [{}]",
-                        types
-                            .iter()
-                            .map(|v| v.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                )
-            })?;
+        let vehicle_type = t.lookup(
+            row,
+            "vehicle_type",
+            "vehicle type",
+            type_name,
+            types.iter().map(|v| v.name.as_str()),
+        )?;
         let vehicle = &types[vehicle_type].vehicle;
         let n = vehicle.wheelsets.len();
         let axle = t.ranged(row, c_axle, 1.0, n as f64, "")?;
@@ -784,23 +796,13 @@ fn wheelset_rows(
             ));
         }
         let route_name = t.text(row, c_route)?;
-        let route = routes
-            .iter()
-            .position(|r| r.name == route_name)
-            .ok_or_else(|| {
-                t.error(
-                    row.0,
-                    "route",
-                    format!(
-                        "unknown route `{route_name}`; the fleet file has [{}]",
-                        routes
-                            .iter()
-                            .map(|r| r.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                )
-            })?;
+        let route = t.lookup(
+            row,
+            "route",
+            "route",
+            route_name,
+            routes.iter().map(|r| r.name.as_str()),
+        )?;
         let annual_km = t.ranged(row, c_annual, 1.0, 1e6, "km")?;
         let nominal = 2e3 * vehicle.wheel_radius;
         let scrap = nominal - limits.diameter_allowance * 1e3;
