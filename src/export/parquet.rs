@@ -46,11 +46,21 @@ pub fn message_type(table: &Table) -> String {
     format!("message {} {{ {} }}", table.schema.name, fields.join(" "))
 }
 
-/// Definition levels and the present values of a nullable column.
-fn split<T: Clone, U>(cells: &[Option<T>], f: impl Fn(&T) -> U) -> (Vec<i16>, Vec<U>) {
-    let levels = cells.iter().map(|c| i16::from(c.is_some())).collect();
-    let values = cells.iter().flatten().map(f).collect();
-    (levels, values)
+/// The definition levels of an optional column (1 present, 0 null); none for a required one.
+fn levels<T>(cells: &[Option<T>], nullable: bool) -> Option<Vec<i16>> {
+    nullable.then(|| cells.iter().map(|c| i16::from(c.is_some())).collect())
+}
+
+/// Writes one column chunk: its present values and, for an optional
+/// column, the definition levels (1 present, 0 null).
+fn write<T: parquet::data_type::DataType>(
+    column: &mut parquet::file::writer::SerializedColumnWriter<'_>,
+    values: &[T::T],
+    levels: Option<Vec<i16>>,
+) -> parquet::errors::Result<usize> {
+    column
+        .typed::<T>()
+        .write_batch(values, levels.as_deref(), None)
 }
 
 /// The bytes of `table` as a Parquet file with `meta`.
@@ -72,39 +82,36 @@ pub fn to_bytes(table: &Table, meta: &RunMetadata) -> Result<Vec<u8>> {
     let mut group = writer.next_row_group().map_err(err)?;
     let mut k = 0;
     while let Some(mut column) = group.next_column().map_err(err)? {
-        let spec = &table.schema.columns[k];
-        let nullable = spec.nullable;
+        let nullable = table.schema.columns[k].nullable;
         match &table.columns[k] {
             Values::Text(cells) => {
-                let (levels, values) = split(cells, |s: &String| ByteArray::from(s.as_str()));
-                column
-                    .typed::<ByteArrayType>()
-                    .write_batch(&values, nullable.then_some(&levels[..]), None)
-                    .map_err(err)?;
+                let values: Vec<ByteArray> = cells
+                    .iter()
+                    .flatten()
+                    .map(|s| ByteArray::from(s.as_str()))
+                    .collect();
+                let def = levels(cells, nullable);
+                write::<ByteArrayType>(&mut column, &values, def).map_err(err)?;
             }
             Values::Int(cells) => {
-                let (levels, values) = split(cells, |v: &i64| *v);
-                column
-                    .typed::<Int64Type>()
-                    .write_batch(&values, nullable.then_some(&levels[..]), None)
-                    .map_err(err)?;
+                let values: Vec<i64> = cells.iter().flatten().copied().collect();
+                let def = levels(cells, nullable);
+                write::<Int64Type>(&mut column, &values, def).map_err(err)?;
             }
             Values::Float(cells) => {
-                let (levels, values) = split(cells, |v: &f64| *v);
-                column
-                    .typed::<DoubleType>()
-                    .write_batch(&values, nullable.then_some(&levels[..]), None)
-                    .map_err(err)?;
+                let values: Vec<f64> = cells.iter().flatten().copied().collect();
+                let def = levels(cells, nullable);
+                write::<DoubleType>(&mut column, &values, def).map_err(err)?;
             }
             Values::Date(cells) => {
                 use chrono::Datelike;
-                let (levels, values) = split(cells, |d: &chrono::NaiveDate| {
-                    d.num_days_from_ce() - EPOCH_FROM_CE
-                });
-                column
-                    .typed::<Int32Type>()
-                    .write_batch(&values, nullable.then_some(&levels[..]), None)
-                    .map_err(err)?;
+                let values: Vec<i32> = cells
+                    .iter()
+                    .flatten()
+                    .map(|d| d.num_days_from_ce() - EPOCH_FROM_CE)
+                    .collect();
+                let def = levels(cells, nullable);
+                write::<Int32Type>(&mut column, &values, def).map_err(err)?;
             }
         }
         column.close().map_err(err)?;
