@@ -24,6 +24,7 @@
 //! 1 %, a test); every step is deterministic.
 
 pub mod contact;
+mod model;
 pub mod results;
 pub mod standard;
 
@@ -39,21 +40,16 @@ use crate::contact::geometry::{
 use crate::contact::hertz::Elastic;
 use crate::contact::table::ContactTable;
 use crate::error::{Result, check_range};
+use crate::profile;
 use crate::track::{FraClass, JointDips, Layout, RandomAlignment};
 use crate::vehicle::Vehicle;
 use crate::wear::law::WearLaw;
-use crate::{GRAVITY, profile};
-use contact::{ContactModel, PatchForces, WheelsetMotion, creepages, patch_forces, share_load};
+use contact::{ContactModel, PatchForces};
+use model::{Model, Rk4};
 pub use results::{PassResult, TimeSample, WearSample};
 
 /// Most time steps one pass may take (about a minute of computing).
 const MAX_STEPS: usize = 20_000_000;
-
-/// Largest time step [s]: the stiffest flange contact of the contact table
-/// (about 1000 rad/s for a 2 t wheelset) stays inside RK4's limit of 2.8/ω.
-const MAX_STEP: f64 = 2e-3;
-/// Time step times the creep-damping rate: 2, inside RK4's real-axis limit of 2.8.
-const STEP_FACTOR: f64 = 2.0;
 
 /// Lateral distance between the rails' contact points used for load transfer [m] (2b0 = 1.5 m).
 const LOAD_TRANSFER_BASE: f64 = 1.5;
@@ -386,19 +382,14 @@ impl<'a> PassSetup<'a> {
         let mut next_sample = s0;
         let mut wheels = vec![[None; 2]; v.wheelsets.len()];
         let len = state.len();
-        // Stage derivatives, the stage state and the force accumulator, reused every step.
-        let (mut k1, mut k2, mut k3, mut k4, mut stage) = (
-            vec![0.0; len],
-            vec![0.0; len],
-            vec![0.0; len],
-            vec![0.0; len],
-            vec![0.0; len],
-        );
+        // The state's derivative, the integrator's stages and the force accumulator, reused every step.
+        let mut f0 = vec![0.0; len];
+        let mut stages = Rk4::new(len);
         let mut force = vec![0.0; len / 2];
         let mut in_arc = vec![false; v.wheelsets.len()];
         for step in 0..n_steps {
             let t = step as f64 * dt;
-            model.derivative(t, &state, &mut k1, &mut force, Some(&mut wheels));
+            model.derivative(t, &state, &mut f0, &mut force, Some(&mut wheels));
             let s = s0 + params.speed * t;
             for (flag, &i) in in_arc.iter_mut().zip(&v.wheelsets) {
                 let tp = self.layout.at(s + v.bodies[i].x);
@@ -412,20 +403,7 @@ impl<'a> PassSetup<'a> {
                 self.sample_wear(&wheels, s, params, &mut result);
                 next_sample += params.wear_interval;
             }
-            let advance = |stage: &mut [f64], k: &[f64], h: f64| {
-                for ((x, q), d) in stage.iter_mut().zip(&state).zip(k) {
-                    *x = q + h * d;
-                }
-            };
-            advance(&mut stage, &k1, 0.5 * dt);
-            model.derivative(t + 0.5 * dt, &stage, &mut k2, &mut force, None);
-            advance(&mut stage, &k2, 0.5 * dt);
-            model.derivative(t + 0.5 * dt, &stage, &mut k3, &mut force, None);
-            advance(&mut stage, &k3, dt);
-            model.derivative(t + dt, &stage, &mut k4, &mut force, None);
-            for i in 0..len {
-                state[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            stages.step(&model, t, dt, &mut state, &f0, &mut force);
             if state.iter().any(|q| !q.is_finite()) {
                 return Err(diverged(s, dt));
             }
@@ -543,194 +521,6 @@ pub struct PassPlan {
     pub static_load: f64,
     /// Sprung mass per wheelset [kg] (for the quasi-static load transfer).
     pub sprung_share: f64,
-}
-
-/// The equations of motion of one pass.
-struct Model<'s, 'a> {
-    setup: &'s PassSetup<'a>,
-    params: &'s PassParameters,
-    /// Patch evaluations so far (normal and creep problem of one patch).
-    evaluations: std::cell::Cell<u64>,
-    s0: f64,
-    static_load: f64,
-    sprung_share: f64,
-}
-
-impl<'s, 'a> Model<'s, 'a> {
-    fn new(setup: &'s PassSetup<'a>, params: &'s PassParameters) -> Self {
-        let v = setup.vehicle;
-        let x_min = v.bodies.iter().map(|b| b.x).fold(f64::INFINITY, f64::min);
-        let n = v.wheelsets.len() as f64;
-        let ws_mass: f64 = v.wheelsets.iter().map(|&i| v.bodies[i].mass).sum();
-        Self {
-            setup,
-            params,
-            evaluations: std::cell::Cell::new(0),
-            s0: -x_min,
-            static_load: v.static_wheel_load(),
-            sprung_share: (v.mass() - ws_mass) / n,
-        }
-    }
-
-    /// The time step: inside RK4's stability limit for the creep damping, at most MAX_STEP.
-    fn stable_step(&self) -> f64 {
-        let centre = self.setup.contact.wheel(0.0, Side::Left).primary;
-        let load = self.static_load;
-        let (a, b) = (centre.a1 * load.cbrt(), centre.b1 * load.cbrt());
-        // f22 = G a b C22 with C22 ≈ 4 (Kalker, a/b near 1, ν = 0.3).
-        let f22 = self.setup.contact.g * a * b * 4.0;
-        let m = self
-            .setup
-            .vehicle
-            .wheelsets
-            .iter()
-            .map(|&i| self.setup.vehicle.bodies[i].mass)
-            .fold(f64::INFINITY, f64::min);
-        let rate = 2.0 * f22 / (m * self.params.speed);
-        (STEP_FACTOR / rate).min(MAX_STEP)
-    }
-
-    /// Time derivative of the state `[y, ψ, ẏ, ψ̇]` (per body, positions then velocities);
-    /// fills `wheels` with each wheel's contact when asked.
-    fn derivative(
-        &self,
-        t: f64,
-        q: &[f64],
-        d: &mut [f64],
-        force: &mut [f64],
-        mut wheels: Option<&mut Vec<[Option<WheelState>; 2]>>,
-    ) {
-        let v = self.setup.vehicle;
-        let n = v.bodies.len();
-        let speed = self.params.speed;
-        let s_v = self.s0 + speed * t;
-        let (pos, vel) = q.split_at(2 * n);
-        force.fill(0.0);
-        for c in &v.connections {
-            let (p, ch) = (c.parent, c.child);
-            let d = v.bodies[ch].x - v.bodies[p].x;
-            let mid = self
-                .setup
-                .layout
-                .at(s_v + 0.5 * (v.bodies[ch].x + v.bodies[p].x));
-            let dy = pos[2 * ch] - (pos[2 * p] + d * pos[2 * p + 1] - 0.5 * mid.curvature * d * d);
-            let dpsi = pos[2 * ch + 1] - pos[2 * p + 1] + mid.curvature * d;
-            let rate_kappa = speed * mid.curvature_rate;
-            let dy_rate = vel[2 * ch] - vel[2 * p] - d * vel[2 * p + 1] + 0.5 * d * d * rate_kappa;
-            let dpsi_rate = vel[2 * ch + 1] - vel[2 * p + 1] + d * rate_kappa;
-            let f = -(c.ky * dy + c.cy * dy_rate);
-            let m = -(c.k_yaw * dpsi + c.c_yaw * dpsi_rate);
-            force[2 * ch] += f;
-            force[2 * ch + 1] += m;
-            force[2 * p] -= f;
-            force[2 * p + 1] -= m + d * f;
-        }
-        for (w, &i) in v.wheelsets.iter().enumerate() {
-            let s = s_v + v.bodies[i].x;
-            let tp = self.setup.layout.at(s);
-            let a_nc = speed * speed * tp.curvature - GRAVITY * tp.cant_angle;
-            let transfer = self.sprung_share * a_nc * v.cg_height / LOAD_TRANSFER_BASE;
-            let (rail, rail_rate) = self.rail_lateral(s, tp.gauge_widening);
-            // Vertical joint dips: the body stays level above the dip, so the
-            // primary spring unloads the wheel by kz·z, and the wheelset's
-            // half-mass following the rail adds (m/2)·V²·z''.
-            let dip_load = self.params.joints.map_or([0.0; 2], |j| {
-                let (z, zz) = j.vertical(s);
-                let half = 0.5 * v.bodies[i].mass;
-                [0, 1].map(|k| v.primary_kz * z[k] + half * speed * speed * zz[k])
-            });
-            let wheelset_shift = pos[2 * i] - 0.5 * (rail[0] + rail[1]);
-            let mut states = [None, None];
-            for (k, side) in Side::BOTH.into_iter().enumerate() {
-                let shift = pos[2 * i] - rail[k];
-                let load = (self.static_load - side.sign() * transfer + dip_load[k]).max(0.0);
-                let motion = WheelsetMotion {
-                    speed,
-                    lateral_rate: vel[2 * i] - rail_rate[k],
-                    yaw: pos[2 * i + 1],
-                    yaw_rate: vel[2 * i + 1],
-                    curvature: tp.curvature,
-                    nominal_radius: self.setup.nominal_radius,
-                    shift,
-                };
-                // The high rail (outer) is the right one in a left curve.
-                let high = (tp.curvature > 0.0 && side == Side::Right)
-                    || (tp.curvature < 0.0 && side == Side::Left);
-                let friction = self.params.friction.limited(
-                    tp.top_of_rail_mu,
-                    if high { tp.gauge_face_mu } else { None },
-                );
-                let geometry = self.setup.contact.wheel(shift, side);
-                let loads = share_load(&geometry, load);
-                let mut patches = [None, None];
-                for (j, (g, &qj)) in std::iter::once(&geometry.primary)
-                    .chain(geometry.secondary.as_ref())
-                    .zip(&loads)
-                    .enumerate()
-                {
-                    if qj <= 0.0 {
-                        continue;
-                    }
-                    let creep = creepages(&g.point, side, &motion);
-                    self.evaluations.set(self.evaluations.get() + 1);
-                    let pf = patch_forces(
-                        g,
-                        side,
-                        qj,
-                        creep,
-                        friction.at(g.point.contact_angle, wheelset_shift),
-                        &self.params.creep,
-                        self.setup.contact.g,
-                        self.setup.contact.nu,
-                    );
-                    let l = side.sign() * (g.point.y_track - shift);
-                    force[2 * i] += pf.lateral;
-                    force[2 * i + 1] +=
-                        -side.sign() * l * pf.creep.fx + pf.creep.mz * g.point.contact_angle.cos();
-                    patches[j] = Some(pf);
-                }
-                states[k] = Some(WheelState {
-                    patches,
-                    shift,
-                    load,
-                });
-            }
-            if let Some(ws) = wheels.as_deref_mut() {
-                ws[w] = states;
-            }
-        }
-        d.fill(0.0);
-        for (i, body) in v.bodies.iter().enumerate().filter(|(_, b)| !b.guided) {
-            let tp = self.setup.layout.at(s_v + body.x);
-            d[2 * i] = vel[2 * i];
-            d[2 * i + 1] = vel[2 * i + 1];
-            d[2 * n + 2 * i] =
-                force[2 * i] / body.mass - (speed * speed * tp.curvature - GRAVITY * tp.cant_angle);
-            d[2 * n + 2 * i + 1] =
-                force[2 * i + 1] / body.yaw_inertia - speed * speed * tp.curvature_rate;
-        }
-    }
-
-    /// Lateral positions [m] of the left and right rails and their rates [m/s] at `s`.
-    fn rail_lateral(&self, s: f64, widening: f64) -> ([f64; 2], [f64; 2]) {
-        let half = 0.5 * widening;
-        let speed = self.params.speed;
-        let (shift, slope) = self
-            .setup
-            .alignment
-            .as_ref()
-            .map_or((0.0, 0.0), |a| a.at(s));
-        let mut pos = [shift + half, shift - half];
-        let mut rate = [slope * speed, slope * speed];
-        if let Some(j) = &self.params.joints {
-            let (dip, slope) = j.lateral(s);
-            for k in 0..2 {
-                pos[k] += dip[k];
-                rate[k] += slope[k] * speed;
-            }
-        }
-        (pos, rate)
-    }
 }
 
 #[cfg(test)]
