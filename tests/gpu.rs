@@ -15,11 +15,9 @@ use railwear::backend::records::{
     PassConnection, PassJob, PassProgress, Patch, TrackSegment, WEAR_RECORDS_WGSL, WearBatchParams,
     WearPlacement, WearRecord, WheelProgress,
 };
-use railwear::backend::{
-    Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput, FastsimProblem,
-};
+use railwear::backend::{Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput};
 use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
-use railwear::contact::fastsim::{FastsimParameters, TractionBound};
+use railwear::contact::fastsim::{FastsimParameters, FastsimProblem, TractionBound};
 use railwear::contact::hertz::{Elastic, contact_modulus, hertz};
 use railwear::contact::kalker::KalkerCoefficients;
 use railwear::wear::law::{ArchardMap, WearLaw};
@@ -546,6 +544,7 @@ fn pass_kernel_matches_the_cpu() {
             &mut r,
             wagon_params.wear_grid,
             wagon_params.wear_law,
+            wagon_params.fastsim_reuse,
         )
         .unwrap();
         r

@@ -312,3 +312,68 @@ fn mainline_reprofiling_interval() {
     );
     assert!(f.cut > 0.0 && f.reprofilings_left >= 1, "{f:?}");
 }
+
+/// FASTSIM reuse (a wear sample takes its patch's last solved strips while
+/// its inputs stay within 3 %, scaled by the dynamics' T-gamma) leaves one
+/// step's wear where it was: on each wheel the smoothed wear rate (what
+/// the profile update takes) within 1 % of its peak of the solve-every-
+/// sample rate at every grid point, the worn mass within 1 %, and each
+/// rail's wear within 1 % of its peak; with the BRR law and with USFD
+/// (a local law, element by element), in a sharp and a wide curve, and on
+/// the `mountain` route (irregular track, wet sections, both load states).
+#[test]
+fn fastsim_reuse_keeps_the_wear_distribution() {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let cases = [
+        (curve_route(200.0, 60.0), WearLaw::Brr),
+        (curve_route(600.0, 60.0), WearLaw::Usfd),
+        (Route::load("mountain").unwrap(), WearLaw::Brr),
+    ];
+    for (route, law) in cases {
+        let radius = route.name.clone();
+        let wear = |reuse: Option<f64>| {
+            let params = LoopParameters {
+                law,
+                fastsim_reuse: reuse,
+                ..LoopParameters::default()
+            };
+            let wl = WearLoop::new(&v, &route, track(), params).unwrap();
+            let design = wl.design().clone();
+            wl.route_wear(&[design.clone(), design]).unwrap()
+        };
+        let (exact, reused) = (wear(None), wear(Some(0.03)));
+        let peak_share = |a: &[f64], b: &[f64]| {
+            let peak = a.iter().copied().fold(0.0, f64::max);
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+                / peak
+        };
+        for side in 0..2 {
+            let (e, r) = (
+                exact.wheels[side].smoothed(railwear::fleet::wear_loop::SMOOTHING),
+                reused.wheels[side].smoothed(railwear::fleet::wear_loop::SMOOTHING),
+            );
+            let d = peak_share(&e.area, &r.area);
+            let m = (reused.wheel_mass[side] / exact.wheel_mass[side] - 1.0).abs();
+            println!(
+                "{radius} {law:?} wheel {side}: rate {:.3} % of peak, mass {:.3} %",
+                100.0 * d,
+                100.0 * m
+            );
+            assert!(
+                d < 0.01 && m < 0.01,
+                "{radius} {law:?} wheel {side}: {d:.4} {m:.4}"
+            );
+            for (sec, (e, r)) in exact.rails.iter().zip(&reused.rails).enumerate() {
+                let d = peak_share(&e[side].area, &r[side].area);
+                println!("  rail {sec}: {:.3} %", 100.0 * d);
+                assert!(
+                    d < 0.01,
+                    "{radius} {law:?} section {sec} rail {side}: {d:.4}"
+                );
+            }
+        }
+    }
+}

@@ -7,8 +7,8 @@
 //! of FASTSIM patches with a wear law (the wear samples, 40–60 % of a
 //! pass's time on the CPU) or of patches for a saturated creep law. Each
 //! kernel has a CPU twin of its name: `pass::PassSetup::run` for
-//! `integrate_pass`, here `distribute::distribute_wear`,
-//! `fastsim::fastsim_strips` and `creep::creep_forces`.
+//! `integrate_pass`, `wear::strips::fastsim_strips`, and here
+//! `distribute::distribute_wear` and `creep::creep_forces`.
 //!
 //! `--backend auto` takes a hardware GPU adapter when one with compute
 //! exists and otherwise the CPU, saying so in one line; `--backend gpu`
@@ -17,37 +17,18 @@
 
 pub mod creep;
 pub mod distribute;
-pub mod fastsim;
 pub mod gpu;
 pub mod records;
 
 use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
-use crate::contact::fastsim::{FastsimParameters, TractionBound};
+use crate::contact::fastsim::{FastsimParameters, FastsimProblem, TractionBound};
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
 use crate::pass::{PassParameters, PassResult, PassSetup};
 use crate::wear::law::WearLaw;
 use distribute::{PassWearGrids, WearBatch};
 use rayon::prelude::*;
-use records::{CreepParams, FastsimParams, Patch};
-
-/// One patch's tangential problem.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FastsimProblem {
-    /// Patch, load, friction and creepages.
-    pub input: CreepInput,
-    /// Kalker's coefficients of the patch.
-    pub kalker: KalkerCoefficients,
-    /// Rolling speed [m/s].
-    pub speed: f64,
-}
-
-impl FastsimProblem {
-    /// The problem as the GPU record (f32).
-    pub fn record(&self) -> Patch {
-        Patch::new(&self.input, &self.kalker, self.speed)
-    }
-}
+use records::{CreepParams, FastsimParams};
 
 /// A batch of FASTSIM problems on one grid, worn by one law.
 #[derive(Debug, Clone)]
@@ -263,7 +244,7 @@ impl Backend for CpuBackend {
             .zip(strip_power.par_chunks_mut(ny))
             .zip(strip_mass.par_chunks_mut(ny))
             .map(|((p, sp), sm)| {
-                fastsim::fastsim_strips(
+                crate::wear::strips::fastsim_strips(
                     &p.input,
                     &p.kalker,
                     &batch.grid,
@@ -298,35 +279,45 @@ impl Backend for CpuBackend {
 /// Solves the deferred wear samples of `results` (those with empty
 /// strips, see [`crate::pass::PassParameters::defer_wear`]) on `backend` in
 /// one batch, with FASTSIM grid `grid` and wear law `law`, and fills their
-/// strips (scaled by each sample's weight).
+/// strips (scaled by each sample's weight); samples within `reuse` of an
+/// earlier one of their patch take its strips (see [`crate::pass::StripReuse`]).
 pub fn solve_wear_samples<'r>(
     backend: &dyn Backend,
     results: impl IntoIterator<Item = &'r mut PassResult>,
     grid: FastsimParameters,
     law: WearLaw,
+    reuse: Option<f64>,
 ) -> Result<()> {
-    let mut samples: Vec<&mut crate::pass::results::WearSample> = results
-        .into_iter()
-        .flat_map(|r| r.wear_samples.iter_mut())
-        .filter(|s| s.strip_power.is_empty())
+    let mut results: Vec<&mut PassResult> = results.into_iter().collect();
+    let plans: Vec<_> = results.iter().map(|r| r.strip_plan(reuse)).collect();
+    let problems: Vec<FastsimProblem> = results
+        .iter()
+        .zip(&plans)
+        .flat_map(|(r, plan)| {
+            plan.iter()
+                .zip(&r.wear_samples)
+                .filter(|(p, _)| p.is_none())
+                .map(|(_, s)| s.problem)
+        })
         .collect();
     let batch = FastsimBatch {
-        problems: samples.iter().map(|s| s.problem).collect(),
+        problems,
         grid,
         law,
     };
     let out = backend.fastsim(&batch)?;
     let ny = grid.ny.max(1);
-    for (k, s) in samples.iter_mut().enumerate() {
-        let strips = k * ny..(k + 1) * ny;
-        s.strip_power = out.strip_power[strips.clone()]
-            .iter()
-            .map(|p| p * s.weight)
-            .collect();
-        s.strip_mass = out.strip_mass[strips]
-            .iter()
-            .map(|m| m * s.weight)
-            .collect();
+    let mut first = 0;
+    for (r, plan) in results.iter_mut().zip(&plans) {
+        let n = plan.iter().filter(|p| p.is_none()).count();
+        let rows = first * ny..(first + n) * ny;
+        r.apply_strips(
+            plan,
+            ny,
+            &out.strip_power[rows.clone()],
+            &out.strip_mass[rows],
+        );
+        first += n;
     }
     Ok(())
 }

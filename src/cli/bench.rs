@@ -25,6 +25,9 @@ pub struct BenchArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// FASTSIM reuse tolerance of the wear samples [-] (0: every sample solved).
+    #[arg(long, default_value_t = 0.0)]
+    fastsim_reuse: f64,
     /// Fleet file (forecast; default: the built-in demo fleet).
     #[arg(long)]
     fleet: Option<std::path::PathBuf>,
@@ -78,7 +81,8 @@ fn forecast(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     use super::forecast::{Show, load_fleet, run_forecast};
     use railwear::fleet::forecast::ForecastParameters;
     let fleet = load_fleet(args.fleet.as_ref())?;
-    let params = ForecastParameters::default();
+    let mut params = ForecastParameters::default();
+    params.loop_params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
     println!(
         "workload forecast, fleet `{}`, {} wheelsets",
         fleet.name,
@@ -160,7 +164,8 @@ const CHUNK: usize = 1000;
 /// Standard passes per second on each backend asked for, the same batch
 /// on both (every pass the standard one, FASTSIM wear samples included).
 fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
-    let standard = StandardPass::new()?;
+    let mut standard = StandardPass::new()?;
+    standard.params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
     let start = Instant::now();
     let setup = standard.setup()?;
     println!("workload standard-pass, {} passes", args.passes);

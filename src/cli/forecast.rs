@@ -34,6 +34,11 @@ pub struct ForecastArgs {
     /// Most wear one step removes anywhere on a wheel, normal to the surface [mm].
     #[arg(long, default_value_t = 0.1)]
     max_step_mm: f64,
+    /// A wear sample takes the FASTSIM strips of its patch's last solved
+    /// sample while its inputs stay within this share [-], e.g. 0.03; 0
+    /// (the default) solves every sample.
+    #[arg(long, default_value_t = 0.0)]
+    fastsim_reuse: f64,
     /// No progress and no summary; errors only.
     #[arg(long)]
     quiet: bool,
@@ -116,6 +121,7 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     let backend = select(args.backend)?;
     let mut params = ForecastParameters::default();
     params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
+    params.loop_params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
     let show = if args.quiet {
         Show::Quiet
     } else {

@@ -33,6 +33,11 @@ pub struct WearArgs {
     /// Most wear one step removes anywhere on a wheel, normal to the surface [mm].
     #[arg(long, default_value_t = 0.1)]
     max_step_mm: f64,
+    /// A wear sample takes the FASTSIM strips of its patch's last solved
+    /// sample while its inputs stay within this share [-], e.g. 0.03; 0
+    /// (the default) solves every sample.
+    #[arg(long, default_value_t = 0.0)]
+    fastsim_reuse: f64,
     /// Stop at the first limit (the default when --max-km is not given).
     #[arg(long)]
     until_limit: bool,
@@ -122,6 +127,7 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     let params = LoopParameters {
         law: WearLaw::from_name(law_name)?,
         max_step_depth: args.max_step_mm * 1e-3,
+        fastsim_reuse: fastsim_reuse(args.fastsim_reuse)?,
         max_distance: args.max_km.map_or(2e9, |km| km * 1e3),
         until_limit: args.until_limit || args.max_km.is_none(),
         flange_mu: args.flange_mu,
@@ -247,4 +253,13 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     }
     println!("{} passes", evolution.passes);
     Ok(())
+}
+
+/// The FASTSIM reuse tolerance of `--fastsim-reuse` (0: none).
+pub fn fastsim_reuse(tolerance: f64) -> anyhow::Result<Option<f64>> {
+    anyhow::ensure!(
+        (0.0..=0.5).contains(&tolerance),
+        "--fastsim-reuse must be between 0 and 0.5 (got {tolerance})"
+    );
+    Ok((tolerance > 0.0).then_some(tolerance))
 }

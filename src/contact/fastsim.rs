@@ -35,6 +35,51 @@ use super::creep::{CreepForces, CreepInput};
 use super::kalker::KalkerCoefficients;
 use std::f64::consts::PI;
 
+/// One patch's tangential problem as FASTSIM solves it for the wear: the
+/// patch, load, friction and creepages, its Kalker coefficients and the
+/// rolling speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastsimProblem {
+    /// Patch, load, friction and creepages.
+    pub input: CreepInput,
+    /// Kalker's coefficients of the patch.
+    pub kalker: KalkerCoefficients,
+    /// Rolling speed [m/s].
+    pub speed: f64,
+}
+
+impl FastsimProblem {
+    /// Whether `self` is within `tolerance` of `other`: normal force, semi-axes
+    /// and friction within that share of `other`'s, and each creepage's
+    /// linear-theory force (G·ab·C11·ξ, G·ab·C22·η, G·ab·C23·√(ab)·φ)
+    /// within that share of `other`'s saturation force μN, which bounds the
+    /// change of the slip zone; the same speed and material. Identical
+    /// problems are within any tolerance.
+    pub fn within(&self, other: &Self, tolerance: f64) -> bool {
+        let (x, y) = (&self.input, &other.input);
+        let close = |p: f64, q: f64| (p - q).abs() <= tolerance * q.abs();
+        let creep = |p: &Self| {
+            let (i, k) = (&p.input, &p.kalker);
+            [
+                k.c11 * i.cksi,
+                k.c22 * i.ceta,
+                k.c23 * (i.a * i.b).sqrt() * i.cphi,
+            ]
+        };
+        let (u, v) = (creep(self), creep(other));
+        // Creepage per unit of the saturation force μN, in linear theory.
+        let per_force = y.g * y.a * y.b / (y.mu * y.fn_);
+        self.speed == other.speed
+            && x.g == y.g
+            && x.nu == y.nu
+            && close(x.fn_, y.fn_)
+            && close(x.a, y.a)
+            && close(x.b, y.b)
+            && close(x.mu, y.mu)
+            && (0..3).all(|j| ((u[j] - v[j]) * per_force).abs() <= tolerance)
+    }
+}
+
 /// The traction bound's shape over the patch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TractionBound {

@@ -85,6 +85,9 @@ pub struct LoopParameters {
     pub rail_side_wear_limit: f64,
     /// Most steps the loop takes.
     pub max_steps: usize,
+    /// Tolerance of the wear samples' FASTSIM reuse (see
+    /// [`crate::pass::PassParameters::fastsim_reuse`]); `None` solves every sample.
+    pub fastsim_reuse: Option<f64>,
     /// The axle position (1 = leading) whose wheels the loop follows, or
     /// `None` for the mean over all the vehicle's wheelsets. Vehicles run
     /// their routes both ways, so position p stands with its mirror n + 1 − p.
@@ -105,6 +108,7 @@ impl Default for LoopParameters {
             limits: Limits::default(),
             rail_side_wear_limit: 0.010,
             max_steps: 2000,
+            fastsim_reuse: None,
             axle_position: None,
         }
     }
@@ -423,6 +427,7 @@ impl WearLoop {
         p.wear_law = self.params.law;
         p.creep = self.params.creep;
         p.defer_wear = !inline;
+        p.fastsim_reuse = self.params.fastsim_reuse;
         p.wear_window = Some(WearWindow {
             from: sec.counted.0,
             to: sec.counted.1,
@@ -496,13 +501,13 @@ impl WearLoop {
                 .collect(),
         };
         let mut passes = self.backend.passes(&batch)?;
-        let (grid, law) = self.wear_grid_and_law();
-        solve_wear_samples(self.backend.as_ref(), &mut passes, grid, law)?;
+        let (grid, law, reuse) = self.wear_solve();
+        solve_wear_samples(self.backend.as_ref(), &mut passes, grid, law, reuse)?;
         self.collect_wear(self.backend.as_ref(), profiles, passes)
     }
 
-    /// The FASTSIM grid and wear law of the loop's wear samples.
-    fn wear_grid_and_law(&self) -> (FastsimParameters, WearLaw) {
+    /// The FASTSIM grid, wear law and strip reuse of the loop's wear samples.
+    fn wear_solve(&self) -> (FastsimParameters, WearLaw, Option<f64>) {
         let grid = self
             .route
             .sections
@@ -510,7 +515,7 @@ impl WearLoop {
             .map_or(FastsimParameters::default(), |s| {
                 self.pass_parameters(s, true).wear_grid
             });
-        (grid, self.params.law)
+        (grid, self.params.law, self.params.fastsim_reuse)
     }
 
     /// The wear per metre travelled of one step's `passes` (in the order of
@@ -1035,13 +1040,13 @@ pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend
     let Some(&first) = active.first() else {
         return Ok(());
     };
-    let (grid, law) = items[first].0.wear_grid_and_law();
+    let (grid, law, reuse) = items[first].0.wear_solve();
     if let Some(&i) = active
         .iter()
-        .find(|&&i| items[i].0.wear_grid_and_law() != (grid, law))
+        .find(|&&i| items[i].0.wear_solve() != (grid, law, reuse))
     {
         return Err(Error::Simulation(format!(
-            "trajectories of one batch must share the wear law and FASTSIM grid; `{}` differs",
+            "trajectories of one batch must share the wear law, FASTSIM grid and reuse; `{}` differs",
             items[i].0.route.name
         )));
     }
@@ -1115,6 +1120,7 @@ pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend
         solved.iter_mut().flat_map(|(_, p)| p.iter_mut()),
         grid,
         law,
+        reuse,
     )?;
     drop(setups);
     let wears: Vec<(usize, Result<RouteWear>)> = solved

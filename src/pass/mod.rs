@@ -28,11 +28,10 @@ mod model;
 pub mod results;
 pub mod standard;
 
-use crate::backend::FastsimProblem;
-use crate::backend::fastsim::fastsim_strips;
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimParameters;
+use crate::contact::fastsim::FastsimProblem;
 use crate::contact::friction::Friction;
 use crate::contact::geometry::{
     SearchParameters, Track, Wheelset, WheelsetContact as SolvedContact,
@@ -44,9 +43,10 @@ use crate::profile;
 use crate::track::{FraClass, JointDips, Layout, RandomAlignment};
 use crate::vehicle::Vehicle;
 use crate::wear::law::WearLaw;
+use crate::wear::strips::fastsim_strips;
 use contact::{ContactModel, PatchForces};
 use model::{Model, Rk4};
-pub use results::{PassResult, TimeSample, WearSample};
+pub use results::{PassResult, StripReuse, TimeSample, WearSample};
 
 /// Most time steps one pass may take (about a minute of computing).
 const MAX_STEPS: usize = 20_000_000;
@@ -78,9 +78,19 @@ pub struct PassParameters {
     /// Wear law that turns each wear sample's FASTSIM field into worn mass.
     pub wear_law: WearLaw,
     /// Leave the wear samples' FASTSIM to a backend: the samples carry
-    /// their problem and empty strips, which
-    /// [`crate::backend::solve_wear_samples`] fills for many passes at once.
+    /// their problem and empty strips, which the backend fills for many
+    /// passes at once (with [`PassResult::fill_strips`]).
     pub defer_wear: bool,
+    /// Reuse of a patch's FASTSIM strips by its later wear samples whose
+    /// problem stays within this tolerance (see [`StripReuse`]); `None`
+    /// (the default) solves every sample, save the second place of a
+    /// patch across a jump, which always shares its patch's solve. At 0.03
+    /// the standard pass solves ~40 % of its samples and runs 13 % faster,
+    /// one wear step's distribution moves by < 0.2 % of its peak
+    /// (`tests/wear.rs`), but a wear loop's distance to a limit can move by
+    /// a few per cent (4 % on a lubricated R 150 m curve over 20 steps),
+    /// and the GPU's f32 inputs make other reuse choices than the CPU's.
+    pub fastsim_reuse: Option<f64>,
     /// Where wear samples are taken (`None`: every wheelset, the whole
     /// layout): a wear loop counts only a section's own stretch and the
     /// wheelsets it follows, and FASTSIM elsewhere would be thrown away.
@@ -127,6 +137,7 @@ impl PassParameters {
             record_timeseries: false,
             wear_law: WearLaw::Brr,
             defer_wear: false,
+            fastsim_reuse: None,
             wear_window: None,
         }
     }
@@ -419,6 +430,24 @@ impl<'a> PassSetup<'a> {
             }
         }
         result.contact_evaluations = model.evaluations.get();
+        if !params.defer_wear {
+            let (grid, law, speed) = (params.wear_grid, params.wear_law, params.speed);
+            let ny = grid.ny.max(1);
+            result.fill_strips(params.fastsim_reuse, ny, |problems| {
+                let (mut power, mut mass) = (
+                    vec![0.0; problems.len() * ny],
+                    vec![0.0; problems.len() * ny],
+                );
+                for ((p, sp), sm) in problems
+                    .iter()
+                    .zip(power.chunks_mut(ny))
+                    .zip(mass.chunks_mut(ny))
+                {
+                    fastsim_strips(&p.input, &p.kalker, &grid, &law, speed, sp, sm);
+                }
+                Ok((power, mass))
+            })?;
+        }
         Ok(result)
     }
 
@@ -444,20 +473,6 @@ impl<'a> PassSetup<'a> {
                         kalker: p.patch.kalker,
                         speed: params.speed,
                     };
-                    let (mut strip_power, mut strip_mass) = (Vec::new(), Vec::new());
-                    if !params.defer_wear {
-                        let ny = params.wear_grid.ny.max(1);
-                        (strip_power, strip_mass) = (vec![0.0; ny], vec![0.0; ny]);
-                        fastsim_strips(
-                            &problem.input,
-                            &problem.kalker,
-                            &params.wear_grid,
-                            &params.wear_law,
-                            params.speed,
-                            &mut strip_power,
-                            &mut strip_mass,
-                        );
-                    }
                     // The touching patch's wear goes where its rows' points
                     // really lie (two of them across a jump), the second
                     // patch's at its own point.
@@ -467,7 +482,6 @@ impl<'a> PassSetup<'a> {
                         [(p.patch.point, 1.0), (p.patch.point, 0.0)]
                     };
                     for (point, weight) in places.into_iter().filter(|place| place.1 > 0.0) {
-                        let scaled = |v: &[f64]| v.iter().map(|x| x * weight).collect();
                         result.wear_samples.push(WearSample {
                             s,
                             wheelset: w,
@@ -479,8 +493,8 @@ impl<'a> PassSetup<'a> {
                             rolling_radius: point.rolling_radius,
                             approach: p.patch.approach1 * p.normal.powf(2.0 / 3.0),
                             b: p.b,
-                            strip_power: scaled(&strip_power),
-                            strip_mass: scaled(&strip_mass),
+                            strip_power: Vec::new(),
+                            strip_mass: Vec::new(),
                             t_gamma: p.t_gamma * weight,
                             problem,
                             weight,

@@ -6,8 +6,8 @@
 //! and the FASTSIM wear samples.
 
 use super::{PassParameters, WheelState};
-use crate::backend::FastsimProblem;
 use crate::contact::Side;
+use crate::contact::fastsim::FastsimProblem;
 use crate::contact::friction::{FLANGE_BLEND_END, FLANGE_BLEND_START};
 use crate::track::Layout;
 use crate::vehicle::Vehicle;
@@ -62,6 +62,161 @@ pub struct WearSample {
     /// This sample's share of the patch (1, or the two shares across a
     /// jump of the touching point); the strips are already scaled by it.
     pub weight: f64,
+}
+
+/// Decides, for a pass's wear samples in their order, which take their
+/// FASTSIM strips from an earlier sample of the same patch (wheelset,
+/// wheel, patch index) instead of a solve of their own: those whose
+/// problem is within the tolerance (see [`FastsimProblem::within`]) of
+/// the last one solved there, and always the second place of a patch
+/// across a jump (the same problem). A reused sample's strips are the
+/// source's, scaled by the ratio of the two patches' T-gamma from the
+/// dynamics (their power follows the creep forces' power).
+#[derive(Debug, Clone, Default)]
+pub struct StripReuse {
+    tolerance: f64,
+    /// Per patch, the last solved one.
+    last: Vec<SolvedPatch>,
+}
+
+/// The last solved wear sample of one patch, for [`StripReuse`].
+#[derive(Debug, Clone)]
+struct SolvedPatch {
+    /// Wheelset, wheel and patch index.
+    key: (usize, Side, usize),
+    problem: FastsimProblem,
+    /// The patch's whole T-gamma [N].
+    t_gamma: f64,
+    /// The id its solve goes by.
+    id: usize,
+}
+
+impl StripReuse {
+    /// A planner for one pass at `tolerance` (`None`: identical problems only).
+    pub fn new(tolerance: Option<f64>) -> Self {
+        Self {
+            tolerance: tolerance.unwrap_or(0.0),
+            last: Vec::new(),
+        }
+    }
+
+    /// For the next sample (patch `key`, problem, the patch's whole T-gamma
+    /// [N]), the id of the solved sample whose strips it takes and their
+    /// scale, or `None` when it must be solved: it then becomes the patch's
+    /// source under `id`.
+    pub fn source(
+        &mut self,
+        key: (usize, Side, usize),
+        problem: &FastsimProblem,
+        t_gamma: f64,
+        id: usize,
+    ) -> Option<(usize, f64)> {
+        let slot = self.last.iter().position(|l| l.key == key);
+        if let Some(k) = slot {
+            let last = &self.last[k];
+            if problem.within(&last.problem, self.tolerance) {
+                let scale = if last.t_gamma > 0.0 && *problem != last.problem {
+                    t_gamma / last.t_gamma
+                } else {
+                    1.0
+                };
+                return Some((last.id, scale));
+            }
+        }
+        let entry = SolvedPatch {
+            key,
+            problem: *problem,
+            t_gamma,
+            id,
+        };
+        match slot {
+            Some(k) => self.last[k] = entry,
+            None => self.last.push(entry),
+        }
+        None
+    }
+}
+
+impl PassResult {
+    /// Fills the strips of the deferred wear samples (empty strips) with
+    /// `solve`, which gets the problems that need a solve of their own
+    /// (see [`StripReuse`] at `tolerance`) and returns, per problem, its
+    /// unweighted strip power [W] and mass [kg/m], `ny` strips each.
+    pub fn fill_strips(
+        &mut self,
+        tolerance: Option<f64>,
+        ny: usize,
+        solve: impl FnOnce(&[FastsimProblem]) -> crate::error::Result<(Vec<f64>, Vec<f64>)>,
+    ) -> crate::error::Result<()> {
+        let plan = self.strip_plan(tolerance);
+        let problems: Vec<FastsimProblem> = plan
+            .iter()
+            .zip(&self.wear_samples)
+            .filter(|(p, _)| p.is_none())
+            .map(|(_, s)| s.problem)
+            .collect();
+        let (power, mass) = solve(&problems)?;
+        self.apply_strips(&plan, ny, &power, &mass);
+        Ok(())
+    }
+
+    /// Per deferred sample, `None` when solved (in order), or the index of
+    /// the sample it reuses and the scale. Samples already solved are left out
+    /// (`Some((own index, 1))` and never a source).
+    pub(crate) fn strip_plan(&self, tolerance: Option<f64>) -> Vec<Option<(usize, f64)>> {
+        let mut reuse = StripReuse::new(tolerance);
+        self.wear_samples
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                if !s.strip_power.is_empty() {
+                    return Some((i, 1.0));
+                }
+                reuse.source(
+                    (s.wheelset, s.side, s.patch),
+                    &s.problem,
+                    s.t_gamma / s.weight,
+                    i,
+                )
+            })
+            .collect()
+    }
+
+    /// Writes the strips of `plan` (see [`Self::strip_plan`]): the solved
+    /// samples' from `power` and `mass` (unweighted, `ny` each, in order),
+    /// the others' from their source; each scaled by its sample's weight.
+    pub(crate) fn apply_strips(
+        &mut self,
+        plan: &[Option<(usize, f64)>],
+        ny: usize,
+        power: &[f64],
+        mass: &[f64],
+    ) {
+        // Each sample's unweighted strips, by sample index.
+        let mut solved: Vec<Option<(usize, f64)>> = vec![None; plan.len()];
+        let mut next = 0;
+        for (i, p) in plan.iter().enumerate() {
+            if p.is_none() {
+                solved[i] = Some((next, 1.0));
+                next += 1;
+            }
+        }
+        for (i, p) in plan.iter().enumerate() {
+            let (row, scale) = match *p {
+                None => solved[i].expect("a solved sample"),
+                Some((source, _)) if source == i => continue,
+                Some((source, scale)) => {
+                    let (row, s) = solved[source].expect("a source is solved");
+                    (row, s * scale)
+                }
+            };
+            let strips = row * ny..(row + 1) * ny;
+            let w = self.wear_samples[i].weight * scale;
+            self.wear_samples[i].strip_power =
+                power[strips.clone()].iter().map(|x| x * w).collect();
+            self.wear_samples[i].strip_mass = mass[strips].iter().map(|x| x * w).collect();
+        }
+    }
 }
 
 /// The state of the vehicle at one step (with `record_timeseries`).

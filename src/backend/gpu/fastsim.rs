@@ -32,7 +32,10 @@ pub(super) fn run(gpu: &GpuBackend, batch: &FastsimBatch) -> Result<FastsimOutpu
         strip_mass: Vec::with_capacity(n * ny),
     };
     for chunk in batch.problems.chunks(per_dispatch) {
-        let records: Vec<Patch> = chunk.iter().map(|p| p.record()).collect();
+        let records: Vec<Patch> = chunk
+            .iter()
+            .map(|p| Patch::new(&p.input, &p.kalker, p.speed))
+            .collect();
         let m = records.len();
         let bytes = gpu.dispatch(
             &gpu.fastsim,

@@ -11,9 +11,10 @@ use crate::backend::records::{
     MAX_WHEELSETS, PASS_RECORDS_WGSL, PASS_WGSL, PATCH_WGSL, PassBatchParams, PassBody,
     PassConnection, PassJob, PassProgress, TrackSegment, WearRecord, WheelProgress,
 };
-use crate::backend::{FastsimProblem, PassBatch, solve_wear_samples};
+use crate::backend::{PassBatch, solve_wear_samples};
 use crate::contact::Side;
 use crate::contact::creep::{CreepInput, CreepMethod};
+use crate::contact::fastsim::FastsimProblem;
 use crate::contact::friction::FlangeSwitch;
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
@@ -480,11 +481,14 @@ pub(super) fn run(gpu: &GpuBackend, batch: &PassBatch) -> Result<Vec<PassResult>
         .filter(|&i| !batch.passes[i].1.defer_wear)
         .collect();
     while let Some(&first) = pending.first() {
-        let key = |i: usize| (batch.passes[i].1.wear_grid, batch.passes[i].1.wear_law);
-        let (grid, law) = key(first);
+        let key = |i: usize| {
+            let p = &batch.passes[i].1;
+            (p.wear_grid, p.wear_law, p.fastsim_reuse)
+        };
+        let (grid, law, reuse) = key(first);
         let mut in_group = vec![false; results.len()];
         pending.retain(|&i| {
-            in_group[i] = key(i) == (grid, law);
+            in_group[i] = key(i) == (grid, law, reuse);
             !in_group[i]
         });
         let group = results
@@ -492,7 +496,7 @@ pub(super) fn run(gpu: &GpuBackend, batch: &PassBatch) -> Result<Vec<PassResult>
             .zip(&in_group)
             .filter(|(_, g)| **g)
             .map(|(r, _)| r);
-        solve_wear_samples(gpu, group, grid, law)?;
+        solve_wear_samples(gpu, group, grid, law, reuse)?;
     }
     Ok(results)
 }

@@ -1,7 +1,8 @@
-//! `fastsim_strips`, the CPU twin of the `fastsim_strips` kernel
-//! (`shaders/fastsim.wgsl`): one patch's forces and frictional power, and
-//! per strip the frictional power and the mass worn by a wear law, from
-//! the reference FASTSIM (`contact::fastsim`, f64).
+//! FASTSIM's frictional power and worn mass across a patch, strip by
+//! strip: what a wear sample carries to the distribution. `fastsim_strips`
+//! is also the CPU twin of the `fastsim_strips` kernel
+//! (`shaders/fastsim.wgsl`); it runs the reference FASTSIM
+//! (`contact::fastsim`, f64).
 
 use crate::contact::creep::{CreepForces, CreepInput};
 use crate::contact::fastsim::{FastsimParameters, fastsim_visit};
