@@ -15,6 +15,8 @@ pub mod csv;
 pub mod error;
 pub mod export;
 pub mod fleet;
+pub mod gpu;
+pub mod kernels;
 pub mod pass;
 pub mod profile;
 pub mod track;

@@ -8,53 +8,34 @@
 //! Vulkan driver, llvmpipe, so they run there).
 
 use railwear::backend::gpu::GpuBackend;
-use railwear::backend::records::{
-    AxleTotals, CREEP_LAWS_WGSL, CREEP_RECORDS_WGSL, CREEP_WGSL, ContactPatchRow, CreepOutput,
-    CreepParams, DISTRIBUTE_WGSL, FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimParams, FastsimTotals,
-    GridRecord, HeightTable, PASS_RECORDS_WGSL, PASS_WGSL, PATCH_WGSL, PassBatchParams, PassBody,
-    PassConnection, PassJob, PassProgress, Patch, TrackSegment, WEAR_RECORDS_WGSL, WearBatchParams,
-    WearPlacement, WearRecord, WheelProgress,
-};
 use railwear::backend::{Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput};
 use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
 use railwear::contact::fastsim::{FastsimParameters, FastsimProblem, TractionBound};
 use railwear::contact::hertz::{Elastic, contact_modulus, hertz};
 use railwear::contact::kalker::KalkerCoefficients;
+use railwear::kernels::creep_forces::records::{CreepOutput, CreepParams};
+use railwear::kernels::distribute_wear::records::{
+    GridRecord, HeightTable, WearBatchParams, WearPlacement,
+};
+use railwear::kernels::fastsim_strips::records::{FastsimParams, FastsimTotals};
+use railwear::kernels::integrate_pass::records::{
+    AxleTotals, ContactPatchRow, PassBatchParams, PassBody, PassConnection, PassJob, PassProgress,
+    TrackSegment, WearRecord, WheelProgress,
+};
+use railwear::kernels::patch::Patch;
+use railwear::kernels::{KERNELS, kernel};
 use railwear::wear::law::{ArchardMap, WearLaw};
 use std::mem::offset_of;
 
 mod fleet_data;
-
-/// Each kernel with the shared records it is compiled with.
-fn shaders() -> Vec<(&'static str, String)> {
-    vec![
-        (
-            "fastsim.wgsl",
-            format!("{PATCH_WGSL}\n{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
-        ),
-        (
-            "creep_forces.wgsl",
-            format!("{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_LAWS_WGSL}\n{CREEP_WGSL}"),
-        ),
-        (
-            "distribute_wear.wgsl",
-            format!("{WEAR_RECORDS_WGSL}\n{DISTRIBUTE_WGSL}"),
-        ),
-        (
-            "integrate_pass.wgsl",
-            format!(
-                "{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_LAWS_WGSL}\n{PASS_RECORDS_WGSL}\n{PASS_WGSL}"
-            ),
-        ),
-    ]
-}
 
 fn module(name: &str, source: &str) -> naga::Module {
     naga::front::wgsl::parse_str(source)
         .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)))
 }
 
-/// Every `.wgsl` under `shaders/` is covered by `shaders()`, and each parses and validates.
+/// Every `.wgsl` under `shaders/` is a kernel of the registry (`KERNELS`,
+/// by its name), and each kernel's whole source parses and validates.
 #[test]
 fn shaders_parse_and_validate() {
     // The checkout it was built in, or the current directory (a test
@@ -69,14 +50,14 @@ fn shaders_parse_and_validate() {
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter(|n| n.ends_with(".wgsl"))
         .collect();
-    let known: Vec<&str> = shaders().iter().map(|s| s.0).collect();
     for k in &kernels {
         assert!(
-            known.contains(&k.as_str()),
-            "shaders/{k} is not in the tests' list"
+            KERNELS.iter().any(|r| format!("{}.wgsl", r.name) == *k),
+            "shaders/{k} is not a kernel of the registry"
         );
     }
-    for (name, source) in shaders() {
+    for k in &KERNELS {
+        let (name, source) = (k.name, k.wgsl());
         let m = module(name, &source);
         naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),
@@ -98,11 +79,11 @@ macro_rules! fields {
 /// (naga's layout), and both sides have the same fields.
 #[test]
 fn records_match_their_wgsl_structs() {
-    let kernels = shaders();
-    let fastsim = module("fastsim.wgsl", &kernels[0].1);
-    let creep = module("creep_forces.wgsl", &kernels[1].1);
-    let wear = module("distribute_wear.wgsl", &kernels[2].1);
-    let pass = module("integrate_pass.wgsl", &kernels[3].1);
+    let compiled = |name: &str| module(name, &kernel(name).expect("a kernel").wgsl());
+    let fastsim = compiled("fastsim_strips");
+    let creep = compiled("creep_forces");
+    let wear = compiled("distribute_wear");
+    let pass = compiled("integrate_pass");
     let records = [
         (
             &fastsim,
@@ -652,7 +633,7 @@ fn pass_kernel_matches_the_cpu() {
 /// bring to 1e-11; the strips' places are f32); two GPU runs bit-identical.
 #[test]
 fn wear_distribution_matches_the_cpu() {
-    use railwear::backend::distribute::{WearBatch, WearSurfaces};
+    use railwear::kernels::distribute_wear::{WearBatch, WearSurfaces};
     use railwear::pass::standard::StandardPass;
     use railwear::profile::s1002::s1002;
     use railwear::wear::distribute::{GRID_STEP, Heights, LateralGrid};

@@ -28,7 +28,6 @@
 
 use super::limits::{Limit, Limits, crossing, reprofiling_cut, reprofilings_left};
 use super::route::{Route, RouteSection};
-use crate::backend::distribute::{PassWearGrids, WearBatch, WearSurfaces};
 use crate::backend::{Backend, CpuBackend, PassBatch, solve_wear_samples};
 use crate::contact::Side;
 use crate::contact::conicity::{KinematicWheelset, equivalent_conicity};
@@ -36,6 +35,7 @@ use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimParameters;
 use crate::contact::geometry::{Track, Wheelset};
 use crate::error::{Error, Result};
+use crate::kernels::distribute_wear::{PassWearGrids, WearBatch, WearSurfaces};
 use crate::pass::{PassParameters, PassResult, PassSetup, WearSample, WearWindow, WheelsetContact};
 use crate::profile::measure::measure;
 use crate::profile::{Profile, s1002};

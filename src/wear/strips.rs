@@ -1,7 +1,7 @@
 //! FASTSIM's frictional power and worn mass across a patch, strip by
 //! strip: what a wear sample carries to the distribution. `fastsim_strips`
 //! is also the CPU twin of the `fastsim_strips` kernel
-//! (`shaders/fastsim.wgsl`); it runs the reference FASTSIM
+//! (`shaders/fastsim_strips.wgsl`); it runs the reference FASTSIM
 //! (`contact::fastsim`, f64).
 
 use crate::contact::creep::{CreepForces, CreepInput};

@@ -5,19 +5,19 @@
 //! storage-binding size allows (the wear records are the largest buffer).
 //! The wear samples' FASTSIM then runs on the `fastsim_strips` kernel.
 
-use super::{Binding, GpuBackend};
-use crate::backend::records::{
-    CREEP_LAWS_WGSL, CREEP_RECORDS_WGSL, ContactPatchRow, MAX_BODIES, MAX_CONNECTIONS,
-    MAX_WHEELSETS, PASS_RECORDS_WGSL, PASS_WGSL, PATCH_WGSL, PassBatchParams, PassBody,
+use super::PassBatch;
+use super::records::{
+    ContactPatchRow, MAX_BODIES, MAX_CONNECTIONS, MAX_WHEELSETS, PassBatchParams, PassBody,
     PassConnection, PassJob, PassProgress, TrackSegment, WearRecord, WheelProgress,
 };
-use crate::backend::{PassBatch, solve_wear_samples};
 use crate::contact::Side;
 use crate::contact::creep::{CreepInput, CreepMethod};
 use crate::contact::fastsim::FastsimProblem;
 use crate::contact::friction::FlangeSwitch;
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
+use crate::gpu::{Binding, GpuContext};
+use crate::kernels::fastsim_strips;
 use crate::pass::contact::PatchGeometry;
 use crate::pass::results::{Derailment, WearSample, WheelStats, YQ_WINDOW, nadal_limit};
 use crate::pass::{PassParameters, PassPlan, PassResult, PassSetup, diverged, left_rail};
@@ -28,17 +28,6 @@ use std::collections::HashMap;
 /// entries of a loop), and a step runs each of the kernel's inner loops at
 /// most a few hundred times; a real GPU's watchdog likes short dispatches too.
 const STEPS_PER_DISPATCH: u32 = 64;
-
-/// The compiled kernel.
-pub(super) fn pipeline(device: &wgpu::Device) -> Result<wgpu::ComputePipeline> {
-    super::pipeline(
-        device,
-        format!(
-            "{PATCH_WGSL}\n{CREEP_RECORDS_WGSL}\n{CREEP_LAWS_WGSL}\n{PASS_RECORDS_WGSL}\n{PASS_WGSL}"
-        ),
-        "integrate_pass",
-    )
-}
 
 /// One pass ready for the kernel: its plan and the sizes of its outputs.
 struct Prepared {
@@ -449,7 +438,7 @@ fn result(
 
 /// Runs `batch` in dispatches that fit the adapter's limits; the wear
 /// samples of passes that do not defer them are then solved on the GPU.
-pub(super) fn run(gpu: &GpuBackend, batch: &PassBatch) -> Result<Vec<PassResult>> {
+pub fn run(gpu: &GpuContext, batch: &PassBatch) -> Result<Vec<PassResult>> {
     let prepared: Vec<Prepared> = batch
         .passes
         .iter()
@@ -496,14 +485,16 @@ pub(super) fn run(gpu: &GpuBackend, batch: &PassBatch) -> Result<Vec<PassResult>
             .zip(&in_group)
             .filter(|(_, g)| **g)
             .map(|(r, _)| r);
-        solve_wear_samples(gpu, group, grid, law, reuse)?;
+        fastsim_strips::solve_wear_samples(group, grid, law, reuse, |b| {
+            fastsim_strips::gpu::run(gpu, b)
+        })?;
     }
     Ok(results)
 }
 
 /// One dispatch of the passes `range` of `batch`.
 fn dispatch(
-    gpu: &GpuBackend,
+    gpu: &GpuContext,
     batch: &PassBatch,
     prepared: &[Prepared],
     range: std::ops::Range<usize>,
@@ -544,7 +535,7 @@ fn dispatch(
         .collect();
     let steps = jobs.iter().map(|j| j.n_steps).max().unwrap_or(0);
     let bytes = gpu.dispatch(
-        &gpu.pass,
+        super::NAME,
         bytemuck::bytes_of(&params),
         &[
             Binding::Input(bytemuck::cast_slice(&jobs)),

@@ -1,25 +1,15 @@
-//! Host side of the `fastsim_strips` kernel (`shaders/fastsim.wgsl`): one
+//! Host side of the `fastsim_strips` kernel (`shaders/fastsim_strips.wgsl`): one
 //! invocation per patch.
 
-use super::{Binding, GpuBackend};
-use crate::backend::records::{
-    FASTSIM_RECORDS_WGSL, FASTSIM_WGSL, FastsimTotals, PATCH_WGSL, Patch,
-};
-use crate::backend::{FastsimBatch, FastsimOutput};
+use super::records::FastsimTotals;
+use super::{FastsimBatch, FastsimOutput};
 use crate::contact::creep::CreepForces;
 use crate::error::Result;
-
-/// The compiled kernel.
-pub(super) fn pipeline(device: &wgpu::Device) -> Result<wgpu::ComputePipeline> {
-    super::pipeline(
-        device,
-        format!("{PATCH_WGSL}\n{FASTSIM_RECORDS_WGSL}\n{FASTSIM_WGSL}"),
-        "fastsim_strips",
-    )
-}
+use crate::gpu::{Binding, GpuContext};
+use crate::kernels::patch::Patch;
 
 /// Solves `batch` in dispatches that fit the adapter's limits.
-pub(super) fn run(gpu: &GpuBackend, batch: &FastsimBatch) -> Result<FastsimOutput> {
+pub fn run(gpu: &GpuContext, batch: &FastsimBatch) -> Result<FastsimOutput> {
     let ny = batch.params(0).ny as usize;
     let strip_bytes = ny * size_of::<f32>();
     let per_dispatch =
@@ -38,7 +28,7 @@ pub(super) fn run(gpu: &GpuBackend, batch: &FastsimBatch) -> Result<FastsimOutpu
             .collect();
         let m = records.len();
         let bytes = gpu.dispatch(
-            &gpu.fastsim,
+            super::NAME,
             bytemuck::bytes_of(&batch.params(m)),
             &[
                 Binding::Input(bytemuck::cast_slice(&records)),

@@ -1,21 +1,14 @@
-//! The GPU backend: one wgpu device and queue, and the kernels' pipelines,
-//! built once and reused for every batch. Batches are split to fit the
-//! adapter's limits (storage-binding size, workgroups per dimension);
-//! every readback goes through [`GpuBackend::download`].
+//! The GPU context below the kernels: one wgpu device and queue, the
+//! kernels' pipelines (compiled once from the WGSL they are given, and
+//! reused for every batch), the adapter's binding limits that batches are
+//! split to fit (storage-binding size, workgroups per dimension), one
+//! dispatch path and the single readback path ([`GpuContext::download`]).
+//! It knows no kernel: `kernels` above it brings their sources.
 
-mod creep;
-mod distribute;
-mod fastsim;
-mod pass;
-
-use super::distribute::{PassWearGrids, WearBatch};
-use super::{Backend, CreepBatch, FastsimBatch, FastsimOutput, PassBatch};
-use crate::contact::creep::{CreepForces, CreepMethod};
 use crate::error::{Error, Result};
-use crate::pass::PassResult;
 
 /// One buffer of a dispatch, bound in order after the uniform.
-enum Binding<'b> {
+pub enum Binding<'b> {
     /// Records the kernel reads.
     Input(&'b [u8]),
     /// Records the kernel reads and writes, read back after the last dispatch.
@@ -27,7 +20,7 @@ enum Binding<'b> {
 }
 
 /// Invocations per workgroup of every kernel (their `@workgroup_size`).
-const WORKGROUP: u32 = 64;
+pub const WORKGROUP: u32 = 64;
 
 /// Compiles `source` and its compute entry point `entry`.
 fn pipeline(device: &wgpu::Device, source: String, entry: &str) -> Result<wgpu::ComputePipeline> {
@@ -51,27 +44,21 @@ fn pipeline(device: &wgpu::Device, source: String, entry: &str) -> Result<wgpu::
 }
 
 /// wgpu's device, queue and the compiled kernels.
-pub struct GpuBackend {
+pub struct GpuContext {
     device: wgpu::Device,
     queue: wgpu::Queue,
     info: wgpu::AdapterInfo,
     limits: wgpu::Limits,
-    fastsim: wgpu::ComputePipeline,
-    creep: wgpu::ComputePipeline,
-    pass: wgpu::ComputePipeline,
-    distribute: wgpu::ComputePipeline,
+    /// Each kernel's entry point and pipeline.
+    pipelines: Vec<(&'static str, wgpu::ComputePipeline)>,
 }
 
-impl GpuBackend {
+impl GpuContext {
     /// The first high-performance adapter with compute shaders, its
-    /// device and the kernels; `None` where no such adapter exists.
-    /// Software adapters (Mesa's llvmpipe) count.
-    pub fn new() -> Result<Option<Self>> {
-        Self::with_software(true)
-    }
-
-    /// As [`GpuBackend::new`], software adapters counted only where `software`.
-    pub fn with_software(software: bool) -> Result<Option<Self>> {
+    /// device and the pipelines of `kernels` (entry point, whole WGSL
+    /// source); `None` where no such adapter exists, or where it is a
+    /// software one (Mesa's llvmpipe) and `software` is false.
+    pub fn new(software: bool, kernels: &[(&'static str, String)]) -> Result<Option<Self>> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle());
         let Ok(adapter) =
             pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
@@ -94,11 +81,12 @@ impl GpuBackend {
             ..Default::default()
         }))
         .map_err(|e| Error::Gpu(format!("no device on the adapter: {e}")))?;
+        let pipelines = kernels
+            .iter()
+            .map(|(entry, source)| Ok((*entry, pipeline(&device, source.clone(), entry)?)))
+            .collect::<Result<Vec<_>>>()?;
         Ok(Some(Self {
-            fastsim: fastsim::pipeline(&device)?,
-            creep: creep::pipeline(&device)?,
-            pass: pass::pipeline(&device)?,
-            distribute: distribute::pipeline(&device)?,
+            pipelines,
             device,
             queue,
             info: adapter.get_info(),
@@ -111,8 +99,17 @@ impl GpuBackend {
         format!("{} ({:?})", self.info.name, self.info.backend)
     }
 
+    /// The pipeline of the kernel with entry point `entry`.
+    pub fn pipeline(&self, entry: &str) -> Result<&wgpu::ComputePipeline> {
+        self.pipelines
+            .iter()
+            .find(|p| p.0 == entry)
+            .map(|p| &p.1)
+            .ok_or_else(|| Error::Gpu(format!("no kernel `{entry}` was compiled")))
+    }
+
     /// Bytes one storage binding may hold on this adapter.
-    fn binding_limit(&self) -> usize {
+    pub fn binding_limit(&self) -> usize {
         self.limits
             .max_storage_buffer_binding_size
             .min(self.limits.max_buffer_size) as usize
@@ -121,7 +118,7 @@ impl GpuBackend {
     /// Items of `item_bytes` per item (each input and output record) that
     /// one dispatch may take: every binding within the adapter's
     /// storage-binding size, the workgroups within its count per dimension.
-    fn per_dispatch(&self, item_bytes: &[usize]) -> usize {
+    pub fn per_dispatch(&self, item_bytes: &[usize]) -> usize {
         let binding = self.binding_limit();
         item_bytes
             .iter()
@@ -132,19 +129,20 @@ impl GpuBackend {
             .max(1)
     }
 
-    /// `repeat` dispatches of `pipeline` over `n` items in one submission:
+    /// `repeat` dispatches of the kernel `entry` over `n` items in one submission:
     /// binding 0 the uniform `params`, then `bindings` in order; returns
     /// the bytes of every [`Binding::State`] and [`Binding::Output`] in
     /// order, after the last dispatch.
-    fn dispatch(
+    pub fn dispatch(
         &self,
-        pipeline: &wgpu::ComputePipeline,
+        entry: &str,
         params: &[u8],
         bindings: &[Binding],
         n: usize,
         repeat: usize,
     ) -> Result<Vec<Vec<u8>>> {
         use wgpu::util::DeviceExt;
+        let pipeline = self.pipeline(entry)?;
         let device = &self.device;
         let storage = wgpu::BufferUsages::STORAGE;
         let read_back = storage | wgpu::BufferUsages::COPY_SRC;
@@ -259,31 +257,5 @@ impl GpuBackend {
                 Ok(view.to_vec())
             })
             .collect()
-    }
-}
-
-impl Backend for GpuBackend {
-    fn name(&self) -> String {
-        format!("gpu: {}", self.adapter())
-    }
-
-    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
-        pass::run(self, batch)
-    }
-
-    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
-        distribute::run(self, batch)
-    }
-
-    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
-        fastsim::run(self, batch)
-    }
-
-    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
-        match batch.method {
-            // FASTSIM's forces come from its own kernel.
-            CreepMethod::Fastsim(grid) => Ok(self.fastsim(&batch.as_fastsim(grid))?.forces),
-            _ => creep::run(self, batch),
-        }
     }
 }

@@ -3,13 +3,11 @@
 //! of 64-bit fixed-point counts, as many passes per dispatch as the
 //! adapter's storage-binding size allows.
 
-use super::{Binding, GpuBackend};
-use crate::backend::distribute::{GAP_SEARCH, PassWearGrids, WearBatch, band_sources};
-use crate::backend::records::{
-    DISTRIBUTE_WGSL, GridRecord, HeightTable, WEAR_RECORDS_WGSL, WearBatchParams, WearPlacement,
-};
+use super::records::{GridRecord, HeightTable, WearBatchParams, WearPlacement};
+use super::{GAP_SEARCH, PassWearGrids, WearBatch, band_sources};
 use crate::contact::Side;
 use crate::error::{Error, Result};
+use crate::gpu::{Binding, GpuContext};
 use crate::wear::distribute::{
     BAND_REACH, BAND_STEP, GRID_STEP, Heights, LateralGrid, ProfileWear, VIRTUAL_PENETRATION,
 };
@@ -19,15 +17,6 @@ use crate::wear::law::STEEL_DENSITY;
 /// sample is ~1e-15 m², resolved to 1e-11 of itself; a cell holds up to
 /// 2⁶⁴ counts, 1.8e-7 m² per pass (a pass's whole wear is ~1e-10 m²).
 const QUANTUM: f64 = 1e-26;
-
-/// The compiled kernel.
-pub(super) fn pipeline(device: &wgpu::Device) -> Result<wgpu::ComputePipeline> {
-    super::pipeline(
-        device,
-        format!("{WEAR_RECORDS_WGSL}\n{DISTRIBUTE_WGSL}"),
-        "distribute_wear",
-    )
-}
 
 /// Appends `h`'s heights to `buffer` (no profile: above 1e29) and returns its table.
 fn table(h: &Heights, buffer: &mut Vec<f32>) -> HeightTable {
@@ -55,7 +44,7 @@ fn grid(g: &LateralGrid, offset: usize) -> GridRecord {
 }
 
 /// Lays `batch` onto its grids in dispatches that fit the adapter's limits.
-pub(super) fn run(gpu: &GpuBackend, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
+pub fn run(gpu: &GpuContext, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
     let surfaces = batch.surfaces;
     let samples = batch.passes.iter().flat_map(|p| &p.0);
     let ny = samples
@@ -162,7 +151,7 @@ pub(super) fn run(gpu: &GpuBackend, batch: &WearBatch) -> Result<Vec<PassWearGri
         params.n_samples = placements.len() as u32;
         let n_passes = end - start;
         let bytes = gpu.dispatch(
-            &gpu.distribute,
+            super::NAME,
             bytemuck::bytes_of(&params),
             &[
                 Binding::Input(bytemuck::cast_slice(&placements)),
