@@ -14,14 +14,14 @@ fn creep_forces(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let p = patches[k];
     switch params.method {
-        case 0u: {
+        case CREEP_LINEAR: {
             let lin = linear_forces(p);
             forces[k] = CreepOutput(lin.x, lin.y, lin.z, 0.0);
         }
-        case 1u: {
+        case CREEP_SHEN_HEDRICK_ELKINS: {
             forces[k] = shen_hedrick_elkins(p);
         }
-        case 2u: {
+        case CREEP_POLACH: {
             forces[k] = polach(p, params.ka, params.ks);
         }
         default: {

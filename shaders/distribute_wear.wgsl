@@ -14,11 +14,9 @@
 @group(0) @binding(3) var<storage, read> heights: array<f32>;
 @group(0) @binding(4) var<storage, read_write> cells: array<atomic<u32>>;
 
-const PI_W: f32 = 3.14159265358979;
-// tan 80°: the steepest local contact angle of the rigid-approach shares.
-const MAX_TAN_ANGLE: f32 = 5.671281819617709;
-// Heights above this mark no profile.
-const NO_HEIGHT: f32 = 1e29;
+// PI, MAX_TAN_ANGLE (tan 80°: the steepest local contact angle of the
+// rigid-approach shares) and NO_HEIGHT (heights above it mark no profile)
+// come from the generated prelude (railwear::kernels::prelude).
 
 // Heights::at: the height at y, or NO_HEIGHT outside the profile.
 fn height(t: HeightTable, y: f32) -> f32 {
@@ -190,7 +188,7 @@ fn distribute_wear(@builtin(global_invocation_id) id: vec3<u32>) {
     let direction = select(-1.0, 1.0, side == 0u);
     let base = p.pass_index * params.cells_per_pass;
     // Wheel: area per metre travelled, over the circumference; rail: per wheel passing.
-    let wheel_per_mass = p.dx / (params.density * 2.0 * PI_W * p.rolling_radius);
+    let wheel_per_mass = p.dx / (params.density * 2.0 * PI * p.rolling_radius);
     add_patch(p, base, params.wheel_grids[side], p.y_wheel, band, direction, wheel, -1.0, wheel_per_mass);
     add_patch(p, base, params.rail_grids[side], p.y_rail, band, direction, rail, 1.0, p.dx / params.density);
 }

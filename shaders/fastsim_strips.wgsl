@@ -15,15 +15,14 @@
 @group(0) @binding(3) var<storage, read_write> strip_power: array<f32>;
 @group(0) @binding(4) var<storage, read_write> strip_mass: array<f32>;
 
-const PI: f32 = 3.14159265358979;
-// Density of wheel and rail steel [kg/m³].
-const STEEL_DENSITY: f32 = 7850.0;
+// PI, STEEL_DENSITY and the codes come from the generated prelude
+// (railwear::kernels::prelude).
 
 // Mass worn per metre rolled by one element [kg/m] by a local law (USFD or
 // Archard; 0 for BRR, which acts on the patch): `power_density` [W/m²],
 // Hertzian `pressure` [Pa], `slip_speed` [m/s], `area` [m²], rolling `speed` [m/s].
 fn element_mass_rate(power_density: f32, pressure: f32, slip_speed: f32, area: f32, speed: f32) -> f32 {
-    if params.law == 0u {
+    if params.law == LAW_USFD {
         // USFD: K [µg/m/mm²] on Tγ/A [N/mm²], the plateau kept until the line overtakes it.
         let x = power_density / speed * 1e-6;
         var k = 55.0;
@@ -34,7 +33,7 @@ fn element_mass_rate(power_density: f32, pressure: f32, slip_speed: f32, area: f
         }
         return k * 1e-3 * area;
     }
-    if params.law == 2u {
+    if params.law == LAW_ARCHARD {
         var k = params.k_high;
         if pressure > 0.8 * params.hardness {
             k = params.k_seizure;
@@ -85,7 +84,7 @@ fn shape_integral(p: Patch, nx: u32, ny: u32, dy: f32) -> f32 {
     var sum = 0.0;
     for (var j = 0u; j < ny; j++) {
         let h = strip_half(p, j, dy);
-        if params.bound == 0u {
+        if params.bound == BOUND_PARABOLIC {
             // Midpoint rule of 1 − x²/a² − y²/b² along the strip, in closed form.
             sum += h * h * h * 2.0 / (p.a * p.a)
                 * (2.0 / 3.0 + 1.0 / (3.0 * f32(nx * nx))) * dy;
@@ -202,7 +201,7 @@ fn fastsim_strips(@builtin(global_invocation_id) id: vec3<u32>) {
         mz = kahan_add(mz, strip.z);
         power = kahan_add(power, strip.w);
     }
-    if params.law == 1u && power.x > 0.0 {
+    if params.law == LAW_BRR && power.x > 0.0 {
         // BRR on the patch's T-gamma (power / speed), shared by the strips' power.
         let m = patch_mass_rate(power.x / p.speed);
         for (var j = 0u; j < ny; j++) {

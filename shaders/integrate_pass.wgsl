@@ -20,24 +20,9 @@
 @group(0) @binding(6) var<storage, read_write> wear: array<WearRecord>;
 @group(0) @binding(7) var<storage, read_write> window: array<f32>;
 
-const GRAVITY: f32 = 9.81;
-const PI_F: f32 = 3.14159265358979;
-// pass::LOAD_TRANSFER_BASE [m].
-const LOAD_TRANSFER_BASE: f32 = 1.5;
-// pass::TABLE_RANGE [m].
-const TABLE_RANGE: f32 = 0.030;
-// pass::contact::SAME_POINT [m].
-const SAME_POINT: f32 = 1e-3;
-// contact::friction blends [rad], and seed 001's switch [m].
-const FLANGE_BLEND_START: f32 = 0.35;
-const FLANGE_BLEND_END: f32 = 0.45;
-const SEED001_SWITCH_SHIFT: f32 = 0.006;
-const SEED001_SWITCH_WIDTH: f32 = 0.001;
-// pass::results::UNLOADED [-].
-const UNLOADED: f32 = 0.1;
-const MAX_BODIES: u32 = 8u;
-// State: y, ψ of each body, then ẏ, ψ̇ (2 n_bodies each).
-const STATE: u32 = 32u;
+// The constants (GRAVITY, TABLE_RANGE, …, MAX_BODIES, STATE: y, ψ of each
+// body, then ẏ, ψ̇) and the codes come from the generated prelude
+// (railwear::kernels::prelude).
 
 // The pass of this invocation.
 var<private> job_index: u32;
@@ -170,7 +155,7 @@ fn dip(x: f32, a: f32, len: f32) -> vec3<f32> {
     if x >= len {
         return vec3<f32>(0.0, 0.0, 0.0);
     }
-    let w = 2.0 * PI_F / len;
+    let w = 2.0 * PI / len;
     return vec3<f32>(0.5 * a * (1.0 - cos(w * x)), 0.5 * a * w * sin(w * x), 0.5 * a * w * w * cos(w * x));
 }
 
@@ -359,14 +344,14 @@ fn creepages(p: ContactPatchRow, side: u32, m: WheelsetMotion) -> vec3<f32> {
 // The pass's creep law on one patch.
 fn creep_law(p: Patch) -> CreepOutput {
     switch jobs[job_index].creep_method {
-        case 0u: {
+        case CREEP_LINEAR: {
             let lin = linear_forces(p);
             return CreepOutput(lin.x, lin.y, lin.z, 0.0);
         }
-        case 1u: {
+        case CREEP_SHEN_HEDRICK_ELKINS: {
             return shen_hedrick_elkins(p);
         }
-        case 2u: {
+        case CREEP_POLACH: {
             return polach(p, jobs[job_index].ka, jobs[job_index].ks);
         }
         default: {
@@ -433,7 +418,7 @@ fn friction_at(tp: TrackPoint, high: bool, angle: f32, wheelset_shift: f32) -> f
         flange = min(flange, tp.gauge_face_mu);
     }
     var w: f32;
-    if jobs[job_index].friction_switch == 0u {
+    if jobs[job_index].friction_switch == SWITCH_CONTACT_ANGLE {
         w = smoothstep(FLANGE_BLEND_START, FLANGE_BLEND_END, angle);
     } else {
         let half = 0.5 * SEED001_SWITCH_WIDTH;
@@ -556,7 +541,7 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
 
 // The first derailment criterion exceeded is kept.
 fn derailed(code: u32, wheelset: u32, side: u32, s: f32, value: f32, limit: f32) {
-    if outcome.derailment != 0u {
+    if outcome.derailment != DERAIL_NONE {
         return;
     }
     outcome.derailment = code;
@@ -616,7 +601,7 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
             (*st).q_max = max((*st).q_max, wheel.load);
             (*st).q_min = min((*st).q_min, wheel.load);
             if wheel.load < UNLOADED * 0.5 * jobs[job_index].axle_load {
-                derailed(1u, w, k, s, wheel.load / (0.5 * jobs[job_index].axle_load), UNLOADED);
+                derailed(DERAIL_UNLOADED, w, k, s, wheel.load / (0.5 * jobs[job_index].axle_load), UNLOADED);
             }
             (*st).y_max = max((*st).y_max, y_out);
             (*st).y_sum = accumulate((*st).y_sum, y_out * ds);
@@ -635,7 +620,7 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
                 let mean = ((*st).window_sum.x + (*st).window_sum.y) / f32(jobs[job_index].window_steps);
                 (*st).yq_mean_max = max((*st).yq_mean_max, mean);
                 if mean > jobs[job_index].nadal_limit {
-                    derailed(2u, w, k, s, mean, jobs[job_index].nadal_limit);
+                    derailed(DERAIL_NADAL, w, k, s, mean, jobs[job_index].nadal_limit);
                 }
             }
             if wheel.has_patch[0] {
@@ -658,7 +643,7 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
             }
             let climb = select(jobs[job_index].climb_right, jobs[job_index].climb_left, k == 0u);
             if sigma * wheel.shift > climb {
-                derailed(3u, w, k, s, wheel.shift, climb);
+                derailed(DERAIL_CLIMBING, w, k, s, wheel.shift, climb);
             }
             relative += wheel.shift;
         }
@@ -768,7 +753,7 @@ fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
             finite = finite && state[i] == state[i] && abs(state[i]) < 1.0e30;
         }
         if !finite {
-            derailed(5u, 0u, 0u, s, 0.0, 0.0);
+            derailed(DERAIL_DIVERGED, 0u, 0u, s, 0.0, 0.0);
             outcome.done = 1u;
             break;
         }
@@ -778,7 +763,7 @@ fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
             left_rail = left_rail || abs(wheels[w].shift) >= TABLE_RANGE;
         }
         if left_rail {
-            derailed(4u, 0u, 0u, s, 0.0, TABLE_RANGE);
+            derailed(DERAIL_LEFT_RAIL, 0u, 0u, s, 0.0, TABLE_RANGE);
             outcome.done = 1u;
             break;
         }

@@ -1,9 +1,7 @@
 // The saturated creep laws of `contact::creep` (see their docs for the
 // sources) in f32, on one Patch: shared by the creep-force and the
 // pass-integration kernels (with shared/patch.wgsl and
-// shared/creep_records.wgsl before it).
-
-const PI: f32 = 3.14159265358979;
+// shared/creep_records.wgsl before it; PI from the generated prelude).
 
 // Kalker's linear theory: (Fx, Fy, Mz).
 fn linear_forces(p: Patch) -> vec3<f32> {

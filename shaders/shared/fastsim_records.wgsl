@@ -19,8 +19,8 @@ struct FastsimParams {
     n_patches: u32,
     nx: u32,         // elements per strip
     ny: u32,         // strips across the patch
-    bound: u32,      // 0: parabolic, 1: elliptic (Hertzian)
-    law: u32,        // 0: USFD (per element), 1: BRR (on the patch), 2: Archard
+    bound: u32,      // BOUND_PARABOLIC or BOUND_ELLIPTIC (Hertzian)
+    law: u32,        // LAW_USFD (per element), LAW_BRR (on the patch) or LAW_ARCHARD
     pad0: u32,
     pad1: u32,
     pad2: u32,

@@ -46,8 +46,8 @@ struct PassJob {
     wear_capacity: u32,
     window_offset: u32,    // first of its Y/Q window samples (window_steps per wheel)
     window_steps: u32,     // steps in the 2 m sliding mean of Y/Q
-    creep_method: u32,     // 0 linear, 1 Shen–Hedrick–Elkins, 2 Polach, 3 root law
-    friction_switch: u32,  // 0 by contact angle, 1 by wheelset shift (seed 001 eq. 11)
+    creep_method: u32,     // a CREEP_ code of the prelude
+    friction_switch: u32,  // SWITCH_CONTACT_ANGLE, or SWITCH_WHEELSET_SHIFT (seed 001 eq. 11)
     joints: u32,           // 1: rail-joint dips
     joints_staggered: u32, // 1: right-rail joints half a rail behind the left's
     pad0: u32,
@@ -169,8 +169,7 @@ struct PassProgress {
     samples: u32,          // wear samples taken
     evaluations: u32,      // patch evaluations in the dynamics
     wear_records: u32,     // wear records written
-    derailment: u32,       // 0 none, 1 wheel unloaded, 2 Y/Q above Nadal, 3 flange climbing,
-                           // 4 wheelset left the rail, 5 motion diverged
+    derailment: u32,       // a DERAIL_ code of the prelude
     derail_wheelset: u32,
     derail_side: u32,      // 0 left, 1 right
     done: u32,             // 1: the pass has ended

@@ -29,10 +29,146 @@ pub struct Kernel {
 }
 
 impl Kernel {
-    /// The whole source the kernel is compiled from.
+    /// The whole source the kernel is compiled from: the generated
+    /// [`prelude`], then its parts.
     pub fn wgsl(&self) -> String {
-        self.parts.join("\n")
+        std::iter::once(prelude())
+            .chain(self.parts.iter().map(|p| p.to_string()))
+            .collect::<Vec<_>>()
+            .join("\n")
     }
+}
+
+/// The integer codes the host writes into the kernels' records and the
+/// kernels test, defined here once (the [`prelude`] gives them to WGSL).
+pub mod code {
+    use crate::contact::creep::CreepMethod;
+    use crate::contact::fastsim::TractionBound;
+    use crate::contact::friction::FlangeSwitch;
+    use crate::wear::law::WearLaw;
+
+    /// Kalker's linear theory.
+    pub const CREEP_LINEAR: u32 = 0;
+    /// Shen, Hedrick & Elkins.
+    pub const CREEP_SHEN_HEDRICK_ELKINS: u32 = 1;
+    /// Polach.
+    pub const CREEP_POLACH: u32 = 2;
+    /// The root law of seed 000 (and FASTSIM's place in the pass kernel).
+    pub const CREEP_ROOT_LAW: u32 = 3;
+    /// The USFD wear function.
+    pub const LAW_USFD: u32 = 0;
+    /// The BRR T-gamma function.
+    pub const LAW_BRR: u32 = 1;
+    /// Archard with Jendel's map.
+    pub const LAW_ARCHARD: u32 = 2;
+    /// FASTSIM's parabolic traction bound.
+    pub const BOUND_PARABOLIC: u32 = 0;
+    /// FASTSIM's elliptic (Hertzian) traction bound.
+    pub const BOUND_ELLIPTIC: u32 = 1;
+    /// Flange friction switched by contact angle.
+    pub const SWITCH_CONTACT_ANGLE: u32 = 0;
+    /// Flange friction switched by wheelset shift (seed 001 eq. 11).
+    pub const SWITCH_WHEELSET_SHIFT: u32 = 1;
+    /// A pass ran to its end.
+    pub const DERAIL_NONE: u32 = 0;
+    /// A wheel unloaded below `pass::results::UNLOADED` of its static load.
+    pub const DERAIL_UNLOADED: u32 = 1;
+    /// The 2 m mean of Y/Q above Nadal's limit.
+    pub const DERAIL_NADAL: u32 = 2;
+    /// A flange climbed its rail.
+    pub const DERAIL_CLIMBING: u32 = 3;
+    /// A wheelset left the contact table (the rail).
+    pub const DERAIL_LEFT_RAIL: u32 = 4;
+    /// The motion diverged.
+    pub const DERAIL_DIVERGED: u32 = 5;
+
+    /// The code of a creep law (FASTSIM has no analytic kernel: the root law stands in).
+    pub fn creep(method: &CreepMethod) -> u32 {
+        match method {
+            CreepMethod::Linear => CREEP_LINEAR,
+            CreepMethod::ShenHedrickElkins => CREEP_SHEN_HEDRICK_ELKINS,
+            CreepMethod::Polach(_) => CREEP_POLACH,
+            CreepMethod::RootLaw | CreepMethod::Fastsim(_) => CREEP_ROOT_LAW,
+        }
+    }
+
+    /// The code of a wear law.
+    pub fn law(law: &WearLaw) -> u32 {
+        match law {
+            WearLaw::Usfd => LAW_USFD,
+            WearLaw::Brr => LAW_BRR,
+            WearLaw::Archard(_) => LAW_ARCHARD,
+        }
+    }
+
+    /// The code of a traction bound.
+    pub fn bound(bound: TractionBound) -> u32 {
+        match bound {
+            TractionBound::Parabolic => BOUND_PARABOLIC,
+            TractionBound::Elliptic => BOUND_ELLIPTIC,
+        }
+    }
+
+    /// The code of a flange-friction switch.
+    pub fn switch(switch: FlangeSwitch) -> u32 {
+        match switch {
+            FlangeSwitch::ContactAngle => SWITCH_CONTACT_ANGLE,
+            FlangeSwitch::WheelsetShift => SWITCH_WHEELSET_SHIFT,
+        }
+    }
+}
+
+/// The WGSL every kernel starts with, generated from the Rust definitions:
+/// the physical constants the kernels share with the CPU twins, the
+/// records' size limits and the integer codes of [`code`].
+pub fn prelude() -> String {
+    use crate::contact::friction as fr;
+    let float = [
+        ("PI", std::f64::consts::PI),
+        ("GRAVITY", crate::GRAVITY),
+        ("STEEL_DENSITY", crate::wear::law::STEEL_DENSITY),
+        ("LOAD_TRANSFER_BASE", crate::pass::LOAD_TRANSFER_BASE),
+        ("TABLE_RANGE", crate::pass::TABLE_RANGE),
+        ("SAME_POINT", crate::pass::contact::SAME_POINT),
+        ("FLANGE_BLEND_START", fr::FLANGE_BLEND_START),
+        ("FLANGE_BLEND_END", fr::FLANGE_BLEND_END),
+        ("SEED001_SWITCH_SHIFT", fr::SEED001_SWITCH_SHIFT),
+        ("SEED001_SWITCH_WIDTH", fr::SEED001_SWITCH_WIDTH),
+        ("UNLOADED", crate::pass::results::UNLOADED),
+        ("MAX_TAN_ANGLE", crate::wear::distribute::MAX_TAN_ANGLE),
+        ("NO_HEIGHT", distribute_wear::records::NO_HEIGHT),
+    ];
+    let bodies = integrate_pass::records::MAX_BODIES as u32;
+    let integer = [
+        ("MAX_BODIES", bodies),
+        ("STATE", 4 * bodies),
+        ("CREEP_LINEAR", code::CREEP_LINEAR),
+        ("CREEP_SHEN_HEDRICK_ELKINS", code::CREEP_SHEN_HEDRICK_ELKINS),
+        ("CREEP_POLACH", code::CREEP_POLACH),
+        ("CREEP_ROOT_LAW", code::CREEP_ROOT_LAW),
+        ("LAW_USFD", code::LAW_USFD),
+        ("LAW_BRR", code::LAW_BRR),
+        ("LAW_ARCHARD", code::LAW_ARCHARD),
+        ("BOUND_PARABOLIC", code::BOUND_PARABOLIC),
+        ("BOUND_ELLIPTIC", code::BOUND_ELLIPTIC),
+        ("SWITCH_CONTACT_ANGLE", code::SWITCH_CONTACT_ANGLE),
+        ("SWITCH_WHEELSET_SHIFT", code::SWITCH_WHEELSET_SHIFT),
+        ("DERAIL_NONE", code::DERAIL_NONE),
+        ("DERAIL_UNLOADED", code::DERAIL_UNLOADED),
+        ("DERAIL_NADAL", code::DERAIL_NADAL),
+        ("DERAIL_CLIMBING", code::DERAIL_CLIMBING),
+        ("DERAIL_LEFT_RAIL", code::DERAIL_LEFT_RAIL),
+        ("DERAIL_DIVERGED", code::DERAIL_DIVERGED),
+    ];
+    let mut out =
+        String::from("// Generated by railwear::kernels::prelude from the Rust definitions.\n");
+    for (name, v) in float {
+        out.push_str(&format!("const {name}: f32 = {v:?};\n"));
+    }
+    for (name, v) in integer {
+        out.push_str(&format!("const {name}: u32 = {v}u;\n"));
+    }
+    out
 }
 
 /// Every kernel, in the order the backend builds them.

@@ -177,7 +177,7 @@ impl ContactModel {
 /// [m]: a point moves about 0.2 mm per row on S1002/UIC60 (tread, root and
 /// flank alike); a larger move is a jump from one part of the profile to
 /// another.
-const SAME_POINT: f64 = 1e-3;
+pub(crate) const SAME_POINT: f64 = 1e-3;
 
 /// The loads of a wheel's patches [N] (vertical, in the track plane's
 /// normal direction) sharing the wheel's vertical load `q`: both patches

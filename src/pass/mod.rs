@@ -52,7 +52,7 @@ pub use results::{PassResult, StripReuse, TimeSample, WearSample};
 const MAX_STEPS: usize = 20_000_000;
 
 /// Lateral distance between the rails' contact points used for load transfer [m] (2b0 = 1.5 m).
-const LOAD_TRANSFER_BASE: f64 = 1.5;
+pub(crate) const LOAD_TRANSFER_BASE: f64 = 1.5;
 
 /// Parameters of one pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -146,7 +146,7 @@ impl PassParameters {
 /// Range of the contact table a pass uses [m]: ±30 mm of relative shift
 /// covers a wheel running inwards on a widened gauge; a flange has
 /// climbed its rail long before.
-const TABLE_RANGE: f64 = 0.030;
+pub(crate) const TABLE_RANGE: f64 = 0.030;
 /// Step of the contact table [m].
 const TABLE_STEP: f64 = 1e-4;
 /// Fall of the contact angle below the flank's steepest that marks a climbed flange [rad] (15°).

@@ -16,7 +16,7 @@ use std::collections::VecDeque;
 
 /// Share of the static wheel load below which a wheel counts as lifted:
 /// 10 %, the unloading ΔQ/Q0 = 0.9 beyond which flange climbing is imminent.
-const UNLOADED: f64 = 0.1;
+pub(crate) const UNLOADED: f64 = 0.1;
 
 /// Length of the sliding mean of Y/Q for the derailment check [m] (EN 14363).
 pub(crate) const YQ_WINDOW: f64 = 2.0;

@@ -139,7 +139,7 @@ pub fn conformal_band(below: &[f64], above: &[f64], approach: f64) -> (f64, f64)
 }
 
 /// tan 80°: the steepest local contact angle the rigid-approach shares use.
-const MAX_TAN_ANGLE: f64 = 5.671_281_819_617_709;
+pub(crate) const MAX_TAN_ANGLE: f64 = 5.671_281_819_617_709;
 
 /// Where a patch lies on a profile, for [`ProfileWear::add_patch`].
 #[derive(Debug, Clone, Copy)]

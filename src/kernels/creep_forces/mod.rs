@@ -28,13 +28,11 @@ pub struct CreepBatch {
 impl CreepBatch {
     /// The creep-force kernel's dispatch record for `n` patches (an analytic law).
     pub fn params(&self, n: usize) -> CreepParams {
-        let (method, polach) = match self.method {
-            CreepMethod::Linear => (0, None),
-            CreepMethod::ShenHedrickElkins => (1, None),
-            CreepMethod::Polach(p) => (2, Some(p)),
-            CreepMethod::RootLaw | CreepMethod::Fastsim(_) => (3, None),
+        let method = crate::kernels::code::creep(&self.method);
+        let p = match self.method {
+            CreepMethod::Polach(p) => p,
+            _ => Default::default(),
         };
-        let p = polach.unwrap_or_default();
         CreepParams {
             n_patches: n as u32,
             method,

@@ -31,7 +31,7 @@ pub struct CreepOutput {
 pub struct CreepParams {
     /// Patches in the dispatch.
     pub n_patches: u32,
-    /// Law: 0 Kalker linear, 1 Shen–Hedrick–Elkins, 2 Polach, 3 root law (seed 000 eq. 1).
+    /// Law: a `kernels::code::CREEP_` code.
     pub method: u32,
     /// Polach's reduction factor in the adhesion area [-].
     pub ka: f32,

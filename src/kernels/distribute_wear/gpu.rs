@@ -3,7 +3,7 @@
 //! of 64-bit fixed-point counts, as many passes per dispatch as the
 //! adapter's storage-binding size allows.
 
-use super::records::{GridRecord, HeightTable, WearBatchParams, WearPlacement};
+use super::records::{GridRecord, HeightTable, NO_HEIGHT, WearBatchParams, WearPlacement};
 use super::{GAP_SEARCH, PassWearGrids, WearBatch, band_sources};
 use crate::contact::Side;
 use crate::error::{Error, Result};
@@ -18,14 +18,17 @@ use crate::wear::law::STEEL_DENSITY;
 /// 2⁶⁴ counts, 1.8e-7 m² per pass (a pass's whole wear is ~1e-10 m²).
 const QUANTUM: f64 = 1e-26;
 
-/// Appends `h`'s heights to `buffer` (no profile: above 1e29) and returns its table.
+/// Appends `h`'s heights to `buffer` (no profile: above NO_HEIGHT) and returns its table.
 fn table(h: &Heights, buffer: &mut Vec<f32>) -> HeightTable {
     let (y0, z) = h.samples();
     let offset = buffer.len() as u32;
-    buffer.extend(
-        z.iter()
-            .map(|&v| if v.is_finite() { v as f32 } else { 2e29 }),
-    );
+    buffer.extend(z.iter().map(|&v| {
+        if v.is_finite() {
+            v as f32
+        } else {
+            (2.0 * NO_HEIGHT) as f32
+        }
+    }));
     HeightTable {
         offset,
         n: z.len() as u32,

@@ -5,6 +5,9 @@
 
 use bytemuck::{Pod, Zeroable};
 
+/// Heights above this mark no profile in a height table [m].
+pub const NO_HEIGHT: f64 = 1e29;
+
 /// The WGSL records shared by the wear-distribution kernel and the host.
 pub const WEAR_RECORDS_WGSL: &str = include_str!("../../../shaders/shared/wear_records.wgsl");
 /// The wear-distribution kernel (needs [`WEAR_RECORDS_WGSL`] before it).

@@ -40,15 +40,8 @@ impl FastsimBatch {
             n_patches: n as u32,
             nx: self.grid.nx.max(1) as u32,
             ny: self.grid.ny.max(1) as u32,
-            bound: match self.grid.bound {
-                TractionBound::Parabolic => 0,
-                TractionBound::Elliptic => 1,
-            },
-            law: match self.law {
-                WearLaw::Usfd => 0,
-                WearLaw::Brr => 1,
-                WearLaw::Archard(_) => 2,
-            },
+            bound: crate::kernels::code::bound(self.grid.bound),
+            law: crate::kernels::code::law(&self.law),
             pad0: 0,
             pad1: 0,
             pad2: 0,

@@ -42,9 +42,9 @@ pub struct FastsimParams {
     pub nx: u32,
     /// Strips across the patch.
     pub ny: u32,
-    /// Traction bound: 0 parabolic, 1 elliptic (Hertzian).
+    /// Traction bound: a `kernels::code::BOUND_` code.
     pub bound: u32,
-    /// Wear law: 0 USFD, 1 BRR, 2 Archard.
+    /// Wear law: a `kernels::code::LAW_` code.
     pub law: u32,
     /// Padding.
     pub pad0: u32,

@@ -13,11 +13,10 @@ use super::records::{
 use crate::contact::Side;
 use crate::contact::creep::{CreepInput, CreepMethod};
 use crate::contact::fastsim::FastsimProblem;
-use crate::contact::friction::FlangeSwitch;
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
 use crate::gpu::{Binding, GpuContext};
-use crate::kernels::fastsim_strips;
+use crate::kernels::{code, fastsim_strips};
 use crate::pass::contact::PatchGeometry;
 use crate::pass::results::{Derailment, WearSample, WheelStats, YQ_WINDOW, nadal_limit};
 use crate::pass::{PassParameters, PassPlan, PassResult, PassSetup, diverged, left_rail};
@@ -207,13 +206,11 @@ fn job(
             ..Default::default()
         };
     }
-    let (creep_method, polach) = match params.creep {
-        CreepMethod::Linear => (0, None),
-        CreepMethod::ShenHedrickElkins => (1, None),
-        CreepMethod::Polach(p) => (2, Some(p)),
-        CreepMethod::RootLaw | CreepMethod::Fastsim(_) => (3, None),
+    let creep_method = code::creep(&params.creep);
+    let polach = match params.creep {
+        CreepMethod::Polach(p) => p,
+        _ => Default::default(),
     };
-    let polach = polach.unwrap_or_default();
     let joints = params.joints;
     let joint = |f: fn(&crate::track::JointDips) -> f64| joints.as_ref().map_or(0.0, f) as f32;
     let (table_y0, table_step, _) = setup.contact.rows();
@@ -236,10 +233,7 @@ fn job(
         window_offset: window_offset as u32,
         window_steps: prepared.window_steps as u32,
         creep_method,
-        friction_switch: match params.friction.switch {
-            FlangeSwitch::ContactAngle => 0,
-            FlangeSwitch::WheelsetShift => 1,
-        },
+        friction_switch: code::switch(params.friction.switch),
         joints: joints.is_some().into(),
         joints_staggered: joints.is_some_and(|j| j.staggered).into(),
         speed: params.speed as f32,
@@ -415,9 +409,13 @@ fn result(
         f64::from(totals.derail_limit),
     );
     match totals.derailment {
-        1 => r.derailed(Derailment::Unloaded { share: value }.reason(w, side, s)),
-        2 => r.derailed(Derailment::Nadal { mean: value, limit }.reason(w, side, s)),
-        3 => {
+        code::DERAIL_UNLOADED => {
+            r.derailed(Derailment::Unloaded { share: value }.reason(w, side, s))
+        }
+        code::DERAIL_NADAL => {
+            r.derailed(Derailment::Nadal { mean: value, limit }.reason(w, side, s))
+        }
+        code::DERAIL_CLIMBING => {
             let reason = Derailment::Climbing {
                 shift: value,
                 climb: limit,
@@ -425,8 +423,8 @@ fn result(
             .reason(w, side, s);
             r.derailed(reason);
         }
-        4 => r.derailed(left_rail(s)),
-        5 => return Err(diverged(s, plan.time_step)),
+        code::DERAIL_LEFT_RAIL => r.derailed(left_rail(s)),
+        code::DERAIL_DIVERGED => return Err(diverged(s, plan.time_step)),
         _ => {}
     }
     r.contact_evaluations = totals.evaluations.into();

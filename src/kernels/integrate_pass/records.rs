@@ -100,9 +100,9 @@ pub struct PassJob {
     pub window_offset: u32,
     /// Steps in the 2 m sliding mean of Y/Q.
     pub window_steps: u32,
-    /// Creep law: 0 linear, 1 Shen–Hedrick–Elkins, 2 Polach, 3 root law.
+    /// Creep law: a `kernels::code::CREEP_` code.
     pub creep_method: u32,
-    /// Flange friction by: 0 contact angle, 1 wheelset shift.
+    /// Flange friction switch: a `kernels::code::SWITCH_` code.
     pub friction_switch: u32,
     /// 1: rail-joint dips.
     pub joints: u32,
@@ -329,8 +329,7 @@ pub struct PassProgress {
     pub evaluations: u32,
     /// Wear records written.
     pub wear_records: u32,
-    /// 0 none, 1 wheel unloaded, 2 Y/Q above Nadal, 3 flange climbing,
-    /// 4 wheelset left the rail, 5 motion diverged.
+    /// How the pass ended: a `kernels::code::DERAIL_` code.
     pub derailment: u32,
     /// Wheelset of the derailment.
     pub derail_wheelset: u32,
