@@ -1034,23 +1034,60 @@ fn crossing_after(
 /// samples in one FASTSIM batch; each keeps its own step length and stops
 /// at its own limit. A trajectory's step does not depend on the others in
 /// the batch (bit-identical on the CPU). The loops must share their wear
-/// law and FASTSIM grid.
+/// law, FASTSIM grid and reuse. The stages: the contact models, the
+/// passes, their wear samples' FASTSIM, the wear on each trajectory's
+/// surfaces, the steps.
 pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend) -> Result<()> {
     let active: Vec<usize> = (0..items.len()).filter(|&i| !items[i].1.done).collect();
-    let Some(&first) = active.first() else {
+    if active.is_empty() {
         return Ok(());
-    };
-    let (grid, law, reuse) = items[first].0.wear_solve();
-    if let Some(&i) = active
+    }
+    let (grid, law, reuse) = shared_wear_solve(items, &active)?;
+    let (ready, contacts) = contact_models(items, &active);
+    let setups: Vec<Vec<PassSetup>> = ready
         .iter()
-        .find(|&&i| items[i].0.wear_solve() != (grid, law, reuse))
-    {
-        return Err(Error::Simulation(format!(
+        .zip(&contacts)
+        .map(|(&i, c)| items[i].0.setups(c))
+        .collect();
+    let mut solved = run_passes(items, &ready, &setups, backend);
+    solve_wear_samples(
+        backend,
+        solved.iter_mut().flat_map(|(_, p)| p.iter_mut()),
+        grid,
+        law,
+        reuse,
+    )?;
+    drop(setups);
+    let wears = route_wears(items, solved, backend);
+    apply_wears(items, wears);
+    Ok(())
+}
+
+/// The FASTSIM grid, wear law and strip reuse that the `active`
+/// trajectories' loops share (one FASTSIM batch takes them all), or an
+/// error naming a loop that differs.
+fn shared_wear_solve(
+    items: &[(&WearLoop, &mut Trajectory)],
+    active: &[usize],
+) -> Result<(FastsimParameters, WearLaw, Option<f64>)> {
+    let shared = items[active[0]].0.wear_solve();
+    match active.iter().find(|&&i| items[i].0.wear_solve() != shared) {
+        Some(&i) => Err(Error::Simulation(format!(
             "trajectories of one batch must share the wear law, FASTSIM grid and reuse; `{}` differs",
             items[i].0.route.name
-        )));
+        ))),
+        None => Ok(shared),
     }
-    // The contact models (a trajectory whose wheels no longer make contact stops there).
+}
+
+/// Stage 1: the contact model of each `active` trajectory's current
+/// wheels (and the conicity it records); a trajectory whose wheels no
+/// longer make contact stops there. Returns the trajectories that go on
+/// and their models.
+fn contact_models(
+    items: &mut [(&WearLoop, &mut Trajectory)],
+    active: &[usize],
+) -> (Vec<usize>, Vec<WheelsetContact>) {
     let built: Vec<Result<WheelsetContact>> = active
         .par_iter()
         .map(|&i| items[i].0.contact(&items[i].1.profiles))
@@ -1073,16 +1110,23 @@ pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend
             Err(e) => items[i].1.stop_with(e),
         }
     }
-    // Every trajectory's passes in one batch; should the batch fail, each
-    // trajectory's alone, so that one trajectory's failure stops only it.
-    let setups: Vec<Vec<PassSetup>> = ready
-        .iter()
-        .zip(&contacts)
-        .map(|(&i, c)| items[i].0.setups(c))
-        .collect();
+    (ready, contacts)
+}
+
+/// Stage 2: every `ready` trajectory's passes (on its `setups`) in one
+/// backend batch; should the batch fail, each trajectory's alone, so that
+/// one trajectory's failure stops only it. Returns each trajectory that
+/// goes on with its passes.
+fn run_passes(
+    items: &mut [(&WearLoop, &mut Trajectory)],
+    ready: &[usize],
+    setups: &[Vec<PassSetup>],
+    backend: &dyn Backend,
+) -> Vec<(usize, Vec<PassResult>)> {
     let inline = backend.solves_inline();
+    let loops: Vec<&WearLoop> = ready.iter().map(|&i| items[i].0).collect();
     let batch_of = |k: usize| {
-        let wl = items[ready[k]].0;
+        let wl = loops[k];
         wl.jobs()
             .into_iter()
             .zip(&setups[k])
@@ -1094,9 +1138,9 @@ pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend
     let per_trajectory: Vec<Result<Vec<PassResult>>> = match backend.passes(&batch) {
         Ok(results) => {
             let mut rest = results.into_iter();
-            ready
+            loops
                 .iter()
-                .map(|&i| Ok(rest.by_ref().take(items[i].0.jobs().len()).collect()))
+                .map(|wl| Ok(rest.by_ref().take(wl.jobs().len()).collect()))
                 .collect()
         }
         Err(_) => (0..ready.len())
@@ -1107,23 +1151,24 @@ pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend
             })
             .collect(),
     };
-    drop(batch);
-    let mut solved: Vec<(usize, Vec<PassResult>)> = Vec::with_capacity(ready.len());
+    let mut solved = Vec::with_capacity(ready.len());
     for (&i, r) in ready.iter().zip(per_trajectory) {
         match r {
             Ok(passes) => solved.push((i, passes)),
             Err(e) => items[i].1.stop_with(e),
         }
     }
-    solve_wear_samples(
-        backend,
-        solved.iter_mut().flat_map(|(_, p)| p.iter_mut()),
-        grid,
-        law,
-        reuse,
-    )?;
-    drop(setups);
-    let wears: Vec<(usize, Result<RouteWear>)> = solved
+    solved
+}
+
+/// Stage 4 (after the wear samples' FASTSIM, stage 3): each trajectory's
+/// wear per metre from its solved passes, laid onto its own surfaces.
+fn route_wears(
+    items: &[(&WearLoop, &mut Trajectory)],
+    solved: Vec<(usize, Vec<PassResult>)>,
+    backend: &dyn Backend,
+) -> Vec<(usize, Result<RouteWear>)> {
+    solved
         .into_par_iter()
         .map(|(i, passes)| {
             (
@@ -1133,21 +1178,25 @@ pub fn advance(items: &mut [(&WearLoop, &mut Trajectory)], backend: &dyn Backend
                     .collect_wear(backend, &items[i].1.profiles, passes),
             )
         })
-        .collect();
+        .collect()
+}
+
+/// Stage 5: each trajectory's step from its wear (the profiles, the
+/// record, the limits); a trajectory whose wear fails stops; one that is
+/// done records the conicity of its last profiles.
+fn apply_wears(items: &mut [(&WearLoop, &mut Trajectory)], wears: Vec<(usize, Result<RouteWear>)>) {
     for (i, wear) in wears {
         let (wl, t) = &mut items[i];
         if let Err(e) = wear.and_then(|w| wl.apply(t, w)) {
             t.stop_with(e);
             continue;
         }
-        if t.done {
-            // The conicity of the last profiles.
-            if let Ok(contact) = wl.contact(&t.profiles) {
-                t.steps.last_mut().expect("a record").conicity = wl.conicity(&contact);
-            }
+        if t.done
+            && let Ok(contact) = wl.contact(&t.profiles)
+        {
+            t.steps.last_mut().expect("a record").conicity = wl.conicity(&contact);
         }
     }
-    Ok(())
 }
 
 /// Volume removed from a wheel of radius `r0` [m] by `wear` [m³]: each
