@@ -2,7 +2,7 @@
 // band from the gaps beside the contact point, then its strips laid onto
 // the wheel's and the rail's grid of its pass (src/wear/distribute.rs has
 // the model: rigid-approach shares, the band's stretch, the cells' overlap).
-// Its CPU twin is `backend::distribute::distribute_wear`. Deliberate
+// Its CPU twin is `kernels::distribute_wear::cpu::distribute_wear`. Deliberate
 // differences: f32, and the cells are 64-bit fixed-point counts of
 // `quantum` added atomically (two u32 words with a carry), so the sum of a
 // pass's samples is exact and independent of the order they land in
@@ -174,7 +174,7 @@ fn add_patch(p: WearPlacement, base: u32, g: GridRecord, centre: f32, band: vec2
     }
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn distribute_wear(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= params.n_samples {
         return;

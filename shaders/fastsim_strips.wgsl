@@ -1,7 +1,8 @@
 // FASTSIM (Kalker 1982) on a batch of Hertzian patches, one invocation per
 // patch: the same algorithm as `contact::fastsim::fastsim_visit` (see its
 // doc for the theory), in f32, strip by strip from y = −b, element by
-// element from the leading edge. Its CPU twin is `backend::fastsim_strips`.
+// element from the leading edge. Its CPU twin is `kernels::fastsim_strips::cpu::fastsim_strips`
+// (each patch by `wear::strips::fastsim_strips`).
 // Writes the patch's forces, frictional power and slip share to `totals`
 // and each strip's frictional power [W] to `strip_power` (ny per patch).
 // The sums run in two levels, each strip's elements, then the strips (those
@@ -102,7 +103,7 @@ fn shape_integral(p: Patch, nx: u32, ny: u32, dy: f32) -> f32 {
     return sum;
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn fastsim_strips(@builtin(global_invocation_id) id: vec3<u32>) {
     let k = id.x;
     if k >= params.n_patches {

@@ -712,7 +712,7 @@ fn advance(k: ptr<private, array<f32, 32>>, h: f32) {
     }
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= params.n_passes {
         return;

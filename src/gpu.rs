@@ -19,11 +19,23 @@ pub enum Binding<'b> {
     Scratch(usize),
 }
 
-/// Invocations per workgroup of every kernel (their `@workgroup_size`).
+/// Invocations per workgroup of every kernel on a hardware adapter (their
+/// `@workgroup_size(WORKGROUP_SIZE)`, a pipeline override).
 pub const WORKGROUP: u32 = 64;
+/// ... and on a software one: llvmpipe runs a workgroup on one thread in
+/// 8-lane vectors (256-bit f32), so 8 a workgroup spreads a batch of a few
+/// dozen passes over every core (64 left all but one idle: the standard
+/// pass ran 1.8× faster at 8).
+pub const SOFTWARE_WORKGROUP: u32 = 8;
 
-/// Compiles `source` and its compute entry point `entry`.
-fn pipeline(device: &wgpu::Device, source: String, entry: &str) -> Result<wgpu::ComputePipeline> {
+/// Compiles `source` and its compute entry point `entry` with `workgroup`
+/// invocations per workgroup.
+fn pipeline(
+    device: &wgpu::Device,
+    source: String,
+    entry: &str,
+    workgroup: u32,
+) -> Result<wgpu::ComputePipeline> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(entry),
@@ -34,7 +46,10 @@ fn pipeline(device: &wgpu::Device, source: String, entry: &str) -> Result<wgpu::
         layout: None,
         module: &module,
         entry_point: Some(entry),
-        compilation_options: Default::default(),
+        compilation_options: wgpu::PipelineCompilationOptions {
+            constants: &[("WORKGROUP_SIZE", workgroup as f64)],
+            ..Default::default()
+        },
         cache: None,
     });
     if let Some(e) = pollster::block_on(scope.pop()) {
@@ -51,6 +66,8 @@ pub struct GpuContext {
     limits: wgpu::Limits,
     /// Each kernel's entry point and pipeline.
     pipelines: Vec<(&'static str, wgpu::ComputePipeline)>,
+    /// Invocations per workgroup of every pipeline.
+    workgroup: u32,
 }
 
 impl GpuContext {
@@ -81,12 +98,20 @@ impl GpuContext {
             ..Default::default()
         }))
         .map_err(|e| Error::Gpu(format!("no device on the adapter: {e}")))?;
+        let workgroup = if is_software {
+            SOFTWARE_WORKGROUP
+        } else {
+            WORKGROUP
+        };
         let pipelines = kernels
             .iter()
-            .map(|(entry, source)| Ok((*entry, pipeline(&device, source.clone(), entry)?)))
+            .map(|(entry, source)| {
+                Ok((*entry, pipeline(&device, source.clone(), entry, workgroup)?))
+            })
             .collect::<Result<Vec<_>>>()?;
         Ok(Some(Self {
             pipelines,
+            workgroup,
             device,
             queue,
             info: adapter.get_info(),
@@ -123,7 +148,9 @@ impl GpuContext {
         item_bytes
             .iter()
             .map(|b| binding / b.max(&1))
-            .chain([self.limits.max_compute_workgroups_per_dimension as usize * WORKGROUP as usize])
+            .chain([
+                self.limits.max_compute_workgroups_per_dimension as usize * self.workgroup as usize
+            ])
             .min()
             .unwrap_or(1)
             .max(1)
@@ -194,7 +221,7 @@ impl GpuContext {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &bind, &[]);
             for _ in 0..repeat {
-                pass.dispatch_workgroups((n as u32).div_ceil(WORKGROUP), 1, 1);
+                pass.dispatch_workgroups((n as u32).div_ceil(self.workgroup), 1, 1);
             }
         }
         let sources: Vec<(&wgpu::Buffer, u64)> = buffers

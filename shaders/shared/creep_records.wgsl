@@ -1,4 +1,4 @@
-// Records of the creep-force kernel (with shared/patch.wgsl), shared with the host (src/backend/records.rs
+// Records of the creep-force kernel (with shared/patch.wgsl), shared with the host (src/kernels/creep_forces/records.rs
 // mirrors each one field by field; tests/gpu.rs checks the layout).
 
 // Creep forces on the wheel.

@@ -1,4 +1,4 @@
-// Records of the FASTSIM kernel (with shared/patch.wgsl), shared with the host (src/backend/records.rs
+// Records of the FASTSIM kernel (with shared/patch.wgsl), shared with the host (src/kernels/fastsim_strips/records.rs
 // mirrors each one field by field; tests/gpu.rs checks the layout).
 
 // What the kernel returns per patch.

@@ -1,5 +1,5 @@
 // Records of the pass-integration kernel (with shared/patch.wgsl), shared with the host
-// (src/backend/records.rs mirrors each one field by field; tests/gpu.rs checks the layout).
+// (src/kernels/integrate_pass/records.rs mirrors each one field by field; tests/gpu.rs checks the layout).
 // The fixed arrays bound a vehicle to 8 bodies, 8 connections and 4 wheelsets
 // (a bogie vehicle: car body, two frames, four wheelsets).
 

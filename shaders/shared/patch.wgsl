@@ -1,5 +1,5 @@
 // One Hertzian patch and its tangential problem (SI units, f32), the input
-// record of every per-patch kernel; src/backend/records.rs `Patch` mirrors
+// record of every per-patch kernel; src/kernels/patch.rs `Patch` mirrors
 // it field by field and tests/gpu.rs checks the layout.
 struct Patch {
     a: f32,      // semi-axis in the rolling direction [m]

@@ -1,5 +1,5 @@
 // Records of the wear-distribution kernel, shared with the host
-// (src/backend/records.rs mirrors each one field by field; tests/gpu.rs checks the layout).
+// (src/kernels/distribute_wear/records.rs mirrors each one field by field; tests/gpu.rs checks the layout).
 
 // One wear sample to lay onto its pass's grids (its strips' worn mass in `strip_mass`).
 struct WearPlacement {
