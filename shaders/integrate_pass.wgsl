@@ -657,6 +657,18 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
 // PassSetup::sample_wear: every patch's tangential problem and where its wear goes.
 fn sample_wear(s: f32) {
     for (var w = 0u; w < jobs[job_index].n_wheelsets; w++) {
+        // Only the wear window's wheelsets, over its stretch (pass::WearWindow).
+        var own = s;
+        for (var i = 0u; i < jobs[job_index].n_bodies; i++) {
+            if jobs[job_index].bodies[i].wheelset == i32(w) {
+                own = s + jobs[job_index].bodies[i].x;
+            }
+        }
+        if ((jobs[job_index].wear_wheelsets >> w) & 1u) == 0u
+            || own < jobs[job_index].wear_from
+            || own >= jobs[job_index].wear_to {
+            continue;
+        }
         for (var k = 0u; k < 2u; k++) {
             let wheel = wheels[w * 2u + k];
             for (var j = 0u; j < 2u; j++) {

@@ -50,7 +50,7 @@ struct PassJob {
     friction_switch: u32,  // SWITCH_CONTACT_ANGLE, or SWITCH_WHEELSET_SHIFT (seed 001 eq. 11)
     joints: u32,           // 1: rail-joint dips
     joints_staggered: u32, // 1: right-rail joints half a rail behind the left's
-    pad0: u32,
+    wear_wheelsets: u32,   // bit w set: wheelset w's wear samples are taken
     pad1: u32,
     speed: f32,            // [m/s]
     time_step: f32,        // [s]
@@ -81,8 +81,8 @@ struct PassJob {
     joint_vertical_length: f32, // [m]
     joint_lateral_depth: f32,   // [m]
     joint_lateral_length: f32,  // [m]
-    pad3: f32,
-    pad4: f32,
+    wear_from: f32,        // a wheelset's own position from which its wear is sampled [m]
+    wear_to: f32,          // ... and up to which (exclusive) [m]
     pad5: f32,
 }
 

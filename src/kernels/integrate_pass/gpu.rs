@@ -31,7 +31,7 @@ const STEPS_PER_DISPATCH: u32 = 64;
 /// One pass ready for the kernel: its plan and the sizes of its outputs.
 struct Prepared {
     plan: PassPlan,
-    /// Wear records it may write: two patches of every wheel at every sample.
+    /// Wear records it may write: two patches of every sampled wheel at every sample.
     wear_capacity: usize,
     /// Steps in its 2 m sliding mean of Y/Q.
     window_steps: usize,
@@ -75,9 +75,19 @@ fn prepare(setup: &PassSetup, params: &PassParameters) -> Result<Prepared> {
     let plan = setup.plan(params)?;
     let ds = params.speed * plan.time_step;
     let samples = (plan.n_steps as f64 * ds / params.wear_interval).floor() as usize + 2;
+    // Within a wear window, only its stretch and its wheelsets are sampled.
+    let (samples, sampled) = match params.wear_window {
+        Some(w) => (
+            samples.min(((w.to - w.from).max(0.0) / params.wear_interval).floor() as usize + 2),
+            (0..v.wheelsets.len())
+                .filter(|&i| w.wheelsets & (1 << i) != 0)
+                .count(),
+        ),
+        None => (samples, v.wheelsets.len()),
+    };
     Ok(Prepared {
         plan,
-        wear_capacity: samples * v.wheelsets.len() * 2 * 2,
+        wear_capacity: samples * sampled * 2 * 2,
         window_steps: (YQ_WINDOW / ds).ceil().max(1.0) as usize,
     })
 }
@@ -236,6 +246,9 @@ fn job(
         friction_switch: code::switch(params.friction.switch),
         joints: joints.is_some().into(),
         joints_staggered: joints.is_some_and(|j| j.staggered).into(),
+        wear_wheelsets: params.wear_window.map_or(u32::MAX, |w| w.wheelsets),
+        wear_from: params.wear_window.map_or(f32::MIN, |w| w.from as f32),
+        wear_to: params.wear_window.map_or(f32::MAX, |w| w.to as f32),
         speed: params.speed as f32,
         time_step: plan.time_step as f32,
         s0: plan.s0 as f32,

@@ -108,8 +108,8 @@ pub struct PassJob {
     pub joints: u32,
     /// 1: right-rail joints half a rail behind the left's.
     pub joints_staggered: u32,
-    /// Padding.
-    pub pad0: u32,
+    /// Bit w set: wheelset w's wear samples are taken (`pass::WearWindow::wheelsets`).
+    pub wear_wheelsets: u32,
     /// Padding.
     pub pad1: u32,
     /// Speed [m/s].
@@ -170,10 +170,10 @@ pub struct PassJob {
     pub joint_lateral_depth: f32,
     /// Lateral dip length [m].
     pub joint_lateral_length: f32,
-    /// Padding.
-    pub pad3: f32,
-    /// Padding.
-    pub pad4: f32,
+    /// A wheelset's own position from which its wear is sampled [m].
+    pub wear_from: f32,
+    /// ... and up to which (exclusive) [m].
+    pub wear_to: f32,
     /// Padding.
     pub pad5: f32,
 }
