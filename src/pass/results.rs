@@ -192,23 +192,20 @@ impl PassResult {
         power: &[f64],
         mass: &[f64],
     ) {
-        // Each sample's unweighted strips, by sample index.
-        let mut solved: Vec<Option<(usize, f64)>> = vec![None; plan.len()];
+        // The row of `power` and `mass` of each solved sample, by sample index.
+        let mut solved: Vec<Option<usize>> = vec![None; plan.len()];
         let mut next = 0;
         for (i, p) in plan.iter().enumerate() {
             if p.is_none() {
-                solved[i] = Some((next, 1.0));
+                solved[i] = Some(next);
                 next += 1;
             }
         }
         for (i, p) in plan.iter().enumerate() {
             let (row, scale) = match *p {
-                None => solved[i].expect("a solved sample"),
+                None => (solved[i].expect("a solved sample"), 1.0),
                 Some((source, _)) if source == i => continue,
-                Some((source, scale)) => {
-                    let (row, s) = solved[source].expect("a source is solved");
-                    (row, s * scale)
-                }
+                Some((source, scale)) => (solved[source].expect("a source is solved"), scale),
             };
             let strips = row * ny..(row + 1) * ny;
             let w = self.wear_samples[i].weight * scale;
