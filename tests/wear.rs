@@ -377,3 +377,30 @@ fn fastsim_reuse_keeps_the_wear_distribution() {
         }
     }
 }
+
+/// Determinism: the wear loop on the sharp test curve up to the tight
+/// limits (passes, their wear samples, the contact tables of the worn
+/// wheels, the distribution, all spread over the cores) gives the same
+/// evolution, to the bit, on one thread and on three.
+#[test]
+fn wear_loop_is_deterministic_across_threads() {
+    let route = curve_route(200.0, 60.0);
+    let evolution = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                run(
+                    &route,
+                    LoopParameters {
+                        limits: tight_limits(),
+                        ..LoopParameters::default()
+                    },
+                )
+            })
+    };
+    let (one, three) = (evolution(1), evolution(3));
+    assert!(one.steps.len() >= 3, "{} steps", one.steps.len());
+    assert_eq!(one, three);
+}

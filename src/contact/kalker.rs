@@ -193,7 +193,7 @@ fn in_nu(reciprocal: [f64; 3], weights: [f64; 3]) -> f64 {
 /// Interpolates a table (rows at ratio 0.1 … 1.0, given by their reciprocals) at `ratio`.
 fn in_table(reciprocal_rows: &[Row; 10], ratio: f64, nu: f64) -> [f64; 4] {
     let u = (ratio.clamp(0.1, 1.0) - 0.1) / 0.1;
-    let k = (u.floor() as usize).min(8);
+    let k = (u as usize).min(8); // u ≥ 0: truncation is the floor
     let f = u - k as f64;
     // Lagrange basis on the nodes 0, 0.25, 0.5.
     let weights = [

@@ -7,12 +7,14 @@ use super::geometry::{
     ContactPoint, ContactSearch, SearchParameters, Track, Wheelset, WheelsetContact,
 };
 use crate::error::{Error, Result};
+use rayon::prelude::*;
 
 /// The row below shift `y` [m] and the share of the way to the next one,
 /// for `n` rows from `y0` every `step` (clamped to the table).
 pub fn row_position(y0: f64, step: f64, n: usize, y: f64) -> (usize, f64) {
     let u = ((y - y0) / step).clamp(0.0, n.saturating_sub(1) as f64);
-    let k = (u.floor() as usize).min(n.saturating_sub(2));
+    // `as usize` truncates, which is the floor here (u ≥ 0) without a libm call.
+    let k = (u as usize).min(n.saturating_sub(2));
     (k, u - k as f64)
 }
 
@@ -50,7 +52,9 @@ impl ContactTable {
             });
         }
         let search = ContactSearch::new(wheelset, track, params)?;
+        // The rows are independent: solved on every core.
         let rows = (0..=n)
+            .into_par_iter()
             .map(|k| search.solve(y_from + k as f64 * step))
             .collect::<Result<Vec<_>>>()?;
         Ok(Self {

@@ -287,11 +287,12 @@ impl PatchForces {
 /// `ξ = 1 − σ l (κ + ψ̇/V) − r/r0`, `η = (ẏ/V − ψ)/cos δ`,
 /// `φ = −σ sin δ / r0 + cos δ (κ + ψ̇/V)`, with σ = ±1 for left/right and
 /// l the contact's lateral distance from the wheelset centre.
-pub fn creepages(p: &ContactPoint, side: Side, m: &WheelsetMotion) -> [f64; 3] {
+/// `trig` is the contact angle's (sin δ, cos δ), which the patch's forces need too.
+pub fn creepages(p: &ContactPoint, trig: (f64, f64), side: Side, m: &WheelsetMotion) -> [f64; 3] {
     let sigma = side.sign();
     let l = sigma * (p.y_track - m.shift);
     let yaw_rate = m.curvature + m.yaw_rate / m.speed;
-    let (s, c) = p.contact_angle.sin_cos();
+    let (s, c) = trig;
     [
         1.0 - sigma * l * yaw_rate - p.rolling_radius / m.nominal_radius,
         (m.lateral_rate / m.speed - m.yaw) / c,
@@ -302,9 +303,11 @@ pub fn creepages(p: &ContactPoint, side: Side, m: &WheelsetMotion) -> [f64; 3] {
 /// Forces of one patch carrying vertical load `q` [N] at friction `mu` [-]. The normal force
 /// follows from the vertical balance `q = N cos δ + σ Fy sin δ`, with Fy
 /// from the creep law at the normal force of the previous estimate (two
-/// rounds: the ratio Fy/N changes little between them).
+/// rounds: the ratio Fy/N changes little between them); `trig` is the
+/// contact angle's (sin δ, cos δ).
 pub fn patch_forces(
     patch: &PatchGeometry,
+    trig: (f64, f64),
     side: Side,
     q: f64,
     creepage: [f64; 3],
@@ -314,7 +317,7 @@ pub fn patch_forces(
     nu: f64,
 ) -> PatchForces {
     let sigma = side.sign();
-    let (s, c) = patch.point.contact_angle.sin_cos();
+    let (s, c) = trig;
     let mut normal = q / c;
     let mut out = PatchForces {
         patch: *patch,

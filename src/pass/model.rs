@@ -94,16 +94,13 @@ impl<'s, 'a> Model<'s, 'a> {
         self.suspension_forces(s_v, pos, vel, force);
         for (w, &i) in v.wheelsets.iter().enumerate() {
             let track = self.wheelset_track(s_v + v.bodies[i].x, i);
-            let (f, states) = self.contact_forces(
+            [force[2 * i], force[2 * i + 1]] = self.contact_forces(
                 &track,
                 [pos[2 * i], pos[2 * i + 1]],
                 [vel[2 * i], vel[2 * i + 1]],
                 [force[2 * i], force[2 * i + 1]],
+                wheels.as_deref_mut().map(|ws| &mut ws[w]),
             );
-            [force[2 * i], force[2 * i + 1]] = f;
-            if let Some(ws) = wheels.as_deref_mut() {
-                ws[w] = states;
-            }
         }
         self.accelerations(s_v, vel, force, d);
     }
@@ -177,18 +174,19 @@ impl<'s, 'a> Model<'s, 'a> {
 
     /// Stage 2: the contact forces of one wheelset at lateral position and
     /// yaw `pos` [m, rad] and their rates `vel` [m/s, rad/s] on `track`:
-    /// the lateral force and yaw moment [N, N m] added to `total`, and each
-    /// wheel's state.
+    /// the lateral force and yaw moment [N, N m] added to `total`; each
+    /// wheel's state written into `states` when asked (the integrator's
+    /// later stages do not ask: a state is a kilobyte to copy).
     fn contact_forces(
         &self,
         track: &WheelsetTrack,
         pos: [f64; 2],
         vel: [f64; 2],
         mut total: [f64; 2],
-    ) -> ([f64; 2], [Option<WheelState>; 2]) {
+        mut states: Option<&mut [Option<WheelState>; 2]>,
+    ) -> [f64; 2] {
         let speed = self.params.speed;
         let wheelset_shift = pos[0] - 0.5 * (track.rail[0] + track.rail[1]);
-        let mut states = [None, None];
         for (k, side) in Side::BOTH.into_iter().enumerate() {
             let shift = pos[0] - track.rail[k];
             let motion = WheelsetMotion {
@@ -202,7 +200,15 @@ impl<'s, 'a> Model<'s, 'a> {
             };
             let geometry = self.setup.contact.wheel(shift, side);
             let loads = share_load(&geometry, track.load[k]);
-            let mut patches = [None, None];
+            let mut patches = states.as_deref_mut().map(|st| {
+                &mut st[k]
+                    .insert(WheelState {
+                        patches: [None, None],
+                        shift,
+                        load: track.load[k],
+                    })
+                    .patches
+            });
             for (j, (g, &qj)) in std::iter::once(&geometry.primary)
                 .chain(geometry.secondary.as_ref())
                 .zip(&loads)
@@ -211,10 +217,13 @@ impl<'s, 'a> Model<'s, 'a> {
                 if qj <= 0.0 {
                     continue;
                 }
-                let creep = creepages(&g.point, side, &motion);
+                // The contact angle's sine and cosine, computed once for the patch.
+                let trig = g.point.contact_angle.sin_cos();
+                let creep = creepages(&g.point, trig, side, &motion);
                 self.evaluations.set(self.evaluations.get() + 1);
                 let pf = patch_forces(
                     g,
+                    trig,
                     side,
                     qj,
                     creep,
@@ -225,17 +234,13 @@ impl<'s, 'a> Model<'s, 'a> {
                 );
                 let l = side.sign() * (g.point.y_track - shift);
                 total[0] += pf.lateral;
-                total[1] +=
-                    -side.sign() * l * pf.creep.fx + pf.creep.mz * g.point.contact_angle.cos();
-                patches[j] = Some(pf);
+                total[1] += -side.sign() * l * pf.creep.fx + pf.creep.mz * trig.1;
+                if let Some(p) = patches.as_deref_mut() {
+                    p[j] = Some(pf);
+                }
             }
-            states[k] = Some(WheelState {
-                patches,
-                shift,
-                load: track.load[k],
-            });
         }
-        (total, states)
+        total
     }
 
     /// Stage 3: the time derivative `d` of every free body's state from the

@@ -313,7 +313,7 @@ impl RandomAlignment {
     pub fn at(&self, s: f64) -> (f64, f64) {
         let n = self.values.len();
         let u = (s / self.step).clamp(0.0, (n - 2) as f64);
-        let i = (u.floor() as usize).min(n - 2);
+        let i = (u as usize).min(n - 2); // u ≥ 0: truncation is the floor
         let f = u - i as f64;
         let v = |k: isize| self.values[k.clamp(0, n as isize - 1) as usize];
         let i = i as isize;

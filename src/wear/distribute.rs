@@ -77,7 +77,7 @@ impl Heights {
         if !(u >= 0.0) {
             return None;
         }
-        let i = u.floor() as usize;
+        let i = u as usize; // u ≥ 0: truncation is the floor, without a libm call
         let (a, b) = (*self.z.get(i)?, *self.z.get(i + 1)?);
         let z = a + (b - a) * (u - i as f64);
         z.is_finite().then_some(z)
@@ -109,7 +109,7 @@ pub fn side_gaps(
         return Vec::new();
     };
     let cos = angle.cos().abs();
-    let mut gaps = Vec::new();
+    let mut gaps = Vec::with_capacity((BAND_REACH / BAND_STEP) as usize);
     for k in 1..=(BAND_REACH / BAND_STEP) as usize {
         let d = sign * k as f64 * BAND_STEP;
         let (Some(w), Some(r)) = (wheel.at(y_wheel + d), rail.at(y_rail + d)) else {
@@ -198,9 +198,8 @@ impl LateralGrid {
         let (lo, hi) = (lo.min(hi), lo.max(hi));
         let last = self.n - 1;
         let cell = |y: f64| {
-            ((y - self.y0) / self.step + 0.5)
-                .floor()
-                .clamp(0.0, last as f64) as usize
+            // Clamped to 0 ≤ v ≤ last first, truncation is the floor.
+            ((y - self.y0) / self.step + 0.5).clamp(0.0, last as f64) as usize
         };
         let (i0, i1) = (cell(lo), cell(hi));
         if i0 == i1 || hi - lo < 1e-12 {
