@@ -26,6 +26,8 @@
 
 // The pass of this invocation.
 var<private> job_index: u32;
+// Its job, copied once from storage.
+var<private> job: PassJob;
 
 // A wheel's patch as the dynamics see it (pass::contact::PatchForces).
 struct PatchState {
@@ -100,10 +102,10 @@ struct TrackPoint {
 
 // Layout::at: the segment holding s (the last one starting at or before it), clamped.
 fn track_at(s: f32) -> TrackPoint {
-    let first = jobs[job_index].segment_offset;
+    let first = job.segment_offset;
     // partition_point(start <= s), by bisection.
     var lo = 0u;
-    var hi = jobs[job_index].n_segments;
+    var hi = job.n_segments;
     while lo < hi {
         let mid = (lo + hi) / 2u;
         if segments[first + mid].start <= s {
@@ -126,15 +128,15 @@ fn track_at(s: f32) -> TrackPoint {
 
 // RandomAlignment::at: displacement [m] and slope [-], Catmull–Rom through the samples.
 fn alignment_at(s: f32) -> vec2<f32> {
-    let n = i32(jobs[job_index].n_alignment);
+    let n = i32(job.n_alignment);
     if n == 0 {
         return vec2<f32>(0.0, 0.0);
     }
-    let step = jobs[job_index].alignment_step;
+    let step = job.alignment_step;
     let u = clamp(s / step, 0.0, f32(n - 2));
     let i = min(i32(floor(u)), n - 2);
     let f = u - f32(i);
-    let first = jobs[job_index].alignment_offset;
+    let first = job.alignment_offset;
     let p0 = alignment[first + u32(clamp(i, 0, n - 1))];
     let p1 = alignment[first + u32(clamp(i + 1, 0, n - 1))];
     let pm = alignment[first + u32(clamp(i - 1, 0, n - 1))];
@@ -161,9 +163,9 @@ fn dip(x: f32, a: f32, len: f32) -> vec3<f32> {
 
 // JointDips::past_joint: distances past the last joint of the left and right rails.
 fn past_joint(s: f32) -> vec2<f32> {
-    let spacing = jobs[job_index].joint_spacing;
+    let spacing = job.joint_spacing;
     var right_offset = 0.0;
-    if jobs[job_index].joints_staggered == 1u {
+    if job.joints_staggered == 1u {
         right_offset = 0.5 * spacing;
     }
     let r = s - right_offset;
@@ -173,13 +175,13 @@ fn past_joint(s: f32) -> vec2<f32> {
 // Lateral positions of the left and right rails [m] (xy) and their rates [m/s] (zw) at s.
 fn rail_lateral(s: f32, widening: f32) -> vec4<f32> {
     let half = 0.5 * widening;
-    let speed = jobs[job_index].speed;
+    let speed = job.speed;
     let a = alignment_at(s);
     var out = vec4<f32>(a.x + half, a.x - half, a.y * speed, a.y * speed);
-    if jobs[job_index].joints == 1u {
+    if job.joints == 1u {
         let x = past_joint(s);
-        let left = dip(x.x, jobs[job_index].joint_lateral_depth, jobs[job_index].joint_lateral_length);
-        let right = dip(x.y, jobs[job_index].joint_lateral_depth, jobs[job_index].joint_lateral_length);
+        let left = dip(x.x, job.joint_lateral_depth, job.joint_lateral_length);
+        let right = dip(x.y, job.joint_lateral_depth, job.joint_lateral_length);
         out += vec4<f32>(left.x, -right.x, left.y * speed, -right.y * speed);
     }
     return out;
@@ -213,13 +215,13 @@ fn lerp_row(a: ContactPatchRow, b: ContactPatchRow, f: f32) -> ContactPatchRow {
 
 // The table row k's patch j (0 touching, 1 second) of wheel `side`.
 fn table_row(k: u32, side: u32, j: u32) -> ContactPatchRow {
-    return rows[jobs[job_index].row_offset + (k * 2u + side) * 2u + j];
+    return rows[job.row_offset + (k * 2u + side) * 2u + j];
 }
 
 // contact::table::row_position: the row below y and the share of the way to the next.
 fn row_position(y: f32) -> vec2<f32> {
-    let n = jobs[job_index].n_rows;
-    let u = clamp((y - jobs[job_index].table_y0) / jobs[job_index].table_step, 0.0, f32(n - 1u));
+    let n = job.n_rows;
+    let u = clamp((y - job.table_y0) / job.table_step, 0.0, f32(n - 1u));
     let k = min(u32(floor(u)), max(n, 2u) - 2u);
     return vec2<f32>(f32(k), u - f32(k));
 }
@@ -239,7 +241,7 @@ fn wheel_geometry(y: f32, side: u32) -> WheelGeometry {
     var out: WheelGeometry;
     let a0 = table_row(k, side, 0u);
     let a1 = table_row(k, side, 1u);
-    if k + 1u >= jobs[job_index].n_rows {
+    if k + 1u >= job.n_rows {
         out.primary = a0;
         out.secondary = a1;
         out.has_secondary = a1.present == 1u;
@@ -275,7 +277,7 @@ fn touching_points(y: f32, side: u32) -> array<Place, 2> {
     let f = pos.y;
     let a = table_row(k, side, 0u);
     let pa = vec4<f32>(a.y_wheel, a.y_rail, a.contact_angle, a.rolling_radius);
-    if k + 1u >= jobs[job_index].n_rows {
+    if k + 1u >= job.n_rows {
         return array<Place, 2>(Place(pa, 1.0), Place(pa, 0.0));
     }
     let b = table_row(k + 1u, side, 0u);
@@ -343,7 +345,7 @@ fn creepages(p: ContactPatchRow, side: u32, m: WheelsetMotion) -> vec3<f32> {
 
 // The pass's creep law on one patch.
 fn creep_law(p: Patch) -> CreepOutput {
-    switch jobs[job_index].creep_method {
+    switch job.creep_method {
         case CREEP_LINEAR: {
             let lin = linear_forces(p);
             return CreepOutput(lin.x, lin.y, lin.z, 0.0);
@@ -352,7 +354,7 @@ fn creep_law(p: Patch) -> CreepOutput {
             return shen_hedrick_elkins(p);
         }
         case CREEP_POLACH: {
-            return polach(p, jobs[job_index].ka, jobs[job_index].ks);
+            return polach(p, job.ka, job.ks);
         }
         default: {
             return root_law(p);
@@ -364,7 +366,7 @@ fn creep_law(p: Patch) -> CreepOutput {
 fn patch_record(ps: PatchState) -> Patch {
     let g = ps.geometry;
     return Patch(ps.a, ps.b, ps.normal, ps.mu, ps.creepage.x, ps.creepage.y, ps.creepage.z,
-        jobs[job_index].shear_modulus, g.c11, g.c22, g.c23, g.c33, jobs[job_index].speed, 0.0, 0.0, 0.0);
+        job.shear_modulus, g.c11, g.c22, g.c23, g.c33, job.speed, 0.0, 0.0, 0.0);
 }
 
 // patch_forces: one patch carrying vertical load q at friction mu; N from
@@ -409,8 +411,8 @@ fn patch_forces(row: ContactPatchRow, side: u32, q: f32, creepage: vec3<f32>, mu
 
 // Friction::limited then Friction::at: μ at a patch of `angle` on a wheelset shifted `wheelset_shift`.
 fn friction_at(tp: TrackPoint, high: bool, angle: f32, wheelset_shift: f32) -> f32 {
-    var tread = jobs[job_index].mu_tread;
-    var flange = jobs[job_index].mu_flange;
+    var tread = job.mu_tread;
+    var flange = job.mu_flange;
     if tp.top_of_rail_mu >= 0.0 {
         tread = min(tread, tp.top_of_rail_mu);
     }
@@ -418,7 +420,7 @@ fn friction_at(tp: TrackPoint, high: bool, angle: f32, wheelset_shift: f32) -> f
         flange = min(flange, tp.gauge_face_mu);
     }
     var w: f32;
-    if jobs[job_index].friction_switch == SWITCH_CONTACT_ANGLE {
+    if job.friction_switch == SWITCH_CONTACT_ANGLE {
         w = smoothstep(FLANGE_BLEND_START, FLANGE_BLEND_END, angle);
     } else {
         let half = 0.5 * SEED001_SWITCH_WIDTH;
@@ -429,16 +431,16 @@ fn friction_at(tp: TrackPoint, high: bool, angle: f32, wheelset_shift: f32) -> f
 
 // Model::derivative: d = dq/dt at time t; with `record`, the wheels' states kept in `wheels`.
 fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32, 32>>, record: bool) {
-    let n = jobs[job_index].n_bodies;
-    let speed = jobs[job_index].speed;
-    let s_v = jobs[job_index].s0 + speed * t;
+    let n = job.n_bodies;
+    let speed = job.speed;
+    let s_v = job.s0 + speed * t;
     var force: array<f32, 16>;
-    for (var c = 0u; c < jobs[job_index].n_connections; c++) {
-        let con = jobs[job_index].connections[c];
+    for (var c = 0u; c < job.n_connections; c++) {
+        let con = job.connections[c];
         let p = con.parent;
         let ch = con.child;
-        let dx = jobs[job_index].bodies[ch].x - jobs[job_index].bodies[p].x;
-        let mid = track_at(s_v + 0.5 * (jobs[job_index].bodies[ch].x + jobs[job_index].bodies[p].x));
+        let dx = job.bodies[ch].x - job.bodies[p].x;
+        let mid = track_at(s_v + 0.5 * (job.bodies[ch].x + job.bodies[p].x));
         let dy = (*q)[2u * ch] - ((*q)[2u * p] + dx * (*q)[2u * p + 1u] - 0.5 * mid.curvature * dx * dx);
         let dpsi = (*q)[2u * ch + 1u] - (*q)[2u * p + 1u] + mid.curvature * dx;
         let rate_kappa = speed * mid.curvature_rate;
@@ -453,25 +455,25 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
         force[2u * p + 1u] -= m + dx * f;
     }
     for (var i = 0u; i < n; i++) {
-        let w = jobs[job_index].bodies[i].wheelset;
+        let w = job.bodies[i].wheelset;
         if w < 0 {
             continue;
         }
-        let s = s_v + jobs[job_index].bodies[i].x;
+        let s = s_v + job.bodies[i].x;
         let tp = track_at(s);
         let a_nc = speed * speed * tp.curvature - GRAVITY * tp.cant_angle;
-        let transfer = jobs[job_index].sprung_share * a_nc * jobs[job_index].cg_height / LOAD_TRANSFER_BASE;
+        let transfer = job.sprung_share * a_nc * job.cg_height / LOAD_TRANSFER_BASE;
         let rail = rail_lateral(s, tp.gauge_widening);
         var dip_load = vec2<f32>(0.0, 0.0);
-        if jobs[job_index].joints == 1u {
+        if job.joints == 1u {
             let x = past_joint(s);
-            let half = 0.5 * jobs[job_index].bodies[i].mass;
-            let zl = dip(x.x, jobs[job_index].joint_vertical_depth, jobs[job_index].joint_vertical_length);
-            let zr = dip(x.y, jobs[job_index].joint_vertical_depth, jobs[job_index].joint_vertical_length);
+            let half = 0.5 * job.bodies[i].mass;
+            let zl = dip(x.x, job.joint_vertical_depth, job.joint_vertical_length);
+            let zr = dip(x.y, job.joint_vertical_depth, job.joint_vertical_length);
             // JointDips::vertical: the rail deviates downwards, −η and −η''.
             dip_load = vec2<f32>(
-                jobs[job_index].primary_kz * (-zl.x) + half * speed * speed * (-zl.z),
-                jobs[job_index].primary_kz * (-zr.x) + half * speed * speed * (-zr.z),
+                job.primary_kz * (-zl.x) + half * speed * speed * (-zl.z),
+                job.primary_kz * (-zr.x) + half * speed * speed * (-zr.z),
             );
         }
         let pos_y = (*q)[2u * i];
@@ -479,14 +481,14 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
         for (var k = 0u; k < 2u; k++) {
             let sigma = sign_of(k);
             let shift = pos_y - rail[k];
-            let load = max(jobs[job_index].static_load - sigma * transfer + dip_load[k], 0.0);
+            let load = max(job.static_load - sigma * transfer + dip_load[k], 0.0);
             let motion = WheelsetMotion(
                 speed,
                 (*q)[2u * n + 2u * i] - rail[2u + k],
                 (*q)[2u * i + 1u],
                 (*q)[2u * n + 2u * i + 1u],
                 tp.curvature,
-                jobs[job_index].nominal_radius,
+                job.nominal_radius,
                 shift,
             );
             // The high rail (outer) is the right one in a left curve.
@@ -515,8 +517,10 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
                 let l = sigma * (g.y_track - shift);
                 force[2u * i] += pf.lateral;
                 force[2u * i + 1u] += -sigma * l * pf.creep.fx + pf.creep.mz * cos(g.contact_angle);
-                ws.patches[j] = pf;
-                ws.has_patch[j] = true;
+                if record {
+                    ws.patches[j] = pf;
+                    ws.has_patch[j] = true;
+                }
             }
             if record {
                 wheels[u32(w) * 2u + k] = ws;
@@ -527,7 +531,7 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
         (*d)[i] = 0.0;
     }
     for (var i = 0u; i < n; i++) {
-        let body = jobs[job_index].bodies[i];
+        let body = job.bodies[i];
         if body.guided == 1u {
             continue;
         }
@@ -554,13 +558,13 @@ fn derailed(code: u32, wheelset: u32, side: u32, s: f32, value: f32, limit: f32)
 
 // PassResult::record: one step of length ds at vehicle position s.
 fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
-    for (var i = 0u; i < jobs[job_index].n_bodies; i++) {
-        let ws = jobs[job_index].bodies[i].wheelset;
+    for (var i = 0u; i < job.n_bodies; i++) {
+        let ws = job.bodies[i].wheelset;
         if ws < 0 {
             continue;
         }
         let w = u32(ws);
-        let tp = track_at(s + jobs[job_index].bodies[i].x);
+        let tp = track_at(s + job.bodies[i].x);
         let in_arc = tp.curvature != 0.0 && tp.curvature_rate == 0.0;
         let psi = (*q)[2u * i + 1u];
         var sum_y = 0.0;
@@ -600,27 +604,27 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
             (*st).q_sum = accumulate((*st).q_sum, wheel.load * ds);
             (*st).q_max = max((*st).q_max, wheel.load);
             (*st).q_min = min((*st).q_min, wheel.load);
-            if wheel.load < UNLOADED * 0.5 * jobs[job_index].axle_load {
-                derailed(DERAIL_UNLOADED, w, k, s, wheel.load / (0.5 * jobs[job_index].axle_load), UNLOADED);
+            if wheel.load < UNLOADED * 0.5 * job.axle_load {
+                derailed(DERAIL_UNLOADED, w, k, s, wheel.load / (0.5 * job.axle_load), UNLOADED);
             }
             (*st).y_max = max((*st).y_max, y_out);
             (*st).y_sum = accumulate((*st).y_sum, y_out * ds);
             (*st).yq_sum = accumulate((*st).yq_sum, yq * ds);
             (*st).yq_max = max((*st).yq_max, yq);
             // The 2 m sliding mean over the last window_steps steps (a ring per wheel).
-            let slot = jobs[job_index].window_offset + (w * 2u + k) * jobs[job_index].window_steps
-                + (*st).window_count % jobs[job_index].window_steps;
-            if (*st).window_count >= jobs[job_index].window_steps {
+            let slot = job.window_offset + (w * 2u + k) * job.window_steps
+                + (*st).window_count % job.window_steps;
+            if (*st).window_count >= job.window_steps {
                 (*st).window_sum = accumulate((*st).window_sum, -window[slot]);
             }
             window[slot] = yq;
             (*st).window_sum = accumulate((*st).window_sum, yq);
             (*st).window_count += 1u;
-            if (*st).window_count >= jobs[job_index].window_steps {
-                let mean = ((*st).window_sum.x + (*st).window_sum.y) / f32(jobs[job_index].window_steps);
+            if (*st).window_count >= job.window_steps {
+                let mean = ((*st).window_sum.x + (*st).window_sum.y) / f32(job.window_steps);
                 (*st).yq_mean_max = max((*st).yq_mean_max, mean);
-                if mean > jobs[job_index].nadal_limit {
-                    derailed(DERAIL_NADAL, w, k, s, mean, jobs[job_index].nadal_limit);
+                if mean > job.nadal_limit {
+                    derailed(DERAIL_NADAL, w, k, s, mean, job.nadal_limit);
                 }
             }
             if wheel.has_patch[0] {
@@ -641,7 +645,7 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
             if on_flange {
                 (*st).flange_distance = accumulate((*st).flange_distance, ds);
             }
-            let climb = select(jobs[job_index].climb_right, jobs[job_index].climb_left, k == 0u);
+            let climb = select(job.climb_right, job.climb_left, k == 0u);
             if sigma * wheel.shift > climb {
                 derailed(DERAIL_CLIMBING, w, k, s, wheel.shift, climb);
             }
@@ -656,17 +660,17 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
 
 // PassSetup::sample_wear: every patch's tangential problem and where its wear goes.
 fn sample_wear(s: f32) {
-    for (var w = 0u; w < jobs[job_index].n_wheelsets; w++) {
+    for (var w = 0u; w < job.n_wheelsets; w++) {
         // Only the wear window's wheelsets, over its stretch (pass::WearWindow).
         var own = s;
-        for (var i = 0u; i < jobs[job_index].n_bodies; i++) {
-            if jobs[job_index].bodies[i].wheelset == i32(w) {
-                own = s + jobs[job_index].bodies[i].x;
+        for (var i = 0u; i < job.n_bodies; i++) {
+            if job.bodies[i].wheelset == i32(w) {
+                own = s + job.bodies[i].x;
             }
         }
-        if ((jobs[job_index].wear_wheelsets >> w) & 1u) == 0u
-            || own < jobs[job_index].wear_from
-            || own >= jobs[job_index].wear_to {
+        if ((job.wear_wheelsets >> w) & 1u) == 0u
+            || own < job.wear_from
+            || own >= job.wear_to {
             continue;
         }
         for (var k = 0u; k < 2u; k++) {
@@ -683,10 +687,10 @@ fn sample_wear(s: f32) {
                 if j == 0u {
                     places = touching_points(wheel.shift, k);
                 }
-                if outcome.wear_records >= jobs[job_index].wear_capacity {
+                if outcome.wear_records >= job.wear_capacity {
                     return;
                 }
-                wear[jobs[job_index].wear_offset + outcome.wear_records] = WearRecord(
+                wear[job.wear_offset + outcome.wear_records] = WearRecord(
                     patch_record(p),
                     s,
                     w,
@@ -730,25 +734,26 @@ fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     job_index = id.x;
+    job = jobs[job_index];
     outcome = progress[job_index];
     if outcome.done == 1u {
         return;
     }
     state = outcome.state;
-    let dt = jobs[job_index].time_step;
-    let speed = jobs[job_index].speed;
-    let n_steps = jobs[job_index].n_steps;
+    let dt = job.time_step;
+    let speed = job.speed;
+    let n_steps = job.n_steps;
     // A dispatch takes a slice of the pass: llvmpipe cuts a loop short
     // after 65 535 iterations in one invocation, counted over every entry.
     let last = min(outcome.step + params.steps_per_dispatch, n_steps);
     for (var step = outcome.step; step < last; step++) {
         let t = f32(step) * dt;
         derivative(t, &state, &k1, true);
-        let s = jobs[job_index].s0 + speed * t;
+        let s = job.s0 + speed * t;
         record(&state, s, speed * dt);
         outcome.step = step + 1u;
         // Samples at s0 + k·interval, as the CPU's f64 sum places them.
-        if s >= jobs[job_index].s0 + f32(outcome.samples) * jobs[job_index].wear_interval {
+        if s >= job.s0 + f32(outcome.samples) * job.wear_interval {
             sample_wear(s);
             outcome.samples += 1u;
         }
@@ -771,7 +776,7 @@ fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         // Beyond the contact table the wheel has left the rail.
         var left_rail = false;
-        for (var w = 0u; w < 2u * jobs[job_index].n_wheelsets; w++) {
+        for (var w = 0u; w < 2u * job.n_wheelsets; w++) {
             left_rail = left_rail || abs(wheels[w].shift) >= TABLE_RANGE;
         }
         if left_rail {
