@@ -36,7 +36,7 @@ fn height(t: HeightTable, y: f32) -> f32 {
     return a + (b - a) * (u - f32(i));
 }
 
-// side_gaps and conformal_band: how far [m] on side `sign` the undeformed
+// GapSearch and conformal_band: how far [m] on side `sign` the undeformed
 // surfaces stay closer than ε times the approach.
 // The search runs from the sample's band source: the point and angle of
 // the pass's first sample at its contact point (to 0.01 mm), as the CPU's.

@@ -90,46 +90,89 @@ impl Heights {
     }
 }
 
-/// Gaps between the undeformed wheel and rail surfaces beside a contact
-/// point [m], normal to the contact plane, at lateral offsets
+/// The gaps between the undeformed wheel and rail surfaces beside a
+/// contact point [m], normal to the contact plane, at lateral offsets
 /// `k·BAND_STEP` (k = 1, 2, …) on the side `sign` (±1, frame y) of the
 /// wheel point `y_wheel` and rail point `y_rail` (both frames point to
-/// the field side, so one offset moves both alike), until the gap exceeds
-/// `up_to` [m] or a profile ends.
-pub fn side_gaps(
-    wheel: &Heights,
-    rail: &Heights,
+/// the field side, so one offset moves both alike). The search goes only
+/// as far as asked ([`GapSearch::reach`]) and is extended when a later
+/// question reaches further: the gaps found are the same whatever the
+/// order of the questions.
+#[derive(Debug, Clone)]
+pub struct GapSearch {
+    /// Wheel and rail heights at the contact point [m]; `None` outside a profile.
+    start: Option<(f64, f64)>,
     y_wheel: f64,
     y_rail: f64,
-    angle: f64,
+    cos: f64,
     sign: f64,
-    up_to: f64,
-) -> Vec<f64> {
-    let (Some(zw), Some(zr)) = (wheel.at(y_wheel), rail.at(y_rail)) else {
-        return Vec::new();
-    };
-    let cos = angle.cos().abs();
-    let mut gaps = Vec::with_capacity((BAND_REACH / BAND_STEP) as usize);
-    for k in 1..=(BAND_REACH / BAND_STEP) as usize {
-        let d = sign * k as f64 * BAND_STEP;
-        let (Some(w), Some(r)) = (wheel.at(y_wheel + d), rail.at(y_rail + d)) else {
-            break;
-        };
-        // A larger wheel z is a lower wheel surface: the vertical gap
-        // opens as the wheel's z falls and the rail's rises less.
-        let gap = ((zw - w) + (zr - r)) * cos;
-        gaps.push(gap);
-        if gap > up_to {
-            break;
+    gaps: Vec<f64>,
+    /// A profile or the search's reach has ended.
+    ended: bool,
+}
+
+impl GapSearch {
+    /// The search beside the wheel point `y_wheel` and rail point `y_rail`
+    /// [m] of a contact at `angle` [rad], on the side `sign`.
+    pub fn new(
+        wheel: &Heights,
+        rail: &Heights,
+        y_wheel: f64,
+        y_rail: f64,
+        angle: f64,
+        sign: f64,
+    ) -> Self {
+        let start = wheel.at(y_wheel).zip(rail.at(y_rail));
+        Self {
+            start,
+            y_wheel,
+            y_rail,
+            cos: angle.cos().abs(),
+            sign,
+            gaps: Vec::new(),
+            ended: start.is_none(),
         }
     }
-    gaps
+
+    /// Extends the gaps (on the profiles it was made on) until one exceeds
+    /// `up_to` [m] or a profile or the reach ends.
+    pub fn reach(&mut self, wheel: &Heights, rail: &Heights, up_to: f64) {
+        let Some((zw, zr)) = self.start else { return };
+        if self.gaps.last().is_some_and(|&g| g > up_to) {
+            return;
+        }
+        let steps = (BAND_REACH / BAND_STEP) as usize;
+        while !self.ended {
+            let k = self.gaps.len() + 1;
+            if k > steps {
+                self.ended = true;
+                break;
+            }
+            let d = self.sign * k as f64 * BAND_STEP;
+            let (Some(w), Some(r)) = (wheel.at(self.y_wheel + d), rail.at(self.y_rail + d)) else {
+                self.ended = true;
+                break;
+            };
+            // A larger wheel z is a lower wheel surface: the vertical gap
+            // opens as the wheel's z falls and the rail's rises less.
+            let gap = ((zw - w) + (zr - r)) * self.cos;
+            self.gaps.push(gap);
+            if gap > up_to {
+                break;
+            }
+        }
+    }
+
+    /// The gaps found so far, at offsets 1, 2, … band steps.
+    pub fn gaps(&self) -> &[f64] {
+        &self.gaps
+    }
 }
 
 /// The contact band of a patch [m]: the lateral offsets (lo < 0 < hi)
 /// between which the undeformed surfaces lie closer than ε times the
 /// elastic approach `approach` [m], from the gaps beside the contact point
-/// on each side (`below`, `above`, see [`side_gaps`]). In a Hertzian
+/// on each side (`below`, `above`, see [`GapSearch`]). In a Hertzian
 /// contact the band matches the patch; in a conformal one (a worn flange
 /// root on the gauge corner) it is wider, and the wear spreads over it.
 pub fn conformal_band(below: &[f64], above: &[f64], approach: f64) -> (f64, f64) {
@@ -408,14 +451,12 @@ mod tests {
     use super::*;
     use crate::profile::s1002::s1002;
 
-    /// The band of a Hertzian contact is the patch (a circular patch of a
-    /// flat wheel on a 300 mm crown: gap d²/2R reaches 0.55 δ at
-    /// √1.1 · b, within 2 %); a wheel worn to the rail's shape (conformal)
-    /// spreads it over the search's whole reach, 20 mm each side.
-    #[test]
-    fn band_of_hertzian_and_conformal_contact() {
-        use crate::contact::hertz::{Elastic, contact_modulus, hertz};
-        let r = 0.3;
+    /// Crown radius of the test rail [m].
+    const CROWN_RADIUS: f64 = 0.3;
+
+    /// A rail crowned to CROWN_RADIUS (its points, and as a profile) and a flat wheel.
+    fn crown_and_flat() -> (Vec<(f64, f64)>, Profile, Profile) {
+        let r = CROWN_RADIUS;
         let crown: Vec<(f64, f64)> = (-150..=150)
             .map(|i| {
                 let y = i as f64 * 2e-4;
@@ -429,6 +470,25 @@ mod tests {
             &[(-0.06, 0.0), (-0.02, 0.0), (0.02, 0.0), (0.06, 0.0)],
         )
         .unwrap();
+        (crown, rail, flat)
+    }
+
+    /// The gaps beside the contact point at y = 0 on side `sign`, up to `up_to` [m].
+    fn gaps_to(wheel: &Heights, rail: &Heights, sign: f64, up_to: f64) -> Vec<f64> {
+        let mut search = GapSearch::new(wheel, rail, 0.0, 0.0, 0.0, sign);
+        search.reach(wheel, rail, up_to);
+        search.gaps().to_vec()
+    }
+
+    /// The band of a Hertzian contact is the patch (a circular patch of a
+    /// flat wheel on a 300 mm crown: gap d²/2R reaches 0.55 δ at
+    /// √1.1 · b, within 2 %); a wheel worn to the rail's shape (conformal)
+    /// spreads it over the search's whole reach, 20 mm each side.
+    #[test]
+    fn band_of_hertzian_and_conformal_contact() {
+        use crate::contact::hertz::{Elastic, contact_modulus, hertz};
+        let r = CROWN_RADIUS;
+        let (crown, rail, flat) = crown_and_flat();
         let h = hertz(
             0.5 / r,
             0.5 / r,
@@ -439,8 +499,8 @@ mod tests {
         let (w, rl) = (Heights::new(&flat), Heights::new(&rail));
         let band = |w: &Heights| {
             conformal_band(
-                &side_gaps(w, &rl, 0.0, 0.0, 0.0, -1.0, 2e-4),
-                &side_gaps(w, &rl, 0.0, 0.0, 0.0, 1.0, 2e-4),
+                &gaps_to(w, &rl, -1.0, 2e-4),
+                &gaps_to(w, &rl, 1.0, 2e-4),
                 h.approach,
             )
         };
@@ -457,6 +517,34 @@ mod tests {
             hi >= BAND_REACH - 1e-9 && lo <= -BAND_REACH + 1e-9,
             "{lo} {hi}"
         );
+    }
+
+    /// A search asked for a short reach first and extended later finds the
+    /// gaps, to the bit, that one search to the farther reach finds, and
+    /// stops at the first gap beyond each reach (a flat wheel on a 300 mm
+    /// crown, both sides).
+    #[test]
+    fn gap_search_extends_to_the_same_gaps() {
+        let (_, rail, flat) = crown_and_flat();
+        let (rail, wheel) = (Heights::new(&rail), Heights::new(&flat));
+        for sign in [-1.0, 1.0] {
+            let once = gaps_to(&wheel, &rail, sign, 2e-4);
+            let mut search = GapSearch::new(&wheel, &rail, 0.0, 0.0, 0.0, sign);
+            search.reach(&wheel, &rail, 2e-5);
+            let short = search.gaps().len();
+            // gap = d²/2R: 2e-5 m at 3.5 mm, 2e-4 m at 11 mm.
+            assert!(
+                (60..80).contains(&short) && once.len() > 200,
+                "{short} {}",
+                once.len()
+            );
+            assert!(search.gaps()[short - 1] > 2e-5);
+            assert!(search.gaps()[..short - 1].iter().all(|&g| g <= 2e-5));
+            search.reach(&wheel, &rail, 1e-5);
+            assert_eq!(search.gaps().len(), short);
+            search.reach(&wheel, &rail, 2e-4);
+            assert_eq!(search.gaps(), &once[..]);
+        }
     }
 
     /// Deposits keep every bit of area, wherever the band falls.

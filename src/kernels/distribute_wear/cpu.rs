@@ -6,7 +6,8 @@ use super::{GAP_SEARCH, PassWearGrids, WearBatch, WearSurfaces, band_key};
 use crate::contact::Side;
 use crate::pass::WearSample;
 use crate::wear::distribute::{
-    Placement, ProfileWear, conformal_band, rail_area_per_passage, side_gaps, wheel_area_per_metre,
+    GapSearch, Placement, ProfileWear, VIRTUAL_PENETRATION, conformal_band, rail_area_per_passage,
+    wheel_area_per_metre,
 };
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -28,7 +29,7 @@ fn lay(surfaces: &WearSurfaces, samples: &[&WearSample], dx: f64) -> PassWearGri
         rails: surfaces.rail_grids.clone().map(ProfileWear::new),
     };
     // The gaps beside each contact point, searched from the first sample at it.
-    let mut gaps: HashMap<(Side, i64, i64), [Vec<f64>; 2]> = HashMap::new();
+    let mut gaps: HashMap<(Side, i64, i64), [GapSearch; 2]> = HashMap::new();
     for s in samples {
         // The strips run towards +y of the profile on the left wheel, −y on the right.
         let (side, direction) = match s.side {
@@ -36,20 +37,19 @@ fn lay(surfaces: &WearSurfaces, samples: &[&WearSample], dx: f64) -> PassWearGri
             Side::Right => (1, -1.0),
         };
         let (wheel, rail) = (&surfaces.wheel_heights[side], &surfaces.rail_heights[side]);
-        let [below, above] = gaps.entry(band_key(s)).or_insert_with(|| {
-            [-1.0, 1.0].map(|sign| {
-                side_gaps(
-                    wheel,
-                    rail,
-                    s.y_wheel,
-                    s.y_rail,
-                    s.contact_angle,
-                    sign,
-                    GAP_SEARCH,
-                )
-            })
+        let searches = gaps.entry(band_key(s)).or_insert_with(|| {
+            [-1.0, 1.0]
+                .map(|sign| GapSearch::new(wheel, rail, s.y_wheel, s.y_rail, s.contact_angle, sign))
         });
-        let band = conformal_band(below, above, s.approach);
+        // As far as this sample's band can reach: the band counts the gaps
+        // below ε·approach, so a search to that gap (at most GAP_SEARCH)
+        // gives the band that a search to GAP_SEARCH gives.
+        let needed = (VIRTUAL_PENETRATION * s.approach).min(GAP_SEARCH);
+        for search in searches.iter_mut() {
+            search.reach(wheel, rail, needed);
+        }
+        let [below, above] = &*searches;
+        let band = conformal_band(below.gaps(), above.gaps(), s.approach);
         let at = |y_centre, surface| Placement {
             y_centre,
             b: s.b,
