@@ -129,7 +129,8 @@ impl GapSearch {
             y_rail,
             cos: angle.cos().abs(),
             sign,
-            gaps: Vec::new(),
+            // Room for a Hertzian band's search (a few millimetres) without regrowing.
+            gaps: Vec::with_capacity(128),
             ended: start.is_none(),
         }
     }
