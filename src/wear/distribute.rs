@@ -99,24 +99,31 @@ impl Heights {
 /// question reaches further: the gaps found are the same whatever the
 /// order of the questions.
 #[derive(Debug, Clone)]
-pub struct GapSearch {
+pub struct GapSearch<'h> {
+    /// The wheel's and the rail's heights.
+    wheel: &'h Heights,
+    rail: &'h Heights,
     /// Wheel and rail heights at the contact point [m]; `None` outside a profile.
     start: Option<(f64, f64)>,
+    /// The contact point on the wheel and on the rail [m].
     y_wheel: f64,
     y_rail: f64,
+    /// |cos| of the contact angle [-]: vertical gaps to normal ones.
     cos: f64,
+    /// The side searched (±1).
     sign: f64,
+    /// The gaps found [m], at offsets 1, 2, … band steps.
     gaps: Vec<f64>,
     /// A profile or the search's reach has ended.
     ended: bool,
 }
 
-impl GapSearch {
+impl<'h> GapSearch<'h> {
     /// The search beside the wheel point `y_wheel` and rail point `y_rail`
     /// [m] of a contact at `angle` [rad], on the side `sign`.
     pub fn new(
-        wheel: &Heights,
-        rail: &Heights,
+        wheel: &'h Heights,
+        rail: &'h Heights,
         y_wheel: f64,
         y_rail: f64,
         angle: f64,
@@ -124,6 +131,8 @@ impl GapSearch {
     ) -> Self {
         let start = wheel.at(y_wheel).zip(rail.at(y_rail));
         Self {
+            wheel,
+            rail,
             start,
             y_wheel,
             y_rail,
@@ -135,9 +144,8 @@ impl GapSearch {
         }
     }
 
-    /// Extends the gaps (on the profiles it was made on) until one exceeds
-    /// `up_to` [m] or a profile or the reach ends.
-    pub fn reach(&mut self, wheel: &Heights, rail: &Heights, up_to: f64) {
+    /// Extends the gaps until one exceeds `up_to` [m] or a profile or the reach ends.
+    pub fn reach(&mut self, up_to: f64) {
         let Some((zw, zr)) = self.start else { return };
         if self.gaps.last().is_some_and(|&g| g > up_to) {
             return;
@@ -150,7 +158,10 @@ impl GapSearch {
                 break;
             }
             let d = self.sign * k as f64 * BAND_STEP;
-            let (Some(w), Some(r)) = (wheel.at(self.y_wheel + d), rail.at(self.y_rail + d)) else {
+            let (Some(w), Some(r)) = (
+                self.wheel.at(self.y_wheel + d),
+                self.rail.at(self.y_rail + d),
+            ) else {
                 self.ended = true;
                 break;
             };
@@ -477,7 +488,7 @@ mod tests {
     /// The gaps beside the contact point at y = 0 on side `sign`, up to `up_to` [m].
     fn gaps_to(wheel: &Heights, rail: &Heights, sign: f64, up_to: f64) -> Vec<f64> {
         let mut search = GapSearch::new(wheel, rail, 0.0, 0.0, 0.0, sign);
-        search.reach(wheel, rail, up_to);
+        search.reach(up_to);
         search.gaps().to_vec()
     }
 
@@ -531,7 +542,7 @@ mod tests {
         for sign in [-1.0, 1.0] {
             let once = gaps_to(&wheel, &rail, sign, 2e-4);
             let mut search = GapSearch::new(&wheel, &rail, 0.0, 0.0, 0.0, sign);
-            search.reach(&wheel, &rail, 2e-5);
+            search.reach(2e-5);
             let short = search.gaps().len();
             // gap = d²/2R: 2e-5 m at 3.5 mm, 2e-4 m at 11 mm.
             assert!(
@@ -541,9 +552,9 @@ mod tests {
             );
             assert!(search.gaps()[short - 1] > 2e-5);
             assert!(search.gaps()[..short - 1].iter().all(|&g| g <= 2e-5));
-            search.reach(&wheel, &rail, 1e-5);
+            search.reach(1e-5);
             assert_eq!(search.gaps().len(), short);
-            search.reach(&wheel, &rail, 2e-4);
+            search.reach(2e-4);
             assert_eq!(search.gaps(), &once[..]);
         }
     }

@@ -46,7 +46,7 @@ fn lay(surfaces: &WearSurfaces, samples: &[&WearSample], dx: f64) -> PassWearGri
         // gives the band that a search to GAP_SEARCH gives.
         let needed = (VIRTUAL_PENETRATION * s.approach).min(GAP_SEARCH);
         for search in searches.iter_mut() {
-            search.reach(wheel, rail, needed);
+            search.reach(needed);
         }
         let [below, above] = &*searches;
         let band = conformal_band(below.gaps(), above.gaps(), s.approach);
