@@ -404,6 +404,24 @@ fn pass_summary_and_errors() {
     assert!(e.contains("mu"), "{e}");
     let e = fails(&["pass", "--speed-kmh", "1000"]);
     assert!(e.contains("speed"), "{e}");
+    // A chosen time step is the one integrated, and one outside 1 µs–10 ms is refused.
+    let short = [
+        "pass",
+        "--arc-m",
+        "10",
+        "--transition-m",
+        "5",
+        "--straight-m",
+        "5",
+        "--backend",
+        "cpu",
+        "--time-step-ms",
+    ];
+    let json: serde_json::Value =
+        serde_json::from_str(&ok(&[&short[..], &["0.5"]].concat())).unwrap();
+    assert_eq!(json["time_step_s"].as_f64(), Some(5e-4));
+    let e = fails(&[&short[..], &["20"]].concat());
+    assert!(e.contains("time step") && e.contains("10 ms"), "{e}");
     let t = scratch("bad.toml");
     std::fs::write(&t, "[[section]]\nkind = \"arc\"\nlength_m = \"long\"\n").unwrap();
     let e = fails(&["pass", "--track", t.to_str().unwrap()]);

@@ -302,6 +302,144 @@ fn time_step_is_converged() {
     }
 }
 
+/// How far the automatic time step is converged, against a run at an
+/// eighth of it, on five passes (vehicles, radii, friction, irregularities,
+/// joints, creep laws): every wheel's wear number and flange wear number
+/// within 1 % of the largest wheel's value at the automatic step; the
+/// largest Y/Q and lateral displacement only at half of it (in hard flange
+/// contact the automatic step moves them by up to 5 % and 8 %: the
+/// README's limits). Heavy (35 s): `cargo test --release --test pass --
+/// --ignored --nocapture automatic_step`, which prints the table.
+#[test]
+#[ignore]
+fn automatic_step_convergence() {
+    use railwear::pass::WearWindow;
+    use railwear::track::{FraClass, JointDips};
+    let she = CreepMethod::ShenHedrickElkins;
+    let fastsim = CreepMethod::Fastsim(FastsimParameters::default());
+    let dry = Friction::constant(0.4).unwrap();
+    let curve = |r, cant, arc, tr, st, d| Layout::curve(r, cant, arc, tr, st, d).unwrap();
+    let cases = [
+        (
+            "two-axle-wagon",
+            curve(300.0, 0.1, 300.0, 40.0, 50.0, Direction::Right),
+            Some((5, 1)),
+            60.0,
+            dry,
+            None,
+            she,
+        ),
+        (
+            "y25-swing-bolster-loaded",
+            curve(250.0, 0.12, 150.0, 40.0, 30.0, Direction::Left),
+            Some((4, 2)),
+            50.0,
+            dry,
+            None,
+            she,
+        ),
+        (
+            "two-axle-wagon",
+            curve(400.0, 0.08, 200.0, 40.0, 50.0, Direction::Right),
+            None,
+            70.0,
+            Friction::new(0.4, 0.1).unwrap(),
+            Some(JointDips::seed000(0.004, 0.002).unwrap()),
+            she,
+        ),
+        (
+            "light-rail-motor-car",
+            curve(80.0, 0.05, 80.0, 20.0, 20.0, Direction::Right),
+            Some((5, 3)),
+            30.0,
+            Friction::constant(0.35).unwrap(),
+            None,
+            she,
+        ),
+        (
+            "two-axle-wagon",
+            curve(1200.0, 0.1, 200.0, 60.0, 50.0, Direction::Left),
+            Some((5, 4)),
+            100.0,
+            dry,
+            None,
+            fastsim,
+        ),
+    ];
+    // Per quantity the largest difference over wheels (axles), in % of the
+    // reference's largest value: wear number, flange wear number, Y/Q, lateral displacement.
+    let deviation = |a: &railwear::pass::results::PassSummary,
+                     b: &railwear::pass::results::PassSummary| {
+        let wheel = |f: fn(&railwear::pass::results::WheelReport) -> f64| {
+            let big = b.wheels.iter().map(f).fold(1e-12, f64::max);
+            a.wheels
+                .iter()
+                .zip(&b.wheels)
+                .map(|(x, y)| (f(x) - f(y)).abs())
+                .fold(0.0, f64::max)
+                / big
+                * 100.0
+        };
+        let big = b
+            .axles
+            .iter()
+            .map(|x| x.lateral_displacement_max_mm)
+            .fold(1e-12, f64::max);
+        let lateral = a
+            .axles
+            .iter()
+            .zip(&b.axles)
+            .map(|(x, y)| (x.lateral_displacement_max_mm - y.lateral_displacement_max_mm).abs())
+            .fold(0.0, f64::max)
+            / big
+            * 100.0;
+        [
+            wheel(|w| w.wear_number_j_per_m),
+            wheel(|w| w.flange_wear_number_j_per_m),
+            wheel(|w| w.y_over_q_max),
+            lateral,
+        ]
+    };
+    println!(
+        "vehicle, step: % of the largest value off the eighth-step run (wear number, flange wear number, Y/Q, lateral)"
+    );
+    for (vehicle, layout, irregular, kmh, friction, joints, creep) in cases {
+        let v = Vehicle::built_in(vehicle).unwrap();
+        let mut setup = PassSetup::new(&v, &layout, &track()).unwrap();
+        if let Some((class, seed)) = irregular {
+            setup = setup.with_irregularities(FraClass(class), seed).unwrap();
+        }
+        let mut p = PassParameters::new(kmh / 3.6, friction);
+        (p.joints, p.creep) = (joints, creep);
+        // The dynamics only: no wear samples.
+        p.wear_window = Some(WearWindow {
+            from: 0.0,
+            to: 0.0,
+            wheelsets: 0,
+        });
+        let step = setup.plan(&p).unwrap().time_step;
+        let mut run = |f: f64| {
+            p.time_step = Some(step * f);
+            setup.run(&p).unwrap().summary()
+        };
+        let fine = run(0.125);
+        let (auto, half) = (deviation(&run(1.0), &fine), deviation(&run(0.5), &fine));
+        for (f, d) in [(1.0, auto), (0.5, half)] {
+            println!(
+                "{vehicle} on {}, {:.3} ms: {:.3} {:.3} {:.3} {:.3}",
+                layout.name(),
+                step * f * 1e3,
+                d[0],
+                d[1],
+                d[2],
+                d[3]
+            );
+        }
+        assert!(auto[0] < 1.0 && auto[1] < 1.0, "{vehicle}: {auto:?}");
+        assert!(half.iter().all(|&d| d < 1.0), "{vehicle}: {half:?}");
+    }
+}
+
 /// Determinism: a batch of passes gives bit-identical summaries on one
 /// thread and on several (each pass is integrated alone, in a fixed order).
 #[test]

@@ -75,6 +75,10 @@ pub struct PassArgs {
     /// Seed of the random irregularities.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Time step [ms] (0.001–10); by default 2 over the fastest creep-damping
+    /// rate, at most 2 ms. A run at a quarter of it shows whether a pass is converged.
+    #[arg(long)]
+    time_step_ms: Option<f64>,
     #[command(flatten)]
     rails: RailArgs,
     /// JSON summary file (standard output if absent).
@@ -234,6 +238,7 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
         params.joints = Some(JointDips::seed000(j[0] * 1e-3, j[1] * 1e-3)?);
     }
     params.record_timeseries = args.timeseries.is_some();
+    params.time_step = args.time_step_ms.map(|ms| ms * 1e-3);
     let mut setup = PassSetup::new(&vehicle, &layout, &track)?;
     if let Some(level) = &args.irregularities {
         let class = FraClass::from_name(level).with_context(|| {

@@ -20,8 +20,10 @@
 //! the wheelset spin is V/r0 (no traction or braking). Integration: classic
 //! fourth-order Runge–Kutta at a fixed step of 2 over the fastest
 //! creep-damping rate 2f22/(mV), inside RK4's stability limit (2.8/λ),
-//! and at most 2 ms (halving it changes wear numbers and Y/Q by less than
-//! 1 %, a test); every step is deterministic.
+//! and at most 2 ms (halving it changes wear numbers by less than 1 %, and
+//! Y/Q on the standard wagon, a test; the largest Y/Q in hard flange
+//! contact can move by 5–7 %, see the README's limits); every step is
+//! deterministic.
 
 pub mod contact;
 mod model;
