@@ -56,6 +56,7 @@ fn creep(c: &mut Criterion) {
             nx: n,
             ny: n,
             bound: TractionBound::Parabolic,
+            ..FastsimParameters::default()
         };
         g.bench_function(format!("cpu_fastsim_{n}x{n}"), |b| {
             b.iter(|| fastsim(black_box(&inp), &p))

@@ -60,17 +60,43 @@ fn patch_mass_rate(t_gamma: f32) -> f32 {
     return ug_per_m * 1e-9;
 }
 
-// Kalker's weighted flexibility L [m/Pa]; 0 when all creepages vanish.
-fn flexibility(p: Patch) -> f32 {
+// The flexibilities of one solve: the reciprocal flexibilities [Pa/m] of
+// the stick traction's gradient, ∂px/∂x = ξ·kx.x − φy·kx.y,
+// ∂py/∂x = η·ky.x + φx·ky.y, and the range [m/Pa] an element's own
+// flexibility is kept in (as `contact::fastsim::flexibilities`); `valid`
+// false when all creepages vanish.
+struct Flexibilities {
+    kx: vec2<f32>,
+    ky: vec2<f32>,
+    range: vec2<f32>,
+    valid: bool,
+}
+
+fn flexibilities(p: Patch) -> Flexibilities {
     let sq = sqrt(p.a * p.b);
     let l1 = 8.0 * p.a / (3.0 * p.g * p.c11);
     let l2 = 8.0 * p.a / (3.0 * p.g * p.c22);
     let l3 = PI * p.a * p.a / (4.0 * p.g * sq * p.c23);
     let norm = sqrt(p.cksi * p.cksi + p.ceta * p.ceta + (sq * p.cphi) * (sq * p.cphi));
     if norm <= 0.0 {
-        return 0.0;
+        return Flexibilities(vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0), false);
     }
-    return (abs(p.cksi) * l1 + abs(p.ceta) * l2 + abs(sq * p.cphi) * l3) / norm;
+    let w = (abs(p.cksi) * l1 + abs(p.ceta) * l2 + abs(sq * p.cphi) * l3) / norm;
+    let lo = min(min(min(l1, l2), l3), w);
+    let hi = max(max(max(l1, l2), l3), w);
+    if params.flexibility == FLEX_SEPARATE {
+        let l4 = 8.0 * p.b / (15.0 * p.g * p.c33);
+        return Flexibilities(
+            vec2<f32>(1.0 / l1, 1.0 / l4),
+            vec2<f32>(1.0 / l2, 1.0 / l3),
+            vec2<f32>(min(lo, l4), max(hi, l4)),
+            true,
+        );
+    }
+    if params.flexibility == FLEX_KALKER {
+        return Flexibilities(vec2<f32>(1.0 / l1, 1.0 / l3), vec2<f32>(1.0 / l2, 1.0 / l3), vec2<f32>(lo, hi), true);
+    }
+    return Flexibilities(vec2<f32>(1.0 / w), vec2<f32>(1.0 / w), vec2<f32>(w), true);
 }
 
 // Half-length of strip j [m].
@@ -113,8 +139,8 @@ fn fastsim_strips(@builtin(global_invocation_id) id: vec3<u32>) {
     let nx = max(params.nx, 1u);
     let ny = max(params.ny, 1u);
     let first_strip = k * ny;
-    let l = flexibility(p);
-    if l <= 0.0 {
+    let flex = flexibilities(p);
+    if !flex.valid {
         for (var j = 0u; j < ny; j++) {
             strip_power[first_strip + j] = 0.0;
             strip_mass[first_strip + j] = 0.0;
@@ -124,7 +150,6 @@ fn fastsim_strips(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let dy = 2.0 * p.b / f32(ny);
     let peak = p.mu * p.fn_ / shape_integral(p, nx, ny, dy);
-    let inv_l = 1.0 / l;
     let p0 = 1.5 * p.fn_ / (PI * p.a * p.b);
     // Running sums over the strips, each with its Kahan compensation.
     var fx = vec2<f32>(0.0);
@@ -138,7 +163,9 @@ fn fastsim_strips(@builtin(global_invocation_id) id: vec3<u32>) {
         let half = strip_half(p, j, dy);
         let dx = 2.0 * half / f32(nx);
         let area = dx * dy;
+        // The rigid slip's longitudinal part, and the stick traction's gradient.
         let wx = p.cksi - p.cphi * y;
+        let gx = p.cksi * flex.kx.x - p.cphi * y * flex.kx.y;
         total_area += area * f32(nx);
         var px = 0.0;
         var py = 0.0;
@@ -149,13 +176,15 @@ fn fastsim_strips(@builtin(global_invocation_id) id: vec3<u32>) {
             let x = half - (f32(i) + 0.5) * dx;
             let step = x_prev - x;
             // The first step from the leading edge is half an element.
-            var l_per_step = l / dx;
+            var per_step = 1.0 / dx;
             if i == 0u {
-                l_per_step = 2.0 * l / dx;
+                per_step = 2.0 / dx;
             }
-            let wy = p.ceta + p.cphi * 0.5 * (x + x_prev);
-            let hx = px - step * wx * inv_l;
-            let hy = py - step * wy * inv_l;
+            let x_mid = 0.5 * (x + x_prev);
+            let wy = p.ceta + p.cphi * x_mid;
+            let gy = p.ceta * flex.ky.x + p.cphi * x_mid * flex.ky.y;
+            let hx = px - step * gx;
+            let hy = py - step * gy;
             let rho = max(1.0 - (x / p.a) * (x / p.a) - (y / p.b) * (y / p.b), 0.0);
             var bound = peak * rho;
             if params.bound != 0u {
@@ -167,6 +196,20 @@ fn fastsim_strips(@builtin(global_invocation_id) id: vec3<u32>) {
             var dissipation = 0.0;
             var slip = vec2<f32>(0.0);
             let slipping = h2 > bound * bound;
+            // The element's flexibility where it slips or releases its
+            // energy: |w|/|∂p/∂x|, within the flexibilities' range.
+            var l_per_step = 0.0;
+            if slipping || i + 1u == nx {
+                let g2 = gx * gx + gy * gy;
+                let w2 = wx * wx + wy * wy;
+                var le = flex.range.y;
+                if w2 <= flex.range.x * flex.range.x * g2 {
+                    le = flex.range.x;
+                } else if w2 < flex.range.y * flex.range.y * g2 {
+                    le = sqrt(w2 / g2);
+                }
+                l_per_step = le * per_step;
+            }
             if slipping {
                 // Cut back along the traction to the bound; the energy
                 // released is the traction averaged over the step times the slip.

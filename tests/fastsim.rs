@@ -3,7 +3,9 @@
 //! balance of steady rolling that the wear model relies on.
 
 use railwear::contact::creep::{CreepForces, CreepInput, linear, shen_hedrick_elkins};
-use railwear::contact::fastsim::{FastsimParameters, TractionBound, fastsim, fastsim_field};
+use railwear::contact::fastsim::{
+    FastsimParameters, Flexibility, TractionBound, fastsim, fastsim_field,
+};
 
 /// A Hertzian patch of about 80 kN on wheel steel, with a/b set by `ratio`.
 fn patch(ratio: f64, cksi: f64, ceta: f64, cphi: f64) -> CreepInput {
@@ -25,7 +27,15 @@ fn grid(n: usize) -> FastsimParameters {
     FastsimParameters {
         nx: n,
         ny: n,
-        bound: TractionBound::Parabolic,
+        ..FastsimParameters::default()
+    }
+}
+
+/// A grid with Kalker's single weighted flexibility (FASTSIM of 1982).
+fn weighted(n: usize) -> FastsimParameters {
+    FastsimParameters {
+        flexibility: Flexibility::Weighted,
+        ..grid(n)
     }
 }
 
@@ -81,6 +91,7 @@ fn grid_convergence() {
                     nx: n,
                     ny: n,
                     bound,
+                    ..FastsimParameters::default()
                 },
             )
         };
@@ -103,10 +114,13 @@ fn grid_convergence() {
     }
 }
 
-/// Steady rolling: the frictional power summed over the slip elements
-/// equals the creep-force power −V(Fx ξ + Fy η + Mz φ) (no elastic energy
-/// leaves the patch, since the traction bound vanishes at its edge),
-/// within 2 % on a 60 × 60 grid.
+/// Steady rolling: with one flexibility the frictional power summed over
+/// the slip elements equals the creep-force power −V(Fx ξ + Fy η + Mz φ)
+/// (no elastic energy leaves the patch, since the traction bound vanishes
+/// at its edge), within 2 % on a 60 × 60 grid. With separate
+/// flexibilities it holds within 10 % in full slip with spin, where each
+/// element's flexibility makes the slip the rigid slip (measured 0.4–7.9 %),
+/// and every element's power is ≥ 0.
 #[test]
 fn frictional_power_balances_creep_power() {
     let v = 20.0;
@@ -118,13 +132,29 @@ fn frictional_power_balances_creep_power() {
         (0.01, 0.0, 0.0),
     ] {
         let inp = patch(0.8, x, y, p);
-        let (f, elements) = fastsim_field(&inp, &grid(60), v);
+        let (f, elements) = fastsim_field(&inp, &weighted(60), v);
         let friction: f64 = elements.iter().map(|e| e.power_density * e.area).sum();
         let creep = -v * (f.fx * x + f.fy * y + f.mz * p);
         assert!(elements.iter().all(|e| e.power_density >= 0.0));
         assert!(
             (friction / creep - 1.0).abs() < 0.02,
             "creep ({x},{y},{p}): friction {friction} W vs creep {creep} W"
+        );
+    }
+    for (x, y, p) in [
+        (0.0, -0.01, 5.0),
+        (0.02, 0.01, 4.0),
+        (0.0, -0.03, 10.0),
+        (0.0, 0.0, 20.0),
+    ] {
+        let inp = patch(2.0, x, y, p);
+        let (f, elements) = fastsim_field(&inp, &grid(60), v);
+        let friction: f64 = elements.iter().map(|e| e.power_density * e.area).sum();
+        let creep = -v * (f.fx * x + f.fy * y + f.mz * p);
+        assert!(elements.iter().all(|e| e.power_density >= 0.0));
+        assert!(
+            (friction / creep - 1.0).abs() < 0.10,
+            "separate ({x},{y},{p}): friction {friction} W vs creep {creep} W"
         );
     }
 }
@@ -146,5 +176,133 @@ fn agrees_with_shen_hedrick_elkins() {
             f.fx,
             s.fx
         );
+    }
+}
+
+/// On Kalker's published case, separate flexibilities give Fy within 3 %
+/// of the exact theory (issue target; +2.5 % on 40 × 40) and a frictional
+/// power within 3 % of the exact theory's −V(Fy η + Mz φ) (−2.9 %), where
+/// the single weighted flexibility falls 18 % short on Fy, 28 % on Mz
+/// (as published) and 33 % on the power. Mz stays 16 % short (target
+/// 6 %, missed): FASTSIM's moment from lateral creepage is 22 % below
+/// Kalker's C23 term even in the linear limit, whatever the flexibilities
+/// (the README's limits).
+#[test]
+fn published_spin_case() {
+    let inp = published_spin_case_input();
+    let (fy_exact, mz_exact) = (-0.6074 * inp.mu * inp.fn_, -48.21);
+    let power_exact = -(fy_exact * inp.ceta + mz_exact * inp.cphi);
+    let solve = |p: FastsimParameters| {
+        let (f, elements) = fastsim_field(&inp, &p, 1.0);
+        (
+            f,
+            elements
+                .iter()
+                .map(|e| e.power_density * e.area)
+                .sum::<f64>(),
+        )
+    };
+    let (sep, sep_power) = solve(grid(40));
+    let (one, one_power) = solve(weighted(40));
+    println!(
+        "separate: Fy {:+.1} %, Mz {:+.1} %, power {:+.1} %; weighted: {:+.1} %, {:+.1} %, {:+.1} %",
+        100.0 * (sep.fy / fy_exact - 1.0),
+        100.0 * (sep.mz / mz_exact - 1.0),
+        100.0 * (sep_power / power_exact - 1.0),
+        100.0 * (one.fy / fy_exact - 1.0),
+        100.0 * (one.mz / mz_exact - 1.0),
+        100.0 * (one_power / power_exact - 1.0),
+    );
+    assert!((sep.fy / fy_exact - 1.0).abs() < 0.03, "{sep:?}");
+    assert!((sep_power / power_exact - 1.0).abs() < 0.03, "{sep_power}");
+    assert!((one.fy / fy_exact - 0.82).abs() < 0.02, "{one:?}");
+    assert!((one.mz / mz_exact - 0.72).abs() < 0.02, "{one:?}");
+    assert!((sep.mz - mz_exact).abs() < (one.mz - mz_exact).abs());
+}
+
+/// Kalker's published case of lateral creepage with spin (the exact theory
+/// by CONTACT, Vollebregt's `examples/fastsim.inp`, case 1: a 8 mm, b 4 mm,
+/// Fn 82 kN, μ 0.3, G 82 GPa, ν 0.28, η −6.25·10⁻⁴, φ 6.25·10⁻⁴ rad/mm,
+/// where Fy/(μFn) = −0.6074 and Mz = −4.821·10⁴ N·mm).
+fn published_spin_case_input() -> CreepInput {
+    CreepInput {
+        a: 8e-3,
+        b: 4e-3,
+        fn_: 82e3,
+        mu: 0.3,
+        cksi: 0.0,
+        ceta: -6.25e-4,
+        cphi: 0.625,
+        g: 82e9,
+        nu: 0.28,
+    }
+}
+
+/// In the linear limit, lateral creepage with spin gives Kalker's linear Fy
+/// with separate flexibilities (and with his three) within 2 %, pure spin
+/// his spin moment (C33) within 2 %, for a/b 0.5, 1 and 2; the single
+/// weighted flexibility misses that Fy by more than 10 %.
+#[test]
+fn linear_limit_with_spin() {
+    for ratio in [0.5, 1.0, 2.0] {
+        let c = 5e-3;
+        let sq = c; // √(ab) of the patch
+        let both = patch(ratio, 0.0, 1e-5, 1e-5 / sq);
+        let lin = linear(&both);
+        for flex in [Flexibility::Separate, Flexibility::Kalker] {
+            let f = fastsim(
+                &both,
+                &FastsimParameters {
+                    flexibility: flex,
+                    ..grid(40)
+                },
+            );
+            assert!(
+                (f.fy / lin.fy - 1.0).abs() < 0.02,
+                "a/b {ratio} {flex:?}: {} vs {}",
+                f.fy,
+                lin.fy
+            );
+        }
+        let one = fastsim(&both, &weighted(40));
+        assert!(
+            (one.fy / lin.fy - 1.0).abs() > 0.10,
+            "a/b {ratio}: {} vs {}",
+            one.fy,
+            lin.fy
+        );
+        let spin = patch(ratio, 0.0, 0.0, 1e-3);
+        let (f, lin) = (fastsim(&spin, &grid(40)), linear(&spin));
+        assert!(
+            (f.mz / lin.mz - 1.0).abs() < 0.02,
+            "a/b {ratio}: Mz {} vs {}",
+            f.mz,
+            lin.mz
+        );
+    }
+}
+
+/// Pure longitudinal or lateral creepage uses one flexibility either way:
+/// separate and weighted flexibilities give the same forces and element
+/// powers (to rounding), from the linear range to full slip.
+#[test]
+fn pure_creepage_unchanged() {
+    for k in 0..8 {
+        let c = 1e-5 * 3f64.powi(k);
+        for (x, y) in [(c, 0.0), (0.0, -c)] {
+            let inp = patch(1.5, x, y, 0.0);
+            let (a, ea) = fastsim_field(&inp, &grid(20), 10.0);
+            let (b, eb) = fastsim_field(&inp, &weighted(20), 10.0);
+            let close = |p: f64, q: f64| (p - q).abs() <= 1e-9 * (p.abs() + q.abs()) + 1e-12;
+            assert!(
+                close(a.fx, b.fx) && close(a.fy, b.fy) && close(a.mz, b.mz),
+                "{a:?} {b:?}"
+            );
+            assert!(
+                ea.iter()
+                    .zip(&eb)
+                    .all(|(p, q)| close(p.power_density, q.power_density))
+            );
+        }
     }
 }

@@ -21,7 +21,7 @@ struct FastsimParams {
     ny: u32,         // strips across the patch
     bound: u32,      // BOUND_PARABOLIC or BOUND_ELLIPTIC (Hertzian)
     law: u32,        // LAW_USFD (per element), LAW_BRR (on the patch) or LAW_ARCHARD
-    pad0: u32,
+    flexibility: u32, // FLEX_SEPARATE, FLEX_KALKER or FLEX_WEIGHTED
     pad1: u32,
     pad2: u32,
     hardness: f32,   // Archard map: hardness [Pa]

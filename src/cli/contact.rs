@@ -7,7 +7,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use railwear::backend::{Backend, BackendChoice, CreepBatch, select};
 use railwear::contact::conicity::{KinematicWheelset, equivalent_conicity};
 use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
-use railwear::contact::fastsim::{FastsimParameters, TractionBound};
+use railwear::contact::fastsim::{FastsimParameters, Flexibility, TractionBound};
 use railwear::contact::geometry::{SearchParameters, Track, Wheelset};
 use railwear::contact::table::ContactTable;
 use railwear::csv::Table;
@@ -70,6 +70,10 @@ pub enum ContactCommand {
         /// FASTSIM traction bound.
         #[arg(long, value_enum, default_value = "parabolic")]
         bound: Bound,
+        /// FASTSIM flexibility: one per creepage term (separate), Kalker's
+        /// three (kalker) or his single weighted one (weighted, FASTSIM of 1982).
+        #[arg(long, value_enum, default_value = "separate")]
+        flexibility: Flex,
         /// Polach's adhesion-area reduction factor kA (1 = Polach 1999).
         #[arg(long, default_value_t = 1.0)]
         polach_ka: f64,
@@ -98,6 +102,16 @@ pub enum Method {
     Polach,
     /// F = −f·ε·[(f·ε/(μN))²+1]^(−1/2) (seed 000, eq. 1).
     Eq1,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Flex {
+    /// L1 (ξ), L2 (η), L3 (φ, lateral traction), L4 (φ, longitudinal traction).
+    Separate,
+    /// L1 (ξ), L2 (η), L3 (φ).
+    Kalker,
+    /// Kalker's weighted single flexibility.
+    Weighted,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -301,6 +315,7 @@ pub fn run(cmd: ContactCommand) -> anyhow::Result<()> {
             nx,
             ny,
             bound,
+            flexibility,
             polach_ka,
             polach_ks,
             backend,
@@ -315,7 +330,16 @@ pub fn run(cmd: ContactCommand) -> anyhow::Result<()> {
                 Bound::Elliptic => TractionBound::Elliptic,
             };
             let method = match method {
-                Method::Fastsim => CreepMethod::Fastsim(FastsimParameters { nx, ny, bound }),
+                Method::Fastsim => CreepMethod::Fastsim(FastsimParameters {
+                    nx,
+                    ny,
+                    bound,
+                    flexibility: match flexibility {
+                        Flex::Separate => Flexibility::Separate,
+                        Flex::Kalker => Flexibility::Kalker,
+                        Flex::Weighted => Flexibility::Weighted,
+                    },
+                }),
                 Method::Linear => CreepMethod::Linear,
                 Method::She => CreepMethod::ShenHedrickElkins,
                 Method::Polach => CreepMethod::Polach(PolachParameters {

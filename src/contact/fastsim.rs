@@ -4,32 +4,43 @@
 //!
 //! The elliptic patch is cut into `ny` strips parallel to the rolling
 //! direction, each into `nx` equal elements. Along a strip, from the
-//! leading edge `x = a(y)`, the surface traction follows the rigid slip
-//! `w = (ξ − φy, η + φx)` with one flexibility `L` (Kalker's weighted
-//! `L = (|ξ|L1 + |η|L2 + |φ|√(ab) L3)/√(ξ² + η² + abφ²)`, with
-//! `L1 = 8a/(3GC11)`, `L2 = 8a/(3GC22)`, `L3 = πa²/(4G√(ab)C23)`), so that
-//! each pure creepage gives Kalker's linear Fx or Fy in the small-creepage
-//! limit; where the traction would exceed the bound `μ p(x, y)` (parabolic
-//! by default, the Hertzian ellipsoid as an option) the element slips and
-//! the traction is cut back to the bound along its own direction.
+//! leading edge `x = a(y)`, the surface traction builds up with the rigid
+//! slip `w = (ξ − φy, η + φx)` through the elastic flexibility of the
+//! contact; where it would exceed the bound `μ p(x, y)` (parabolic by
+//! default, the Hertzian ellipsoid as an option) the element slips and the
+//! traction is cut back to the bound along its own direction.
 //!
-//! One flexibility keeps the simplified theory a consistent elastic model
-//! (displacement = L · traction), so the local slip and the frictional
-//! power are well defined and add up to the creep-force power, which the
-//! wear model needs. The price: for lateral creepage combined with spin in
-//! the linear regime, Fy falls short of Kalker's linear theory (by 22 % at
-//! a/b = 0.5 with φ·√(ab) = η, a case of `datasets/creep_sweep.csv`);
-//! three separate flexibilities would fix that limit but leave the slip
-//! undefined.
+//! The flexibility ([`Flexibility`]): by default one per creepage term,
+//! `∂p/∂x = (ξ/L1 − φy/L4, η/L2 + φx/L3)` in stick, with Kalker's
+//! `L1 = 8a/(3GC11)`, `L2 = 8a/(3GC22)`, `L3 = πa²/(4G√(ab)C23)` and
+//! `L4 = 8b/(15GC33)`: each of them makes the small-creepage limit give one
+//! of Kalker's linear coefficients (Fx from ξ, Fy from η and from φ, the
+//! spin moment from φ), for every combination of creepages. Kalker's three
+//! flexibilities (L3 in both components) and his single weighted one
+//! (`L = (|ξ|L1 + |η|L2 + |φ|√(ab) L3)/√(ξ² + η² + abφ²)`, FASTSIM of
+//! 1982) are options for comparison. With one flexibility, lateral
+//! creepage combined with spin falls short of Kalker's Fy (22 % in the
+//! linear regime at a/b = 0.5 with φ·√(ab) = η; 18 % on his published case
+//! of a/b = 2 near saturation, `tests/fastsim.rs`), which is every flange
+//! contact; separate flexibilities meet the linear limit and that case.
 //!
 //! Tractions are evaluated at element centres (the first step from the
 //! leading edge is half an element), so the stick solution integrates
-//! exactly along x; the local slip `s = w + L Δp/Δx` is zero in stick and
-//! opposite to the traction in slip, and `|p|·|s|·V` (with |p| averaged
-//! over the element's step, and the elastic energy still stored at a
-//! strip's last centre released there, which makes the elements'
-//! dissipation add up to the creep-force power −V(Fx ξ + Fy η + Mz φ)) is
-//! the frictional power density that the wear distribution uses.
+//! exactly along x; the local slip `s = L Δp/Δx` (the traction's cut-back
+//! to the bound over the step) is zero in stick and opposite to the
+//! traction in slip, and `|p|·|s|·V` (with |p| averaged over the element's
+//! step, and the elastic energy ½L|p|² still stored at a strip's last
+//! centre released there) is the frictional power density that the wear
+//! distribution uses. With one flexibility, L is it, and the elements'
+//! dissipation adds up exactly to the creep-force power −V(Fx ξ + Fy η +
+//! Mz φ). With separate ones, an element's L is the ratio of the rigid
+//! slip to the stick traction's gradient, |w|/|∂p/∂x| (kept within the
+//! flexibilities' range), so that in full slip the slip is the rigid slip
+//! and the slip still starts from zero at the stick–slip boundary; the sum
+//! then departs from the creep-force power where spin acts (within 8 % in
+//! full slip; on Kalker's published case it is 2.9 % below the exact
+//! theory's dissipation, while the creep-force power of our forces is 24 %
+//! below it).
 
 use super::creep::{CreepForces, CreepInput};
 use super::kalker::KalkerCoefficients;
@@ -91,7 +102,21 @@ pub enum TractionBound {
     Elliptic,
 }
 
-/// Discretisation and bound of a FASTSIM solve.
+/// How the elastic flexibility of the simplified theory follows the creepages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flexibility {
+    /// One flexibility per creepage term: L1 for ξ, L2 for η, L3 for φ in
+    /// the lateral traction, L4 = 8b/(15GC33) for φ in the longitudinal
+    /// traction (Kalker's linear theory in the small-creepage limit, spin
+    /// moment included).
+    Separate,
+    /// Kalker's three flexibilities: L1 for ξ, L2 for η, L3 for φ in both components.
+    Kalker,
+    /// Kalker's single weighted flexibility (FASTSIM of 1982).
+    Weighted,
+}
+
+/// Discretisation, bound and flexibility of a FASTSIM solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastsimParameters {
     /// Elements per strip along the rolling direction.
@@ -100,6 +125,8 @@ pub struct FastsimParameters {
     pub ny: usize,
     /// Shape of the traction bound.
     pub bound: TractionBound,
+    /// How the flexibility follows the creepages.
+    pub flexibility: Flexibility,
 }
 
 impl Default for FastsimParameters {
@@ -109,6 +136,7 @@ impl Default for FastsimParameters {
             nx: 30,
             ny: 30,
             bound: TractionBound::Parabolic,
+            flexibility: Flexibility::Separate,
         }
     }
 }
@@ -141,8 +169,24 @@ pub struct FastsimElement {
     pub slipping: bool,
 }
 
-/// Kalker's weighted flexibility L [m/Pa] for the creepages of `input`, or `None` when all creepages vanish.
-fn flexibility(input: &CreepInput, c: &KalkerCoefficients) -> Option<f64> {
+/// The flexibilities of one solve: the reciprocal flexibilities [Pa/m] of
+/// the stick traction's gradient,
+/// `∂p_x/∂x = ξ·kx[0] − φy·kx[1]`, `∂p_y/∂x = η·ky[0] + φx·ky[1]`, and
+/// the range [m/Pa] an element's own flexibility is kept in (Kalker's
+/// weighted one and those in use).
+struct Flexibilities {
+    kx: [f64; 2],
+    ky: [f64; 2],
+    /// The smallest and largest flexibility in use [m/Pa].
+    range: [f64; 2],
+}
+
+/// The flexibilities for the creepages of `input` by `kind`, or `None` when all creepages vanish.
+fn flexibilities(
+    input: &CreepInput,
+    c: &KalkerCoefficients,
+    kind: Flexibility,
+) -> Option<Flexibilities> {
     let (a, b, g) = (input.a, input.b, input.g);
     let sq = (a * b).sqrt();
     let l1 = 8.0 * a / (3.0 * g * c.c11);
@@ -150,7 +194,31 @@ fn flexibility(input: &CreepInput, c: &KalkerCoefficients) -> Option<f64> {
     let l3 = PI * a * a / (4.0 * g * sq * c.c23);
     let norm = (input.cksi.powi(2) + input.ceta.powi(2) + (sq * input.cphi).powi(2)).sqrt();
     (norm > 0.0).then(|| {
-        (input.cksi.abs() * l1 + input.ceta.abs() * l2 + (sq * input.cphi).abs() * l3) / norm
+        let weighted =
+            (input.cksi.abs() * l1 + input.ceta.abs() * l2 + (sq * input.cphi).abs() * l3) / norm;
+        let span = |ls: &[f64]| {
+            let lo = ls.iter().copied().fold(weighted, f64::min);
+            [lo, ls.iter().copied().fold(weighted, f64::max)]
+        };
+        let (kx, ky, range) = match kind {
+            Flexibility::Separate => {
+                // The spin moment of the stick traction −φy(a(y) − x)/L4 is
+                // −(8a²b³/15)φ/L4; Kalker's is −G(ab)²C33 φ.
+                let l4 = 8.0 * b / (15.0 * g * c.c33);
+                (
+                    [1.0 / l1, 1.0 / l4],
+                    [1.0 / l2, 1.0 / l3],
+                    span(&[l1, l2, l3, l4]),
+                )
+            }
+            Flexibility::Kalker => (
+                [1.0 / l1, 1.0 / l3],
+                [1.0 / l2, 1.0 / l3],
+                span(&[l1, l2, l3]),
+            ),
+            Flexibility::Weighted => ([1.0 / weighted; 2], [1.0 / weighted; 2], [weighted; 2]),
+        };
+        Flexibilities { kx, ky, range }
     })
 }
 
@@ -164,7 +232,7 @@ pub fn fastsim_visit(
     speed: f64,
     mut visit: impl FnMut(&FastsimElement),
 ) -> CreepForces {
-    let Some(l) = flexibility(input, c) else {
+    let Some(flex) = flexibilities(input, c, params.flexibility) else {
         return CreepForces::default();
     };
     let (a, b) = (input.a, input.b);
@@ -199,7 +267,8 @@ pub fn fastsim_visit(
             .sum(),
     };
     let peak = input.mu * input.fn_ / shape_integral;
-    let (inv_l, inv_a2, inv_b2) = (1.0 / l, 1.0 / (a * a), 1.0 / (b * b));
+    let (inv_a2, inv_b2) = (1.0 / (a * a), 1.0 / (b * b));
+    let (kx, ky) = (flex.kx, flex.ky);
     let (mut fx, mut fy, mut mz, mut slip_area, mut total_area) = (0.0, 0.0, 0.0, 0.0, 0.0);
     // LANES strips advance side by side: each strip's traction recursion is
     // a chain of dependent operations, and independent chains overlap.
@@ -212,7 +281,10 @@ pub fn fastsim_visit(
         let dx: [f64; LANES] = std::array::from_fn(|k| 2.0 * half[k] / nx as f64);
         let inv_dx: [f64; LANES] = std::array::from_fn(|k| 1.0 / dx[k]);
         let area: [f64; LANES] = std::array::from_fn(|k| dx[k] * dy);
+        // The rigid slip's longitudinal part, and the stick traction's gradient.
         let wx: [f64; LANES] = std::array::from_fn(|k| input.cksi - input.cphi * y[k]);
+        let gx: [f64; LANES] =
+            std::array::from_fn(|k| input.cksi * kx[0] - input.cphi * y[k] * kx[1]);
         total_area += area[..active].iter().sum::<f64>() * nx as f64;
         let (mut px, mut py) = ([0.0; LANES], [0.0; LANES]);
         let mut x_prev = half;
@@ -221,10 +293,12 @@ pub fn fastsim_visit(
                 let x = half[k] - (i as f64 + 0.5) * dx[k];
                 let step = x_prev[k] - x;
                 // The first step from the leading edge is half an element.
-                let l_per_step = l * if i == 0 { 2.0 * inv_dx[k] } else { inv_dx[k] };
-                let wy = input.ceta + input.cphi * 0.5 * (x + x_prev[k]);
-                let hx = px[k] - step * wx[k] * inv_l;
-                let hy = py[k] - step * wy * inv_l;
+                let per_step = if i == 0 { 2.0 * inv_dx[k] } else { inv_dx[k] };
+                let x_mid = 0.5 * (x + x_prev[k]);
+                let wy = input.ceta + input.cphi * x_mid;
+                let gy = input.ceta * ky[0] + input.cphi * x_mid * ky[1];
+                let hx = px[k] - step * gx[k];
+                let hy = py[k] - step * gy;
                 let rho = 1.0 - x * x * inv_a2 - y[k] * y[k] * inv_b2;
                 let bound = peak
                     * match params.bound {
@@ -234,16 +308,35 @@ pub fn fastsim_visit(
                 // Compare squares so the stick path needs no square root.
                 let h2 = hx * hx + hy * hy;
                 let slipping = h2 > bound * bound;
+                // The element's flexibility where it slips or releases its
+                // energy: |w|/|∂p/∂x| of the stick gradient, within the
+                // flexibilities' range (the weighted L with one flexibility).
+                let l_per_step = if slipping || i + 1 == nx {
+                    let (g2, w2) = (gx[k] * gx[k] + gy * gy, wx[k] * wx[k] + wy * wy);
+                    let (lo, hi) = (flex.range[0], flex.range[1]);
+                    let le = if w2 >= hi * hi * g2 {
+                        hi
+                    } else if w2 <= lo * lo * g2 {
+                        lo
+                    } else {
+                        (w2 / g2).sqrt()
+                    };
+                    le * per_step
+                } else {
+                    0.0
+                };
                 // In slip the traction is cut back along itself to the bound;
                 // the local slip s = L(p − p_H)/Δx then has the magnitude
-                // L(|p_H| − bound)/Δx, opposite to the traction.
+                // L(|p_H| − bound)/Δx, opposite to the traction (in full
+                // slip, where p_H − p ≈ Δx ∂p/∂x, the rigid slip's).
                 let (nxt, nyt, sx, sy, mut dissipation) = if slipping {
                     let h = h2.sqrt();
                     let scale = bound / h;
                     let (nxt, nyt) = (hx * scale, hy * scale);
-                    // Dissipation with the traction averaged over the step: the
-                    // elastic energy ½L|p|² released in slip is then accounted
-                    // exactly and the elements' power sums to the creep-force power.
+                    // Dissipation with the traction averaged over the step: with
+                    // one flexibility the elastic energy ½L|p|² released in slip
+                    // is then accounted exactly and the elements' power sums to
+                    // the creep-force power.
                     let p_old = (px[k] * px[k] + py[k] * py[k]).sqrt();
                     (
                         nxt,

@@ -43,7 +43,7 @@ impl Kernel {
 /// kernels test, defined here once (the [`prelude`] gives them to WGSL).
 pub mod code {
     use crate::contact::creep::CreepMethod;
-    use crate::contact::fastsim::TractionBound;
+    use crate::contact::fastsim::{Flexibility, TractionBound};
     use crate::contact::friction::FlangeSwitch;
     use crate::wear::law::WearLaw;
 
@@ -65,6 +65,12 @@ pub mod code {
     pub const BOUND_PARABOLIC: u32 = 0;
     /// FASTSIM's elliptic (Hertzian) traction bound.
     pub const BOUND_ELLIPTIC: u32 = 1;
+    /// FASTSIM with one flexibility per creepage term.
+    pub const FLEX_SEPARATE: u32 = 0;
+    /// FASTSIM with Kalker's three flexibilities.
+    pub const FLEX_KALKER: u32 = 1;
+    /// FASTSIM with Kalker's single weighted flexibility.
+    pub const FLEX_WEIGHTED: u32 = 2;
     /// Flange friction switched by contact angle.
     pub const SWITCH_CONTACT_ANGLE: u32 = 0;
     /// Flange friction switched by wheelset shift (seed 001 eq. 11).
@@ -106,6 +112,15 @@ pub mod code {
         match bound {
             TractionBound::Parabolic => BOUND_PARABOLIC,
             TractionBound::Elliptic => BOUND_ELLIPTIC,
+        }
+    }
+
+    /// The code of a FASTSIM flexibility.
+    pub fn flexibility(flexibility: Flexibility) -> u32 {
+        match flexibility {
+            Flexibility::Separate => FLEX_SEPARATE,
+            Flexibility::Kalker => FLEX_KALKER,
+            Flexibility::Weighted => FLEX_WEIGHTED,
         }
     }
 
@@ -152,6 +167,9 @@ pub fn prelude() -> String {
         ("LAW_ARCHARD", code::LAW_ARCHARD),
         ("BOUND_PARABOLIC", code::BOUND_PARABOLIC),
         ("BOUND_ELLIPTIC", code::BOUND_ELLIPTIC),
+        ("FLEX_SEPARATE", code::FLEX_SEPARATE),
+        ("FLEX_KALKER", code::FLEX_KALKER),
+        ("FLEX_WEIGHTED", code::FLEX_WEIGHTED),
         ("SWITCH_CONTACT_ANGLE", code::SWITCH_CONTACT_ANGLE),
         ("SWITCH_WHEELSET_SHIFT", code::SWITCH_WHEELSET_SHIFT),
         ("DERAIL_NONE", code::DERAIL_NONE),

@@ -8,7 +8,7 @@ pub mod gpu;
 pub mod records;
 
 use crate::contact::creep::{CreepForces, CreepInput};
-use crate::contact::fastsim::{FastsimParameters, FastsimProblem, TractionBound};
+use crate::contact::fastsim::{FastsimParameters, FastsimProblem};
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::Result;
 use crate::pass::PassResult;
@@ -42,7 +42,7 @@ impl FastsimBatch {
             ny: self.grid.ny.max(1) as u32,
             bound: crate::kernels::code::bound(self.grid.bound),
             law: crate::kernels::code::law(&self.law),
-            pad0: 0,
+            flexibility: crate::kernels::code::flexibility(self.grid.flexibility),
             pad1: 0,
             pad2: 0,
             hardness: map.hardness as f32,
@@ -96,7 +96,7 @@ impl FastsimBatch {
             grid: FastsimParameters {
                 nx: 20,
                 ny: 20,
-                bound: TractionBound::Parabolic,
+                ..FastsimParameters::default()
             },
             law: WearLaw::Brr,
         })

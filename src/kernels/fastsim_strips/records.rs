@@ -46,8 +46,8 @@ pub struct FastsimParams {
     pub bound: u32,
     /// Wear law: a `kernels::code::LAW_` code.
     pub law: u32,
-    /// Padding.
-    pub pad0: u32,
+    /// Flexibility: a `kernels::code::FLEX_` code.
+    pub flexibility: u32,
     /// Padding.
     pub pad1: u32,
     /// Padding.
