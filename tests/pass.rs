@@ -308,7 +308,9 @@ fn time_step_is_converged() {
 /// within 1 % of the largest wheel's value at the automatic step; the
 /// largest Y/Q and lateral displacement only at half of it (in hard flange
 /// contact the automatic step moves them by up to 5 % and 8 %: the
-/// README's limits). Heavy (35 s): `cargo test --release --test pass --
+/// README's limits), and with FASTSIM as the creep law, whose peaks pass
+/// Nadal's limit, Y/Q only within 5 % there (measured 4.2 %; 14 % at the
+/// automatic step). Heavy (40 s): `cargo test --release --test pass --
 /// --ignored --nocapture automatic_step`, which prints the table.
 #[test]
 #[ignore]
@@ -436,7 +438,17 @@ fn automatic_step_convergence() {
             );
         }
         assert!(auto[0] < 1.0 && auto[1] < 1.0, "{vehicle}: {auto:?}");
-        assert!(half.iter().all(|&d| d < 1.0), "{vehicle}: {half:?}");
+        // FASTSIM's peaks (instantaneous Y/Q above Nadal's limit) converge
+        // more slowly: its largest Y/Q is 4 % off at half the step.
+        let peaks = if matches!(creep, CreepMethod::Fastsim(_)) {
+            5.0
+        } else {
+            1.0
+        };
+        assert!(
+            half[..2].iter().all(|&d| d < 1.0) && half[2..].iter().all(|&d| d < peaks),
+            "{vehicle}: {half:?}"
+        );
     }
 }
 
