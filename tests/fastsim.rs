@@ -124,39 +124,37 @@ fn grid_convergence() {
 #[test]
 fn frictional_power_balances_creep_power() {
     let v = 20.0;
-    for (x, y, p) in [
+    // The elements' frictional power against −V(Fx ξ + Fy η + Mz φ), within `tolerance`.
+    let balance =
+        |ratio: f64, grid: FastsimParameters, cases: &[(f64, f64, f64)], tolerance: f64| {
+            for &(x, y, p) in cases {
+                let inp = patch(ratio, x, y, p);
+                let (f, elements) = fastsim_field(&inp, &grid, v);
+                let friction: f64 = elements.iter().map(|e| e.power_density * e.area).sum();
+                let creep = -v * (f.fx * x + f.fy * y + f.mz * p);
+                assert!(elements.iter().all(|e| e.power_density >= 0.0));
+                assert!(
+                    (friction / creep - 1.0).abs() < tolerance,
+                    "{:?} ({x},{y},{p}): friction {friction} W vs creep {creep} W",
+                    grid.flexibility
+                );
+            }
+        };
+    let one = [
         (1e-4, 0.0, 0.0),
         (2e-3, 0.0, 0.0),
         (0.0, 1e-3, 0.0),
         (5e-4, 1e-3, 1.0),
         (0.01, 0.0, 0.0),
-    ] {
-        let inp = patch(0.8, x, y, p);
-        let (f, elements) = fastsim_field(&inp, &weighted(60), v);
-        let friction: f64 = elements.iter().map(|e| e.power_density * e.area).sum();
-        let creep = -v * (f.fx * x + f.fy * y + f.mz * p);
-        assert!(elements.iter().all(|e| e.power_density >= 0.0));
-        assert!(
-            (friction / creep - 1.0).abs() < 0.02,
-            "creep ({x},{y},{p}): friction {friction} W vs creep {creep} W"
-        );
-    }
-    for (x, y, p) in [
+    ];
+    balance(0.8, weighted(60), &one, 0.02);
+    let full_slip = [
         (0.0, -0.01, 5.0),
         (0.02, 0.01, 4.0),
         (0.0, -0.03, 10.0),
         (0.0, 0.0, 20.0),
-    ] {
-        let inp = patch(2.0, x, y, p);
-        let (f, elements) = fastsim_field(&inp, &grid(60), v);
-        let friction: f64 = elements.iter().map(|e| e.power_density * e.area).sum();
-        let creep = -v * (f.fx * x + f.fy * y + f.mz * p);
-        assert!(elements.iter().all(|e| e.power_density >= 0.0));
-        assert!(
-            (friction / creep - 1.0).abs() < 0.10,
-            "separate ({x},{y},{p}): friction {friction} W vs creep {creep} W"
-        );
-    }
+    ];
+    balance(2.0, grid(60), &full_slip, 0.10);
 }
 
 /// FASTSIM and Shen–Hedrick–Elkins, both built on Kalker's coefficients,
