@@ -20,6 +20,7 @@ pub mod kernels;
 pub mod pass;
 pub mod profile;
 pub mod track;
+pub mod validate;
 pub mod vehicle;
 pub mod wear;
 

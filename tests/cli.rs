@@ -518,3 +518,81 @@ transition_m = 20
     let e = fails(&["wear", "--route", route.to_str().unwrap()]);
     assert!(e.contains("route.toml"), "{e}");
 }
+
+/// `railwear bearing` prints seed 004's torque and its parts over speed
+/// (least between 15 and 20 km/h on the straight-track load, seals
+/// 0.057·152² + 50 N mm each); the pass JSON carries each axlebox's torque
+/// at the wheel's mean load and lateral force, as the library computes it.
+#[test]
+fn bearing_command_and_pass_torque() {
+    let out = ok(&[
+        "bearing",
+        "--speed-kmh",
+        "1,19.5,50",
+        "--load-kn",
+        "58.94",
+        "--lateral-kn",
+        "29.47",
+        "--static-axlebox-kn",
+        "50.6",
+    ]);
+    let mut lines = out.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "speed_kmh,speed_rpm,rolling_nm,sliding_nm,seal_nm,drag_nm,total_nm,power_w,resistance_n"
+        )
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    for r in &rows {
+        assert!((r[4] - 1.3669).abs() < 1e-4 && r[5] == r[4], "{r:?}");
+        assert!((r[2] + r[3] + r[4] + r[5] - r[6]).abs() < 1e-3, "{r:?}");
+        // rpm = V / r · 60 / 2π with 0.46 m wheels.
+        assert!((r[1] - r[0] / 3.6 / 0.46 * 60.0 / std::f64::consts::TAU).abs() < 0.01);
+    }
+    assert!(
+        rows[1][6] < rows[0][6] && rows[1][6] < rows[2][6],
+        "{rows:?}"
+    );
+    let e = fails(&["bearing", "--speed-kmh", "-5", "--load-kn", "50"]);
+    assert!(e.contains("speed"), "{e}");
+    let e = fails(&["bearing", "--speed-kmh", "50", "--load-kn", "NaN"]);
+    assert!(e.contains("vertical load"), "{e}");
+
+    let json: serde_json::Value = serde_json::from_str(&ok(&[
+        "pass",
+        "--radius-m",
+        "300",
+        "--arc-m",
+        "20",
+        "--transition-m",
+        "10",
+        "--straight-m",
+        "5",
+        "--speed-kmh",
+        "60",
+        "--backend",
+        "cpu",
+    ]))
+    .unwrap();
+    let v = railwear::vehicle::Vehicle::built_in("two-axle-wagon").unwrap();
+    for w in json["wheels"].as_array().unwrap() {
+        let load = railwear::vehicle::bearing::BearingLoad {
+            vertical: w["q_mean_kn"].as_f64().unwrap() * 1e3,
+            longitudinal: 0.0,
+            lateral: w["y_mean_kn"].as_f64().unwrap() * 1e3,
+            static_axlebox: v.static_axlebox_load(),
+        };
+        let t = v
+            .bearing
+            .torque(60.0 / 3.6 / v.wheel_radius, &load)
+            .unwrap();
+        let ours = w["bearing_torque_mean_nm"].as_f64().unwrap();
+        assert!((ours / t.total_nm - 1.0).abs() < 1e-9, "{ours} vs {t:?}");
+        assert!(w["bearing_torque_max_nm"].as_f64().unwrap() >= ours);
+        assert!((w["bearing_power_mean_w"].as_f64().unwrap() / t.power() - 1.0).abs() < 1e-9);
+    }
+}

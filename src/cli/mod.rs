@@ -1,10 +1,12 @@
 //! Argument definitions and dispatch of the CLI's commands.
 
+mod bearing;
 mod bench;
 mod contact;
 mod forecast;
 mod pass;
 mod profile;
+mod validate;
 mod wear;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +37,10 @@ enum Command {
     Pass(pass::PassArgs),
     /// Wheel profile evolution on a route until reprofiling is due; rail wear per MGT.
     Wear(wear::WearArgs),
+    /// Resistive torque of an axlebox bearing over speed (seed 004's tapered-roller model), CSV.
+    Bearing(bearing::BearingArgs),
+    /// Every validation case against its published value: a Markdown table, and Parquet with --output-dir.
+    Validate(validate::ValidateArgs),
     /// Throughput of a workload (passes per second, contact evaluations per second).
     Bench(bench::BenchArgs),
 }
@@ -54,6 +60,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Contact(cmd) => contact::run(cmd),
         Command::Pass(args) => pass::run(args),
         Command::Wear(args) => wear::run(args),
+        Command::Bearing(args) => bearing::run(args),
+        Command::Validate(args) => validate::run(args),
         Command::Bench(args) => bench::run(args),
     }
 }

@@ -11,6 +11,7 @@ use crate::contact::fastsim::FastsimProblem;
 use crate::contact::friction::{FLANGE_BLEND_END, FLANGE_BLEND_START};
 use crate::track::Layout;
 use crate::vehicle::Vehicle;
+use crate::vehicle::bearing::{Bearing, BearingLoad};
 use serde::Serialize;
 use std::collections::VecDeque;
 
@@ -337,6 +338,16 @@ pub struct WheelReport {
     pub flange_wear_number_j_per_m: f64,
     /// Share of the distance with a patch on the flange (contact angle above the friction blend) [-].
     pub flange_contact_share: f64,
+    /// Resistive torque of the wheel's axlebox bearing at its mean load and
+    /// mean lateral force (seed 004 §4.6, [`crate::vehicle::bearing`]; the
+    /// wheel's longitudinal creep force is left out of the radial load, which
+    /// it raises by 2 % at Tx = 0.2 Q) [N m]; null where a load is outside the model's range.
+    pub bearing_torque_mean_nm: Option<f64>,
+    /// ... at its largest load and largest outward lateral force, an upper
+    /// bound of the pass's torque (it grows with both) [N m].
+    pub bearing_torque_max_nm: Option<f64>,
+    /// Power the bearing dissipates at the mean torque [W].
+    pub bearing_power_mean_w: Option<f64>,
 }
 
 /// Summary of one wheelset.
@@ -365,6 +376,8 @@ pub struct PassResult {
     /// Shift towards each wheel's rail (left, right) beyond which its flange has climbed [m].
     climb_shift: [f64; 2],
     axle_load: f64,
+    /// The axlebox bearing, the wheels' angular speed [rad/s] and the static axlebox load [N].
+    bearing: (Bearing, f64, f64),
     wheelset_bodies: Vec<usize>,
     wheels: Vec<[WheelStats; 2]>,
     axles: Vec<(f64, f64, f64)>,
@@ -417,6 +430,11 @@ impl PassResult {
             nadal_limit: nadal_limit(params.friction.flange),
             climb_shift,
             axle_load: 2.0 * vehicle.static_wheel_load(),
+            bearing: (
+                vehicle.bearing,
+                params.speed / vehicle.wheel_radius,
+                vehicle.static_axlebox_load(),
+            ),
             wheelset_bodies: vehicle.wheelsets.clone(),
             wheels: vec![Default::default(); n],
             axles: vec![(0.0, 0.0, 0.0); n],
@@ -625,6 +643,18 @@ impl PassResult {
             for (k, side) in Side::BOTH.into_iter().enumerate() {
                 let st = &sides[k];
                 let d = st.distance.max(f64::MIN_POSITIVE);
+                let (bearing, omega, static_axlebox) = self.bearing;
+                let torque = |q: f64, y: f64| {
+                    let load = BearingLoad {
+                        vertical: q,
+                        longitudinal: 0.0,
+                        lateral: y,
+                        static_axlebox,
+                    };
+                    bearing.torque(omega, &load).ok()
+                };
+                let mean = torque(st.q_sum / d, st.y_sum / d);
+                let max = torque(st.q_max, st.y_max);
                 wheels.push(WheelReport {
                     wheelset: w + 1,
                     side: side.name(),
@@ -649,6 +679,9 @@ impl PassResult {
                     arc_wear_number_without_spin_j_per_m: (st.arc_distance > 0.0)
                         .then(|| st.arc_t_gamma_no_spin_sum / st.arc_distance),
                     flange_contact_share: st.flange_distance / d,
+                    bearing_torque_mean_nm: mean.map(|t| t.total_nm),
+                    bearing_torque_max_nm: max.map(|t| t.total_nm),
+                    bearing_power_mean_w: mean.map(|t| t.power()),
                 });
             }
         }

@@ -4,7 +4,10 @@
 //! secondary: frame to body). Parameters come from TOML files
 //! (`datasets/vehicles/*.toml`), never from code.
 
+pub mod bearing;
+
 use crate::error::{Error, Result};
+use bearing::{Bearing, BearingSpec};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -53,6 +56,8 @@ struct VehicleFile {
     bogie: Option<BogieSpec>,
     #[serde(default)]
     secondary: Option<SuspensionSpec>,
+    #[serde(default)]
+    bearing: Option<BearingSpec>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -167,6 +172,8 @@ pub struct Vehicle {
     pub primary_kz: f64,
     /// The car body when empty, where the file gives it (`body.empty_mass_kg`).
     pub empty_body: Option<EmptyBody>,
+    /// The axlebox bearing unit (`[bearing]`; seed 004's tapered-roller unit by default).
+    pub bearing: Bearing,
 }
 
 /// The car body of a loaded vehicle when it runs empty.
@@ -387,6 +394,10 @@ impl Vehicle {
                 }),
                 None => None,
             },
+            bearing: match &v.bearing {
+                Some(b) => b.bearing(file)?,
+                None => Bearing::default(),
+            },
         })
     }
 
@@ -440,6 +451,13 @@ impl Vehicle {
     /// Static load of one wheel [N]: the vehicle's weight shared equally by its wheels.
     pub fn static_wheel_load(&self) -> f64 {
         self.mass() * crate::GRAVITY / (2.0 * self.wheelsets.len() as f64)
+    }
+
+    /// Static load of one axlebox [N]: a wheel's static load less half its wheelset's weight
+    /// (seed 004, Eq. 12, `G = (G00 − Gr)/2`).
+    pub fn static_axlebox_load(&self) -> f64 {
+        let ws = self.wheelsets.first().map_or(0.0, |&i| self.bodies[i].mass);
+        self.static_wheel_load() - 0.5 * ws * crate::GRAVITY
     }
 }
 

@@ -1,0 +1,276 @@
+//! Validation against published numbers: every case computes what a
+//! paper, a standard or a theory gives, and reports one row per quantity —
+//! source, quantity, published value, ours, their ratio or difference, the
+//! band, pass or miss. `railwear validate` prints the table (Markdown) and
+//! writes it as Parquet; each case is also a test (`tests/validate.rs`).
+//! A row that misses its band says so, with the reason, and is never
+//! widened to pass: the case marks it an expected miss, and the test fails
+//! if it starts to pass (so the mark and the README's reason are revisited).
+
+mod bearing;
+
+use crate::error::Result;
+use crate::export::{ColumnSpec, ColumnType, Table, TableSchema, Value};
+
+/// What a source publishes for one quantity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Published {
+    /// One value.
+    Value(f64),
+    /// A range, lowest and highest.
+    Range(f64, f64),
+    /// A lower bound.
+    AtLeast(f64),
+}
+
+/// How close ours must come.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Band {
+    /// Within this fraction of the published value (0.05: ±5 %).
+    Relative(f64),
+    /// Within this difference of the published value, in the row's unit.
+    Absolute(f64),
+    /// Inside this range, in the row's unit.
+    Inside(f64, f64),
+    /// At least this, in the row's unit.
+    AtLeast(f64),
+}
+
+/// One validated quantity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The case (a `railwear validate --case` name).
+    pub case: &'static str,
+    /// Paper, standard or theory, with table or equation.
+    pub source: &'static str,
+    /// What is compared, with its conditions.
+    pub quantity: String,
+    /// Its unit (`-` where none).
+    pub unit: &'static str,
+    /// What the source gives.
+    pub published: Published,
+    /// What the engine computes.
+    pub ours: f64,
+    /// The band it must fall in.
+    pub band: Band,
+    /// Why the row misses, where it is known to (the README says more); `None`: it must pass.
+    pub known_miss: Option<&'static str>,
+}
+
+impl Row {
+    /// Whether ours is inside the band.
+    pub fn pass(&self) -> bool {
+        let x = self.ours;
+        if !x.is_finite() {
+            return false;
+        }
+        let reference = self.reference();
+        match self.band {
+            Band::Relative(tol) => (x / reference - 1.0).abs() <= tol,
+            Band::Absolute(tol) => (x - reference).abs() <= tol,
+            Band::Inside(lo, hi) => (lo..=hi).contains(&x),
+            Band::AtLeast(lo) => x >= lo,
+        }
+    }
+
+    /// The published value ours is compared with (a range's middle).
+    fn reference(&self) -> f64 {
+        match self.published {
+            Published::Value(v) | Published::AtLeast(v) => v,
+            Published::Range(lo, hi) => 0.5 * (lo + hi),
+        }
+    }
+
+    /// The published value as text.
+    pub fn published_text(&self) -> String {
+        match self.published {
+            Published::Value(v) => number(v),
+            Published::Range(lo, hi) => format!("{}–{}", number(lo), number(hi)),
+            Published::AtLeast(v) => format!("≥ {}", number(v)),
+        }
+    }
+
+    /// Ours against the published value: a ratio for relative bands, else a difference.
+    pub fn comparison(&self) -> String {
+        let r = self.reference();
+        match (self.band, self.published) {
+            (Band::Relative(_), _) | (_, Published::AtLeast(_)) => {
+                format!("{} %", signed_fixed((self.ours / r - 1.0) * 100.0))
+            }
+            (_, Published::Range(lo, hi)) if (lo..=hi).contains(&self.ours) => "inside".into(),
+            (_, Published::Range(lo, hi)) => {
+                let d = if self.ours < lo {
+                    self.ours - lo
+                } else {
+                    self.ours - hi
+                };
+                format!("{} outside", signed(d))
+            }
+            _ => signed(self.ours - r),
+        }
+    }
+
+    /// The band as text.
+    pub fn band_text(&self) -> String {
+        match self.band {
+            Band::Relative(t) => format!("±{} %", number(t * 100.0)),
+            Band::Absolute(t) => format!("±{}", number(t)),
+            Band::Inside(lo, hi) => format!("{}–{}", number(lo), number(hi)),
+            Band::AtLeast(lo) => format!("≥ {}", number(lo)),
+        }
+    }
+}
+
+/// Four significant digits, no trailing zeros.
+fn number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// One decimal with its sign (− as a minus sign).
+fn signed_fixed(v: f64) -> String {
+    if v >= 0.0 {
+        format!("+{v:.1}")
+    } else {
+        format!("−{:.1}", -v)
+    }
+}
+
+fn signed(v: f64) -> String {
+    if v >= 0.0 {
+        format!("+{}", number(v))
+    } else {
+        format!("−{}", number(-v))
+    }
+}
+
+/// A validation case: a name, whether it is heavy (minutes; behind
+/// `--ignored` in the tests and `--heavy` in the CLI), and what it computes.
+pub struct Case {
+    /// Name, as `railwear validate --case` takes it.
+    pub name: &'static str,
+    /// Takes minutes rather than seconds.
+    pub heavy: bool,
+    /// Computes the rows.
+    pub run: fn() -> Result<Vec<Row>>,
+}
+
+/// Every case, in the README's order.
+pub const CASES: &[Case] = &[Case {
+    name: "seed004-bearing",
+    heavy: false,
+    run: bearing::seed004,
+}];
+
+/// The case of a name.
+pub fn case(name: &str) -> Option<&'static Case> {
+    CASES.iter().find(|c| c.name == name)
+}
+
+/// The table as Markdown, as the README shows it.
+pub fn markdown(rows: &[Row]) -> String {
+    let mut out = String::from(
+        "| case | source | quantity | unit | published | ours | difference | band | result |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let result = match (r.pass(), r.known_miss) {
+            (true, _) => "pass".to_string(),
+            (false, Some(why)) => format!("**miss**: {why}"),
+            (false, None) => "**miss**".to_string(),
+        };
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            r.case,
+            r.source,
+            r.quantity,
+            r.unit,
+            r.published_text(),
+            number(r.ours),
+            r.comparison(),
+            r.band_text(),
+            result
+        ));
+    }
+    out
+}
+
+/// The validation table's schema (`validation.parquet`).
+pub static SCHEMA: TableSchema = TableSchema {
+    name: "validation",
+    doc: "one validated quantity",
+    columns: &[
+        text("case", "validation case"),
+        text(
+            "source",
+            "paper, standard or theory, with table or equation",
+        ),
+        text("quantity", "what is compared, with its conditions"),
+        text("unit", "unit of the values and band"),
+        text("published", "what the source gives, as text"),
+        ColumnSpec {
+            name: "published_value",
+            kind: ColumnType::Float,
+            nullable: false,
+            doc: "the published value ours is compared with (a range's middle)",
+        },
+        ColumnSpec {
+            name: "ours",
+            kind: ColumnType::Float,
+            nullable: true,
+            doc: "what the engine computes (empty: not finite)",
+        },
+        text("difference", "ours against published: ratio or difference"),
+        text("band", "the band ours must fall in"),
+        ColumnSpec {
+            name: "pass",
+            kind: ColumnType::Int,
+            nullable: false,
+            doc: "1 inside the band, 0 a miss",
+        },
+        ColumnSpec {
+            name: "miss_reason",
+            kind: ColumnType::Text,
+            nullable: true,
+            doc: "why the row misses, where it is known to",
+        },
+    ],
+};
+
+const fn text(name: &'static str, doc: &'static str) -> ColumnSpec {
+    ColumnSpec {
+        name,
+        kind: ColumnType::Text,
+        nullable: false,
+        doc,
+    }
+}
+
+/// The rows as an export table.
+pub fn table(rows: &[Row]) -> Table {
+    let mut t = Table::new(&SCHEMA);
+    for r in rows {
+        t.push(vec![
+            r.case.into(),
+            r.source.into(),
+            r.quantity.clone().into(),
+            r.unit.into(),
+            r.published_text().into(),
+            r.reference().into(),
+            r.ours.into(),
+            r.comparison().into(),
+            r.band_text().into(),
+            Value::Int(i64::from(r.pass())),
+            r.known_miss.filter(|_| !r.pass()).into(),
+        ]);
+    }
+    t
+}

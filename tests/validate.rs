@@ -1,0 +1,58 @@
+//! Every `railwear validate` case as a test: a row inside its band passes;
+//! a row the case marks as a known miss must still miss (when it starts to
+//! pass, the mark and the README's reason are out of date). Heavy cases
+//! (time-domain runs of minutes) are behind `--ignored`.
+
+use railwear::validate::case;
+
+fn check(name: &str) {
+    let c = case(name).unwrap_or_else(|| panic!("no case {name}"));
+    let rows = (c.run)().unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert!(!rows.is_empty(), "{name}: no rows");
+    let mut wrong = Vec::new();
+    for r in &rows {
+        eprintln!(
+            "{name}: {} — published {} ours {} ({}), band {}: {}",
+            r.quantity,
+            r.published_text(),
+            r.ours,
+            r.comparison(),
+            r.band_text(),
+            if r.pass() { "pass" } else { "miss" }
+        );
+        match (r.pass(), r.known_miss) {
+            (false, None) => wrong.push(format!("{} misses its band", r.quantity)),
+            (true, Some(_)) => wrong.push(format!(
+                "{} now passes: drop its known-miss mark and the README's reason",
+                r.quantity
+            )),
+            _ => {}
+        }
+    }
+    assert!(wrong.is_empty(), "{name}: {wrong:#?}");
+}
+
+macro_rules! cases {
+    ($($test:ident = $name:literal $(, $ignore:ident)?;)*) => {
+        $(
+            #[test]
+            $(#[$ignore])?
+            fn $test() {
+                check($name);
+            }
+        )*
+
+        /// Every registered case has a test here.
+        #[test]
+        fn every_case_is_tested() {
+            let tested = [$($name),*];
+            for c in railwear::validate::CASES {
+                assert!(tested.contains(&c.name), "case {} has no test", c.name);
+            }
+        }
+    };
+}
+
+cases! {
+    seed004_bearing = "seed004-bearing";
+}
