@@ -447,8 +447,10 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
         let v = 2u * n;
         let dy_rate = (*q)[v + 2u * ch] - (*q)[v + 2u * p] - dx * (*q)[v + 2u * p + 1u] + 0.5 * dx * dx * rate_kappa;
         let dpsi_rate = (*q)[v + 2u * ch + 1u] - (*q)[v + 2u * p + 1u] + dx * rate_kappa;
-        let f = -(con.ky * dy + con.cy * dy_rate);
-        let m = -(con.k_yaw * dpsi + con.c_yaw * dpsi_rate);
+        // Connection::forces: springs, dampers, Coulomb friction regularised by tanh(v / v0).
+        let f = -(con.ky * dy + con.cy * dy_rate) - con.lateral_friction * tanh(dy_rate / FRICTION_VELOCITY);
+        let m = -(con.k_yaw * dpsi + con.c_yaw * dpsi_rate)
+            - con.yaw_friction * tanh(con.semi_spacing * dpsi_rate / FRICTION_VELOCITY);
         force[2u * ch] += f;
         force[2u * ch + 1u] += m;
         force[2u * p] -= f;
@@ -655,6 +657,14 @@ fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
         outcome.axles[w].sum_y_max = max(outcome.axles[w].sum_y_max, abs(sum_y));
         outcome.axles[w].attack_max = max(outcome.axles[w].attack_max, abs(psi));
         outcome.axles[w].lateral_max = max(outcome.axles[w].lateral_max, abs(relative));
+        // PassResult::record: the settling stretch's two halves.
+        if s >= job.settle_split {
+            outcome.axles[w].settle_second_min = min(outcome.axles[w].settle_second_min, relative);
+            outcome.axles[w].settle_second_max = max(outcome.axles[w].settle_second_max, relative);
+        } else if s >= job.settle_from {
+            outcome.axles[w].settle_first_min = min(outcome.axles[w].settle_first_min, relative);
+            outcome.axles[w].settle_first_max = max(outcome.axles[w].settle_first_max, relative);
+        }
     }
 }
 

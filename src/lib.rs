@@ -19,6 +19,7 @@ pub mod gpu;
 pub mod kernels;
 pub mod pass;
 pub mod profile;
+pub mod stability;
 pub mod track;
 pub mod validate;
 pub mod vehicle;

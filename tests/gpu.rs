@@ -123,7 +123,7 @@ fn records_match_their_wgsl_structs() {
         (
             &pass,
             "PassConnection",
-            fields!(PassConnection; parent, child, ky, cy, k_yaw, c_yaw, pad0, pad1),
+            fields!(PassConnection; parent, child, ky, cy, k_yaw, c_yaw, lateral_friction, yaw_friction, semi_spacing, pad0, pad1, pad2),
         ),
         (
             &pass,
@@ -134,9 +134,9 @@ fn records_match_their_wgsl_structs() {
                 friction_switch, joints, joints_staggered, wear_wheelsets, pad1, speed, time_step, s0,
                 wear_interval, mu_tread, mu_flange, ka, ks, static_load, sprung_share, cg_height,
                 primary_kz, nominal_radius, shear_modulus, poisson, alignment_step, table_y0,
-                table_step, climb_left, climb_right, nadal_limit, axle_load, initial_shift, pad2,
+                table_step, climb_left, climb_right, nadal_limit, axle_load, initial_shift, settle_from,
                 joint_spacing, joint_vertical_depth, joint_vertical_length, joint_lateral_depth,
-                joint_lateral_length, wear_from, wear_to, pad5),
+                joint_lateral_length, wear_from, wear_to, settle_split),
         ),
         (
             &pass,
@@ -161,7 +161,7 @@ fn records_match_their_wgsl_structs() {
         (
             &pass,
             "AxleTotals",
-            fields!(AxleTotals; sum_y_max, attack_max, lateral_max, pad0),
+            fields!(AxleTotals; sum_y_max, attack_max, lateral_max, settle_first_min, settle_first_max, settle_second_min, settle_second_max, pad0),
         ),
         (
             &pass,
@@ -525,6 +525,11 @@ fn pass_kernel_matches_the_cpu() {
     bogie_params.creep = CreepMethod::Polach(PolachParameters { ka: 0.6, ks: 0.8 });
     bogie_params.joints = Some(JointDips::seed000(4e-3, 2e-3).unwrap());
     bogie_params.defer_wear = true;
+    // The Lenoir and side-block friction leaves the wagon's curving
+    // bistable: from rest its trailing bogie settles on one of two
+    // branches (wear numbers 2–7 % apart), and a 1e-7 m kick moves the CPU
+    // from one to the other. A 1 µm kick on both backends picks the branch.
+    bogie_params.initial_shift = 1e-6;
     let batch = PassBatch {
         passes: vec![(&wagon, wagon_params), (&bogie_setup, bogie_params)],
     };
@@ -703,4 +708,58 @@ fn wear_distribution_matches_the_cpu() {
     eprintln!("largest GPU–CPU difference: {largest:.1e} of the peak");
     let again = gpu.distribute(&batch).unwrap();
     assert_eq!(on_gpu, again, "two GPU runs differ");
+}
+
+/// Seed 004's hunting procedure as one batch on both backends: the loaded
+/// Y25 without swing bolster, 50 to 30 m/s in 5 m/s steps, kicks of 1 and
+/// 7 mm. Every run ends the same way on both (limit cycle or decay), the
+/// limit cycles' amplitudes agree within 2 % (a cycle of ~6 mm on the
+/// flanges, resolved to 1e-7 m in f32), and so does the critical speed.
+#[test]
+fn hunting_batch_on_the_gpu_matches_the_cpu() {
+    use railwear::backend::PassBatch;
+    use railwear::contact::geometry::{Track, Wheelset};
+    use railwear::pass::WheelsetContact;
+    use railwear::profile::rail::RailHead;
+    use railwear::stability::nonlinear::{Hunting, HuntingParameters, Outcome};
+    use railwear::vehicle::Vehicle;
+    let Some(gpu) = gpu() else { return };
+    let v = Vehicle::built_in("y25-no-swing-bolster-loaded").unwrap();
+    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+    let ws = Wheelset::symmetric(
+        railwear::profile::s1002::s1002(),
+        v.flange_back_spacing,
+        v.wheel_radius,
+    );
+    let contact = WheelsetContact::build(&ws, &track).unwrap();
+    let hunting = Hunting::new(HuntingParameters {
+        top_speed: 50.0,
+        lowest_speed: 30.0,
+        speed_step: 5.0,
+        kicks: vec![1e-3, 7e-3],
+        ..HuntingParameters::default()
+    })
+    .unwrap();
+    let setups = hunting.setups(&v, &contact);
+    let table = |backend: &dyn Backend| {
+        let passes = hunting.jobs(&setups, &v).unwrap();
+        hunting
+            .table(&backend.passes(&PassBatch { passes }).unwrap())
+            .unwrap()
+    };
+    let (cpu, on_gpu) = (table(&CpuBackend), table(&gpu));
+    eprintln!("CPU:\n{}GPU:\n{}", cpu.csv(), on_gpu.csv());
+    for (rc, rg) in cpu.outcomes.iter().zip(&on_gpu.outcomes) {
+        for (c, g) in rc.iter().zip(rg) {
+            match (c, g) {
+                (Outcome::LimitCycle(a), Outcome::LimitCycle(b)) => {
+                    assert!((a / b - 1.0).abs() < 0.02, "cycles {a} vs {b}")
+                }
+                (Outcome::Decayed(_), Outcome::Decayed(_)) => {}
+                _ => panic!("cpu {c:?} gpu {g:?}"),
+            }
+        }
+    }
+    assert!(cpu.critical_speed().is_some());
+    assert_eq!(cpu.critical_speed(), on_gpu.critical_speed());
 }

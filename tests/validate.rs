@@ -54,5 +54,13 @@ macro_rules! cases {
 }
 
 cases! {
+    seed002_klingel = "seed002-klingel";
+    seed004_linear_critical_speed = "seed004-linear-critical-speed";
+    seed004_nonlinear_critical_speed = "seed004-nonlinear-critical-speed", ignore;
+    seed004_wear = "seed004-wear";
     seed004_bearing = "seed004-bearing";
+    seed000_friction_modifier = "seed000-friction-modifier";
+    seed000_jointless = "seed000-jointless";
+    seed001_coating = "seed001-coating";
+    seed003_radius = "seed003-radius";
 }

@@ -23,8 +23,12 @@ struct PassConnection {
     cy: f32,     // lateral damping [N s/m]
     k_yaw: f32,  // yaw stiffness [N m/rad]
     c_yaw: f32,  // yaw damping [N m s/rad]
+    lateral_friction: f32,  // Coulomb limit of the lateral friction [N]
+    yaw_friction: f32,      // Coulomb limit of the yaw friction torque [N m]
+    semi_spacing: f32,      // the units' lateral half-distance [m]
     pad0: f32,
     pad1: f32,
+    pad2: f32,
 }
 
 // One pass: the vehicle, where its track, alignment and contact table lie
@@ -75,7 +79,7 @@ struct PassJob {
     nadal_limit: f32,      // [-]
     axle_load: f32,        // static axle load [N]
     initial_shift: f32,    // lateral shift of every free body at the start [m]
-    pad2: f32,
+    settle_from: f32,      // vehicle position where the settling stretch starts [m]
     joint_spacing: f32,         // rail length [m]
     joint_vertical_depth: f32,  // [m]
     joint_vertical_length: f32, // [m]
@@ -83,7 +87,7 @@ struct PassJob {
     joint_lateral_length: f32,  // [m]
     wear_from: f32,        // a wheelset's own position from which its wear is sampled [m]
     wear_to: f32,          // ... and up to which (exclusive) [m]
-    pad5: f32,
+    settle_split: f32,     // ... and where its second half starts [m]
 }
 
 // One section of the layout with its end values (track::Layout's segments).
@@ -155,6 +159,10 @@ struct AxleTotals {
     sum_y_max: f32,     // largest |ΣY| [N]
     attack_max: f32,    // largest |ψ| [rad]
     lateral_max: f32,   // largest lateral displacement relative to the rails [m]
+    settle_first_min: f32,  // its least over the first half of the settling stretch [m]
+    settle_first_max: f32,  // ... and largest
+    settle_second_min: f32, // the same over the second half [m]
+    settle_second_max: f32,
     pad0: f32,
 }
 

@@ -6,6 +6,7 @@ mod contact;
 mod forecast;
 mod pass;
 mod profile;
+mod stability;
 mod validate;
 mod wear;
 
@@ -35,6 +36,8 @@ enum Command {
     Contact(contact::ContactCommand),
     /// One vehicle through one curve: wheel loads, forces, wear numbers, safety margins (JSON).
     Pass(pass::PassArgs),
+    /// Hunting stability on straight track: modes, linear and (--nonlinear) nonlinear critical speed (JSON).
+    Stability(stability::StabilityArgs),
     /// Wheel profile evolution on a route until reprofiling is due; rail wear per MGT.
     Wear(wear::WearArgs),
     /// Resistive torque of an axlebox bearing over speed (seed 004's tapered-roller model), CSV.
@@ -59,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Profile(cmd) => profile::run(cmd),
         Command::Contact(cmd) => contact::run(cmd),
         Command::Pass(args) => pass::run(args),
+        Command::Stability(args) => stability::run(args),
         Command::Wear(args) => wear::run(args),
         Command::Bearing(args) => bearing::run(args),
         Command::Validate(args) => validate::run(args),

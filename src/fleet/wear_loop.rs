@@ -39,7 +39,7 @@ use crate::kernels::distribute_wear::{PassWearGrids, WearBatch, WearSurfaces};
 use crate::pass::{PassParameters, PassResult, PassSetup, WearSample, WearWindow, WheelsetContact};
 use crate::profile::measure::measure;
 use crate::profile::{Profile, s1002};
-use crate::track::RandomAlignment;
+use crate::track::Alignment;
 use crate::vehicle::Vehicle;
 use crate::wear::distribute::{GRID_STEP, Heights, LateralGrid, ProfileWear, resampled, worn};
 use crate::wear::law::WearLaw;
@@ -241,7 +241,7 @@ pub struct WearLoop {
     /// The wheelsets (0-based, leading first) whose wear the loop follows.
     followed: Vec<usize>,
     /// Each section's random alignment, generated once.
-    alignments: Vec<Option<RandomAlignment>>,
+    alignments: Vec<Option<Alignment>>,
     track: Track,
     design: Profile,
     params: LoopParameters,

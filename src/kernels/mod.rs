@@ -151,6 +151,7 @@ pub fn prelude() -> String {
         ("SEED001_SWITCH_SHIFT", fr::SEED001_SWITCH_SHIFT),
         ("SEED001_SWITCH_WIDTH", fr::SEED001_SWITCH_WIDTH),
         ("UNLOADED", crate::pass::results::UNLOADED),
+        ("FRICTION_VELOCITY", crate::vehicle::FRICTION_VELOCITY),
         ("MAX_TAN_ANGLE", crate::wear::distribute::MAX_TAN_ANGLE),
         ("NO_HEIGHT", distribute_wear::records::NO_HEIGHT),
     ];

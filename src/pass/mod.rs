@@ -42,7 +42,7 @@ use crate::contact::hertz::Elastic;
 use crate::contact::table::ContactTable;
 use crate::error::{Result, check_range};
 use crate::profile;
-use crate::track::{FraClass, JointDips, Layout, RandomAlignment};
+use crate::track::{Alignment, FraClass, JointDips, Layout};
 use crate::vehicle::Vehicle;
 use crate::wear::law::WearLaw;
 use crate::wear::strips::fastsim_strips;
@@ -75,6 +75,11 @@ pub struct PassParameters {
     pub joints: Option<JointDips>,
     /// Lateral displacement of every body at the start [m] (a kick; 0 starts centred).
     pub initial_shift: f64,
+    /// Vehicle position [m] from which each wheelset's lateral excursions
+    /// are also kept apart, over the two halves of the rest of the pass
+    /// ([`PassResult::settling`]): whether a disturbance dies away or
+    /// settles on a limit cycle (hunting). `None`: not kept.
+    pub settle_from: Option<f64>,
     /// Keep a time series of every step.
     pub record_timeseries: bool,
     /// Wear law that turns each wear sample's FASTSIM field into worn mass.
@@ -136,6 +141,7 @@ impl PassParameters {
             },
             joints: None,
             initial_shift: 0.0,
+            settle_from: None,
             record_timeseries: false,
             wear_law: WearLaw::Brr,
             defer_wear: false,
@@ -164,7 +170,7 @@ pub struct PassSetup<'a> {
     /// Nominal rolling radius: the wheelsets spin at V / r0 [m].
     pub(crate) nominal_radius: f64,
     /// Random alignment of the rails, if any.
-    pub(crate) alignment: Option<RandomAlignment>,
+    pub(crate) alignment: Option<Alignment>,
 }
 
 /// The contact model of one wheelset on one track, built once and shared
@@ -219,6 +225,16 @@ impl WheelsetContact {
     /// The rolling-radius difference Δr(y) [m] at each tabulated shift y [m].
     pub fn delta_r(&self) -> &[(f64, f64)] {
         &self.delta_r
+    }
+
+    /// The contact table with its patches.
+    pub fn model(&self) -> &ContactModel {
+        &self.model
+    }
+
+    /// Rolling radius of the centred wheelset [m] (the wheels spin at V / r0).
+    pub fn nominal_radius(&self) -> f64 {
+        self.nominal_radius
     }
 }
 
@@ -302,12 +318,12 @@ impl<'a> PassSetup<'a> {
 
     /// The random alignment `with_irregularities` gives `layout` (generated
     /// once, for the many passes of one section a wear loop runs).
-    pub fn alignment_for(layout: &Layout, class: FraClass, seed: u64) -> Result<RandomAlignment> {
-        RandomAlignment::generate(class, layout.length() + 10.0, seed)
+    pub fn alignment_for(layout: &Layout, class: FraClass, seed: u64) -> Result<Alignment> {
+        Alignment::generate(class, layout.length() + 10.0, seed)
     }
 
     /// Adds the random alignment `alignment` (from [`Self::alignment_for`]).
-    pub fn with_alignment(mut self, alignment: RandomAlignment) -> Self {
+    pub fn with_alignment(mut self, alignment: Alignment) -> Self {
         self.alignment = Some(alignment);
         self
     }
@@ -369,12 +385,27 @@ impl<'a> PassSetup<'a> {
             0.01,
             "within ±10 mm",
         )?;
+        let s_last = s0 + params.speed * time_step * n_steps as f64;
+        let settle = match params.settle_from {
+            Some(from) => {
+                check_range(
+                    "settling stretch start [m]",
+                    from,
+                    s0,
+                    s_last - 1.0,
+                    "a vehicle position at least 1 m before the pass ends",
+                )?;
+                Some((from, 0.5 * (from + s_last)))
+            }
+            None => None,
+        };
         Ok(PassPlan {
             time_step,
             s0,
             n_steps,
             static_load: model.static_load,
             sprung_share: model.sprung_share,
+            settle,
         })
     }
 
@@ -392,6 +423,7 @@ impl<'a> PassSetup<'a> {
             }
         }
         let mut result = PassResult::new(v, self.layout, params, dt, self.climb_shift);
+        result.settle = plan.settle;
         let mut next_sample = s0;
         let mut wheels = vec![[None; 2]; v.wheelsets.len()];
         let len = state.len();
@@ -537,6 +569,9 @@ pub struct PassPlan {
     pub static_load: f64,
     /// Sprung mass per wheelset [kg] (for the quasi-static load transfer).
     pub sprung_share: f64,
+    /// The settling stretch's start and the start of its second half
+    /// (vehicle positions [m]), where the pass keeps them.
+    pub settle: Option<(f64, f64)>,
 }
 
 #[cfg(test)]

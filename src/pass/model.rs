@@ -58,7 +58,8 @@ impl<'s, 'a> Model<'s, 'a> {
         }
     }
 
-    /// The time step: inside RK4's stability limit for the creep damping, at most MAX_STEP.
+    /// The time step: inside RK4's stability limit for the creep damping and
+    /// the friction dampers about stick, at most MAX_STEP.
     pub(super) fn stable_step(&self) -> f64 {
         let centre = self.setup.contact.wheel(0.0, Side::Left).primary;
         let load = self.static_load;
@@ -72,8 +73,27 @@ impl<'s, 'a> Model<'s, 'a> {
             .iter()
             .map(|&i| self.setup.vehicle.bodies[i].mass)
             .fold(f64::INFINITY, f64::min);
-        let rate = 2.0 * f22 / (m * self.params.speed);
-        (STEP_FACTOR / rate).min(MAX_STEP)
+        let creep = 2.0 * f22 / (m * self.params.speed);
+        // A friction element about stick is a damper of F_c / v0 between its two bodies.
+        let v = self.setup.vehicle;
+        let friction = v
+            .connections
+            .iter()
+            .filter(|c| c.lateral_friction > 0.0 || c.yaw_friction > 0.0)
+            .map(|c| {
+                let (cy, c_yaw) = c.linear_damping();
+                let inverse = |f: fn(&crate::vehicle::Body) -> f64| {
+                    [c.parent, c.child]
+                        .iter()
+                        .filter(|&&i| !v.bodies[i].guided)
+                        .map(|&i| 1.0 / f(&v.bodies[i]))
+                        .sum::<f64>()
+                };
+                (cy * inverse(|b| b.mass)).max(c_yaw * inverse(|b| b.yaw_inertia))
+            })
+            .fold(0.0, f64::max);
+        // Both damp a wheelset on its axlebox friction: their rates add.
+        (STEP_FACTOR / (creep + friction)).min(MAX_STEP)
     }
 
     /// Time derivative of the state `[y, ψ, ẏ, ψ̇]` (per body, positions then velocities);
@@ -124,8 +144,7 @@ impl<'s, 'a> Model<'s, 'a> {
             let rate_kappa = speed * mid.curvature_rate;
             let dy_rate = vel[2 * ch] - vel[2 * p] - d * vel[2 * p + 1] + 0.5 * d * d * rate_kappa;
             let dpsi_rate = vel[2 * ch + 1] - vel[2 * p + 1] + d * rate_kappa;
-            let f = -(c.ky * dy + c.cy * dy_rate);
-            let m = -(c.k_yaw * dpsi + c.c_yaw * dpsi_rate);
+            let (f, m) = c.forces(dy, dpsi, dy_rate, dpsi_rate);
             force[2 * ch] += f;
             force[2 * ch + 1] += m;
             force[2 * p] -= f;

@@ -381,6 +381,11 @@ pub struct PassResult {
     wheelset_bodies: Vec<usize>,
     wheels: Vec<[WheelStats; 2]>,
     axles: Vec<(f64, f64, f64)>,
+    /// Where the settling stretch starts and its second half starts [m], if kept.
+    pub(crate) settle: Option<(f64, f64)>,
+    /// Per wheelset: least and largest lateral displacement over the settling
+    /// stretch's first half, then its second [m].
+    settling: Vec<[f64; 4]>,
     derailment: Option<String>,
     /// FASTSIM samples of every patch, every wear interval.
     pub wear_samples: Vec<WearSample>,
@@ -438,6 +443,16 @@ impl PassResult {
             wheelset_bodies: vehicle.wheelsets.clone(),
             wheels: vec![Default::default(); n],
             axles: vec![(0.0, 0.0, 0.0); n],
+            settle: None,
+            settling: vec![
+                [
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY
+                ];
+                n
+            ],
             derailment: None,
             wear_samples: Vec::new(),
             timeseries: Vec::new(),
@@ -606,6 +621,18 @@ impl PassResult {
             axle.0 = axle.0.max(sum_y.abs());
             axle.1 = axle.1.max(psi.abs());
             axle.2 = axle.2.max(relative.abs());
+            if let Some((from, split)) = self.settle {
+                let half = if s >= split {
+                    Some(2)
+                } else {
+                    (s >= from).then_some(0)
+                };
+                if let Some(k) = half {
+                    let e = &mut self.settling[w];
+                    e[k] = e[k].min(relative);
+                    e[k + 1] = e[k + 1].max(relative);
+                }
+            }
         }
     }
 
@@ -618,6 +645,21 @@ impl PassResult {
     /// Sets wheelset `w`'s largest |ΣY| [N], |ψ| [rad] and lateral displacement [m].
     pub(crate) fn set_axle(&mut self, w: usize, extremes: (f64, f64, f64)) {
         self.axles[w] = extremes;
+    }
+
+    /// Sets wheelset `w`'s settling extremes (see [`Self::settling`]), as a backend computed them.
+    pub(crate) fn set_settling(&mut self, w: usize, extremes: [f64; 4]) {
+        self.settling[w] = extremes;
+    }
+
+    /// Half the peak-to-peak lateral displacement [m] of wheelset `w` over
+    /// the first and the second half of the settling stretch
+    /// (`PassParameters::settle_from`); `None` where the pass kept none or
+    /// ended (derailed) before the second half.
+    pub fn settling(&self, w: usize) -> Option<(f64, f64)> {
+        let e = self.settling.get(w)?;
+        self.settle?;
+        (e[3] >= e[2]).then(|| (0.5 * (e[1] - e[0]).max(0.0), 0.5 * (e[3] - e[2])))
     }
 
     /// Marks the pass derailed (the first reason is kept).

@@ -260,11 +260,13 @@ impl FraClass {
 /// EN 13848 D1 and D2 bands (3–70 m) and the short waves down to 1 m.
 pub const RANDOM_WAVELENGTHS: (f64, f64) = (1.0, 70.0);
 
-/// A seeded random alignment of both rails: a sum of cosines with random
-/// phases whose amplitudes follow the FRA spectrum, tabulated every 0.25 m
-/// and interpolated (cubic Hermite) so that the lateral rate is continuous.
+/// A lateral alignment of both rails, tabulated and interpolated (cubic
+/// Hermite) so that the lateral rate is continuous: a seeded random one
+/// ([`Alignment::generate`]: a sum of cosines with random phases whose
+/// amplitudes follow the FRA spectrum, every 0.25 m), or one sine wave on
+/// straight track ([`Alignment::single_wave`], a stability run's kick).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RandomAlignment {
+pub struct Alignment {
     step: f64,
     values: Vec<f64>,
 }
@@ -275,7 +277,7 @@ const HARMONICS: usize = 960;
 /// Grid of the tabulated alignment [m].
 const GRID: f64 = 0.25;
 
-impl RandomAlignment {
+impl Alignment {
     /// Alignment over `length` [m] for `class`, reproducible for a `seed`.
     pub fn generate(class: FraClass, length: f64, seed: u64) -> Result<Self> {
         use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -307,6 +309,42 @@ impl RandomAlignment {
             })
             .collect();
         Ok(Self { step: GRID, values })
+    }
+
+    /// One full sine wave `amplitude · sin(2π (s − start) / wavelength)` of
+    /// both rails from `start` [m], aligned track elsewhere, over `length`
+    /// [m], tabulated at a twentieth of the wavelength: seed 004's kinematic
+    /// excitation (a 1 m wave of 1–7 mm after 30 m).
+    pub fn single_wave(start: f64, wavelength: f64, amplitude: f64, length: f64) -> Result<Self> {
+        check_range("wave start [m]", start, 0.0, 1e5, "0 to 100 km")?;
+        check_range("wavelength [m]", wavelength, 0.1, 100.0, "0.1 to 100 m")?;
+        check_range(
+            "wave amplitude [m]",
+            amplitude,
+            -0.02,
+            0.02,
+            "within ±20 mm",
+        )?;
+        check_range(
+            "irregularity length [m]",
+            length,
+            start + wavelength,
+            1e5,
+            "beyond the wave's end, at most 100 km",
+        )?;
+        let step = wavelength / 20.0;
+        let n = (length / step).ceil() as usize + 2;
+        let values = (0..n)
+            .map(|i| {
+                let x = (i as f64 * step - start) / wavelength;
+                if (0.0..=1.0).contains(&x) {
+                    amplitude * (std::f64::consts::TAU * x).sin()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        Ok(Self { step, values })
     }
 
     /// Lateral displacement of both rails [m] and its slope along the track [-] at `s` [m].
@@ -357,7 +395,7 @@ mod random_tests {
     #[test]
     fn variance_matches_the_psd() {
         let class = FraClass::from_name("medium").unwrap();
-        let track = RandomAlignment::generate(class, 20_000.0, 1).unwrap();
+        let track = Alignment::generate(class, 20_000.0, 1).unwrap();
         let expected = class.alignment_variance(1.0, 70.0).sqrt();
         assert!(
             (expected * 1e3 - 4.2).abs() < 0.05,
@@ -371,11 +409,11 @@ mod random_tests {
             expected
         );
         assert_eq!(
-            RandomAlignment::generate(class, 100.0, 1).unwrap().at(37.3),
-            RandomAlignment::generate(class, 100.0, 1).unwrap().at(37.3)
+            Alignment::generate(class, 100.0, 1).unwrap().at(37.3),
+            Alignment::generate(class, 100.0, 1).unwrap().at(37.3)
         );
         assert_ne!(
-            RandomAlignment::generate(class, 100.0, 2).unwrap().at(37.3),
+            Alignment::generate(class, 100.0, 2).unwrap().at(37.3),
             track.at(37.3)
         );
         assert_eq!(FraClass::from_name("fra6"), Some(FraClass(6)));
@@ -385,7 +423,7 @@ mod random_tests {
     /// The interpolated slope is the derivative of the interpolated value.
     #[test]
     fn slope_is_the_derivative() {
-        let t = RandomAlignment::generate(FraClass(4), 50.0, 3).unwrap();
+        let t = Alignment::generate(FraClass(4), 50.0, 3).unwrap();
         for s in [1.1, 7.77, 20.0, 33.3] {
             let h = 1e-5;
             let numeric = (t.at(s + h).0 - t.at(s - h).0) / (2.0 * h);

@@ -324,6 +324,16 @@ impl Layout {
         Self::from_sections(&format!("R{radius} m curve"), &sections, CANT_BASE, "curve")
     }
 
+    /// Straight track of `length` [m] (stability runs).
+    pub fn straight(length: f64) -> Result<Self> {
+        Self::from_sections(
+            &format!("straight {length} m"),
+            &[SectionSpec::Straight { length_m: length }],
+            CANT_BASE,
+            "straight",
+        )
+    }
+
     /// The layout's name.
     pub fn name(&self) -> &str {
         &self.name

@@ -5,5 +5,5 @@
 pub mod irregularity;
 pub mod layout;
 
-pub use irregularity::{FraClass, JointDips, RandomAlignment};
+pub use irregularity::{Alignment, FraClass, JointDips};
 pub use layout::{Direction, Layout, SectionSpec, TrackPoint};

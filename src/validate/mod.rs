@@ -8,6 +8,8 @@
 //! if it starts to pass (so the mark and the README's reason are revisited).
 
 mod bearing;
+mod curving;
+mod stability;
 
 use crate::error::Result;
 use crate::export::{ColumnSpec, ColumnType, Table, TableSchema, Value};
@@ -164,11 +166,53 @@ pub struct Case {
 }
 
 /// Every case, in the README's order.
-pub const CASES: &[Case] = &[Case {
-    name: "seed004-bearing",
-    heavy: false,
-    run: bearing::seed004,
-}];
+pub const CASES: &[Case] = &[
+    Case {
+        name: "seed002-klingel",
+        heavy: false,
+        run: stability::seed002_klingel,
+    },
+    Case {
+        name: "seed004-linear-critical-speed",
+        heavy: false,
+        run: stability::seed004_linear,
+    },
+    Case {
+        name: "seed004-nonlinear-critical-speed",
+        heavy: true,
+        run: stability::seed004_nonlinear,
+    },
+    Case {
+        name: "seed004-wear",
+        heavy: false,
+        run: curving::seed004_wear,
+    },
+    Case {
+        name: "seed004-bearing",
+        heavy: false,
+        run: bearing::seed004,
+    },
+    Case {
+        name: "seed000-friction-modifier",
+        heavy: false,
+        run: curving::seed000_friction_modifier,
+    },
+    Case {
+        name: "seed000-jointless",
+        heavy: false,
+        run: curving::seed000_jointless,
+    },
+    Case {
+        name: "seed001-coating",
+        heavy: false,
+        run: curving::seed001_coating,
+    },
+    Case {
+        name: "seed003-radius",
+        heavy: false,
+        run: curving::seed003_radius,
+    },
+];
 
 /// The case of a name.
 pub fn case(name: &str) -> Option<&'static Case> {

@@ -112,6 +112,12 @@ struct SuspensionSpec {
     cx_ns_per_m: f64,
     #[serde(default)]
     cy_ns_per_m: f64,
+    /// Coulomb limit of a unit's longitudinal friction [N] (friction dampers: Lenoir links, side blocks).
+    #[serde(default)]
+    fx_friction_n: f64,
+    /// Coulomb limit of a unit's lateral friction [N].
+    #[serde(default)]
+    fy_friction_n: f64,
     semi_spacing_m: f64,
 }
 
@@ -145,6 +151,41 @@ pub struct Connection {
     pub k_yaw: f64,
     /// Yaw damping from the units' longitudinal dampers, 2·cx·b² [N m s/rad].
     pub c_yaw: f64,
+    /// Coulomb limit of both units' lateral friction, 2·fy [N].
+    pub lateral_friction: f64,
+    /// Coulomb limit of the yaw friction torque of the units' longitudinal friction, 2·fx·b [N m].
+    pub yaw_friction: f64,
+    /// The units' lateral half-distance b [m] (a yaw rate ψ̇ slides them at b·ψ̇).
+    pub semi_spacing: f64,
+}
+
+/// Sliding velocity of the friction elements' regularisation [m/s]: Coulomb
+/// friction `F = F_c tanh(v / v0)` acts below v0 as a viscous damper of
+/// F_c / v0 (near-stick) and above 2.65 v0 within 1 % of F_c. 10 mm/s is
+/// a tenth of the axleboxes' sliding speed in a 5 mm, 3 Hz hunting cycle,
+/// and keeps the damper's rate inside RK4's step (see `pass::model`).
+pub const FRICTION_VELOCITY: f64 = 0.01;
+
+impl Connection {
+    /// The lateral force and yaw moment [N, N m] of the stage at relative
+    /// displacement `dy`, `dpsi` [m, rad] and their rates [m/s, rad/s]:
+    /// springs, dampers and regularised Coulomb friction.
+    pub fn forces(&self, dy: f64, dpsi: f64, dy_rate: f64, dpsi_rate: f64) -> (f64, f64) {
+        let f = -(self.ky * dy + self.cy * dy_rate)
+            - self.lateral_friction * (dy_rate / FRICTION_VELOCITY).tanh();
+        let m = -(self.k_yaw * dpsi + self.c_yaw * dpsi_rate)
+            - self.yaw_friction * (self.semi_spacing * dpsi_rate / FRICTION_VELOCITY).tanh();
+        (f, m)
+    }
+
+    /// Lateral and yaw damping [N s/m, N m s/rad] of the stage about rest,
+    /// its friction's regularisation included (the linearised model's).
+    pub fn linear_damping(&self) -> (f64, f64) {
+        (
+            self.cy + self.lateral_friction / FRICTION_VELOCITY,
+            self.c_yaw + self.yaw_friction * self.semi_spacing / FRICTION_VELOCITY,
+        )
+    }
 }
 
 /// A vehicle ready for a pass.
@@ -252,6 +293,20 @@ impl SuspensionSpec {
             0.0,
             1e8,
         )?;
+        positive(
+            file,
+            &format!("{stage}.fx_friction_n"),
+            self.fx_friction_n,
+            0.0,
+            1e6,
+        )?;
+        positive(
+            file,
+            &format!("{stage}.fy_friction_n"),
+            self.fy_friction_n,
+            0.0,
+            1e6,
+        )?;
         let b = positive(
             file,
             &format!("{stage}.semi_spacing_m"),
@@ -266,6 +321,9 @@ impl SuspensionSpec {
             cy: 2.0 * self.cy_ns_per_m,
             k_yaw: 2.0 * self.kx_n_per_m * b * b,
             c_yaw: 2.0 * self.cx_ns_per_m * b * b,
+            lateral_friction: 2.0 * self.fy_friction_n,
+            yaw_friction: 2.0 * self.fx_friction_n * b,
+            semi_spacing: b,
         })
     }
 }

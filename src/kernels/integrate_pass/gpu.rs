@@ -213,6 +213,9 @@ fn job(
             cy: con.cy as f32,
             k_yaw: con.k_yaw as f32,
             c_yaw: con.c_yaw as f32,
+            lateral_friction: con.lateral_friction as f32,
+            yaw_friction: con.yaw_friction as f32,
+            semi_spacing: con.semi_spacing as f32,
             ..Default::default()
         };
     }
@@ -272,6 +275,8 @@ fn job(
         nadal_limit: nadal_limit as f32,
         axle_load: (2.0 * v.static_wheel_load()) as f32,
         initial_shift: params.initial_shift as f32,
+        settle_from: plan.settle.map_or(f32::MAX, |s| s.0 as f32),
+        settle_split: plan.settle.map_or(f32::MAX, |s| s.1 as f32),
         joint_spacing: joint(|j| j.spacing),
         joint_vertical_depth: joint(|j| j.vertical_depth),
         joint_vertical_length: joint(|j| j.vertical_length),
@@ -319,6 +324,10 @@ fn start(setup: &PassSetup, params: &PassParameters) -> PassProgress {
     }
     for w in &mut p.wheels {
         w.q_min = f32::MAX;
+    }
+    for a in &mut p.axles {
+        (a.settle_first_min, a.settle_second_min) = (f32::MAX, f32::MAX);
+        (a.settle_first_max, a.settle_second_max) = (f32::MIN, f32::MIN);
     }
     p
 }
@@ -397,6 +406,7 @@ fn result(
 ) -> Result<PassResult> {
     let v = setup.vehicle;
     let mut r = PassResult::new(v, setup.layout, params, plan.time_step, setup.climb_shift);
+    r.settle = plan.settle;
     for w in 0..v.wheelsets.len() {
         for k in 0..2 {
             r.set_wheel(w, k, wheel_stats(&totals.wheels[2 * w + k]));
@@ -409,6 +419,15 @@ fn result(
                 a.attack_max.into(),
                 a.lateral_max.into(),
             ),
+        );
+        r.set_settling(
+            w,
+            [
+                a.settle_first_min.into(),
+                a.settle_first_max.into(),
+                a.settle_second_min.into(),
+                a.settle_second_max.into(),
+            ],
         );
     }
     let (w, s) = (totals.derail_wheelset as usize, f64::from(totals.derail_s));
@@ -554,7 +573,8 @@ fn dispatch(
             Binding::Input(bytemuck::cast_slice(&inputs.alignment)),
             Binding::Input(bytemuck::cast_slice(&inputs.rows)),
             Binding::State(bytemuck::cast_slice(&starts)),
-            Binding::Output(wear_offset * size_of::<WearRecord>()),
+            // One record at least, as every binding: a batch of stability runs takes no wear samples.
+            Binding::Output(wear_offset.max(1) * size_of::<WearRecord>()),
             Binding::Scratch(window_offset * size_of::<f32>()),
         ],
         n,

@@ -57,10 +57,18 @@ pub struct PassConnection {
     pub k_yaw: f32,
     /// Yaw damping [N m s/rad].
     pub c_yaw: f32,
-    /// Padding to 32 bytes.
+    /// Coulomb limit of the lateral friction [N].
+    pub lateral_friction: f32,
+    /// Coulomb limit of the yaw friction torque [N m].
+    pub yaw_friction: f32,
+    /// The units' lateral half-distance [m].
+    pub semi_spacing: f32,
+    /// Padding to 48 bytes.
     pub pad0: f32,
     /// Padding.
     pub pad1: f32,
+    /// Padding.
+    pub pad2: f32,
 }
 
 /// One pass (WGSL `PassJob`): the vehicle, where its track, alignment and
@@ -158,8 +166,8 @@ pub struct PassJob {
     pub axle_load: f32,
     /// Lateral shift of every free body at the start [m].
     pub initial_shift: f32,
-    /// Padding.
-    pub pad2: f32,
+    /// Vehicle position where the settling stretch starts [m] (`pass::PassParameters::settle_from`).
+    pub settle_from: f32,
     /// Rail length between joints [m].
     pub joint_spacing: f32,
     /// Vertical dip depth [m].
@@ -174,8 +182,8 @@ pub struct PassJob {
     pub wear_from: f32,
     /// ... and up to which (exclusive) [m].
     pub wear_to: f32,
-    /// Padding.
-    pub pad5: f32,
+    /// Vehicle position where the settling stretch's second half starts [m].
+    pub settle_split: f32,
 }
 
 /// One section of a layout with its end values (WGSL `TrackSegment`).
@@ -307,7 +315,15 @@ pub struct AxleTotals {
     pub attack_max: f32,
     /// Largest lateral displacement relative to the rails [m].
     pub lateral_max: f32,
-    /// Padding.
+    /// Least lateral displacement over the first half of the settling stretch [m].
+    pub settle_first_min: f32,
+    /// ... and largest [m].
+    pub settle_first_max: f32,
+    /// The same over the second half [m].
+    pub settle_second_min: f32,
+    /// ... and largest [m].
+    pub settle_second_max: f32,
+    /// Padding to 32 bytes.
     pub pad0: f32,
 }
 
