@@ -473,11 +473,19 @@ transition_m = 20
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<&str> = text.lines().collect();
     assert!(rows[0].starts_with("step,distance_km,gross_mtkm,passes,max_depth_mm,left_sd_mm"));
+    assert!(rows[0].ends_with(",equivalent_conicity,critical_speed_kmh"));
     assert!(rows.len() >= 2);
-    let last: Vec<f64> = rows[rows.len() - 1]
-        .split(',')
+    // The wagon is stable up to 540 km/h on its wheels: its critical speed is empty.
+    let fields: Vec<&str> = rows[rows.len() - 1].split(',').collect();
+    assert_eq!(fields.last(), Some(&""), "{fields:?}");
+    let last: Vec<f64> = fields[..fields.len() - 1]
+        .iter()
         .map(|v| v.parse().unwrap())
         .collect();
+    assert!(
+        last[last.len() - 1] > 0.05 && last[last.len() - 1] < 0.5,
+        "conicity {last:?}"
+    );
     assert!((last[1] - 0.05).abs() < 1e-9, "{last:?}");
     let step = last[0] as usize;
     let worn = dir.join(format!("step_{step:04}_right.csv"));

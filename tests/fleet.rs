@@ -659,3 +659,67 @@ fn readme_has_the_schema() {
         assert!(readme.contains(line), "README lacks: {line}");
     }
 }
+
+/// The forecast with the critical-speed criterion (`critical_speed_factor`
+/// in the limits file): a light-rail car on the built-in `metro` route
+/// (line speed 50 km/h) is due when its worn treads' linear critical speed
+/// falls below 1.2 × 50 km/h, before any gauge limit; the plan names that
+/// criterion, and the exports carry its code and each step's critical speed.
+#[test]
+fn critical_speed_criterion_in_the_plan() {
+    let dir = scratch("critical");
+    std::fs::write(dir.join("limits.toml"), "critical_speed_factor = 1.2\n").unwrap();
+    std::fs::write(
+        dir.join("wheelsets.csv"),
+        "wheelset_id,vehicle_id,vehicle_type,axle_position,route,annual_km,diameter_mm,km_since_reprofiling,sd_mm,sh_mm,qr_mm\n\
+         L1,LRV1,lrv,1,metro,60000,860,0,,,\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("fleet.toml"),
+        r#"name = "critical-speed test"
+start_date = "2027-01-01"
+horizon_years = 1
+limits = "limits.toml"
+wheelsets = "wheelsets.csv"
+[vehicle_types]
+lrv = "light-rail-motor-car"
+[routes.metro]
+route = "metro"
+"#,
+    )
+    .unwrap();
+    let fleet = Fleet::from_file(&dir.join("fleet.toml")).unwrap();
+    assert_eq!(fleet.limits.critical_speed_factor, Some(1.2));
+    let f = forecast(&fleet, &ForecastParameters::default(), &CpuBackend, |_| {}).unwrap();
+    let first = f.wheelsets[0]
+        .events
+        .first()
+        .expect("an event in the horizon");
+    assert_eq!(
+        first.limit,
+        railwear::fleet::limits::Limit::CriticalSpeed,
+        "{}",
+        first.criterion
+    );
+    assert!(
+        first.criterion.contains("critical speed"),
+        "{}",
+        first.criterion
+    );
+    let tables = railwear::export::forecast::tables(&fleet, &f);
+    let plan = tables.iter().find(|t| t.schema.name == "plan").unwrap();
+    let codes = plan.columns.iter().find_map(|c| match c {
+        Values::Text(v) if v.iter().flatten().any(|s| s == "critical_speed") => Some(()),
+        _ => None,
+    });
+    assert!(codes.is_some(), "no critical_speed code in the plan");
+    let evolution = tables
+        .iter()
+        .find(|t| t.schema.name == "evolution")
+        .unwrap();
+    let Some(Values::Float(v)) = evolution.column("critical_speed_kmh") else {
+        panic!("no critical_speed_kmh column")
+    };
+    assert!(v.iter().flatten().all(|&x| x > 0.0 && x < 540.0) && v.iter().flatten().count() > 5);
+}

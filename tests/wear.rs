@@ -410,3 +410,70 @@ fn wear_loop_is_deterministic_across_threads() {
     assert!(one.steps.len() >= 3, "{} steps", one.steps.len());
     assert_eq!(one, three);
 }
+
+/// Critical speed as a maintenance limit: the light-rail motor car on the
+/// `metro` route (line speed 50 km/h) wears its treads hollow, so its
+/// wheels' equivalent conicity rises and its linear critical speed falls
+/// step by step (stability: it falls as conicity rises); with the limit
+/// "critical speed below 1.2 × line speed" the loop stops there, where the
+/// records' critical speed crosses 60 km/h, before any gauge limit.
+#[test]
+fn critical_speed_limit_fires_before_the_gauges() {
+    let v = Vehicle::built_in("light-rail-motor-car").unwrap();
+    let route = Route::load("metro").unwrap();
+    let limits = Limits {
+        critical_speed_factor: Some(1.2),
+        ..Limits::default()
+    };
+    let evo = WearLoop::new(
+        &v,
+        &route,
+        track(),
+        LoopParameters {
+            limits: limits.clone(),
+            ..LoopParameters::default()
+        },
+    )
+    .unwrap()
+    .run(|_, _| Ok(()))
+    .unwrap();
+    let f = evo.forecast.as_ref().expect("a limit is reached");
+    assert_eq!(f.limit, Limit::CriticalSpeed, "{}", f.description);
+    let line = evo.steps[0].line_speed;
+    assert!((line - 50.0 / 3.6).abs() < 1e-9, "{line}");
+    let speeds: Vec<(f64, f64, f64)> = evo
+        .steps
+        .iter()
+        .map(|r| (r.distance, r.conicity.unwrap(), r.critical_speed.unwrap()))
+        .collect();
+    // Rising conicity, falling critical speed (both over the run, and each
+    // step within 3 % where the conicity rose).
+    let (first, last) = (speeds[0], *speeds.last().unwrap());
+    assert!(
+        last.1 > 2.0 * first.1 && last.2 < 0.7 * first.2,
+        "{first:?} → {last:?}"
+    );
+    for w in speeds.windows(2) {
+        if w[1].1 > w[0].1 {
+            assert!(w[1].2 < 1.03 * w[0].2, "{:?} → {:?}", w[0], w[1]);
+        }
+    }
+    // The crossing lies between the last record above 60 km/h and the first below.
+    let required = 1.2 * line;
+    let after = speeds.iter().position(|s| s.2 <= required).unwrap();
+    assert!(after > 0);
+    assert!(
+        f.distance >= speeds[after - 1].0 && f.distance <= speeds[after].0,
+        "{} km not between {:?} and {:?}",
+        f.distance / 1e3,
+        speeds[after - 1],
+        speeds[after]
+    );
+    // No gauge limit crossed by then.
+    let end = evo.steps.last().unwrap();
+    for w in &end.wheels {
+        assert!(
+            w.sd > limits.sd_min_at(w.diameter) && w.qr > limits.qr_min && w.sh < limits.sh_max
+        );
+    }
+}

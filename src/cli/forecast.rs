@@ -39,6 +39,10 @@ pub struct ForecastArgs {
     /// (the default) solves every sample.
     #[arg(long, default_value_t = 0.0)]
     fastsim_reuse: f64,
+    /// Reprofile, too, when a wheelset's linear critical speed falls below
+    /// its route's line speed times this factor (e.g. 1.1); overrides the fleet's limits file [-].
+    #[arg(long)]
+    critical_speed_factor: Option<f64>,
     /// No progress and no summary; errors only.
     #[arg(long)]
     quiet: bool,
@@ -112,7 +116,14 @@ pub fn run_forecast(
 pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     // Everything is read and checked before anything is written.
-    let fleet = load_fleet(args.fleet.as_ref())?;
+    let mut fleet = load_fleet(args.fleet.as_ref())?;
+    if let Some(f) = args.critical_speed_factor {
+        anyhow::ensure!(
+            (0.5..=3.0).contains(&f),
+            "--critical-speed-factor {f}: expected 0.5 to 3 (the line speed's multiple)"
+        );
+        fleet.limits.critical_speed_factor = Some(f);
+    }
     anyhow::ensure!(
         args.max_step_mm > 0.0 && args.max_step_mm <= 2.0,
         "--max-step-mm must be more than 0 and at most 2 (got {})",

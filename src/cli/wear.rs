@@ -53,6 +53,10 @@ pub struct WearArgs {
     /// Limits file (TOML) overriding EN 15313's defaults.
     #[arg(long)]
     limits: Option<PathBuf>,
+    /// Reprofile, too, when the linear critical speed falls below the
+    /// route's line speed times this factor (e.g. 1.1) [-].
+    #[arg(long)]
+    critical_speed_factor: Option<f64>,
     #[command(flatten)]
     rails: RailArgs,
     /// Evolution CSV, one row per step, written as the steps finish.
@@ -86,7 +90,8 @@ enum LawName {
 
 const CSV_HEADER: &str = "step,distance_km,gross_mtkm,passes,max_depth_mm,\
 left_sd_mm,left_sh_mm,left_qr_mm,left_diameter_mm,left_flange_depth_mm,left_hollow_depth_mm,\
-right_sd_mm,right_sh_mm,right_qr_mm,right_diameter_mm,right_flange_depth_mm,right_hollow_depth_mm\n";
+right_sd_mm,right_sh_mm,right_qr_mm,right_diameter_mm,right_flange_depth_mm,right_hollow_depth_mm,\
+equivalent_conicity,critical_speed_kmh\n";
 
 fn csv_row(r: &StepRecord) -> String {
     let mut row = format!(
@@ -108,6 +113,16 @@ fn csv_row(r: &StepRecord) -> String {
             w.hollow_depth * 1e3
         );
     }
+    // Empty where unknown (and the critical speed where stable up to 540 km/h).
+    let known = |v: Option<f64>, scale: f64| {
+        v.filter(|v| v.is_finite())
+            .map_or(String::new(), |v| format!("{:.4}", v * scale))
+    };
+    row += &format!(
+        ",{},{}",
+        known(r.conicity, 1.0),
+        known(r.critical_speed, 3.6)
+    );
     row + "\n"
 }
 
@@ -115,10 +130,17 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     let vehicle = args.vehicle.load()?;
     let route = Route::load(&args.route)?;
     let track = args.rails.track()?;
-    let limits = match &args.limits {
+    let mut limits = match &args.limits {
         Some(f) => Limits::from_file(f)?,
         None => Limits::default(),
     };
+    if let Some(f) = args.critical_speed_factor {
+        anyhow::ensure!(
+            (0.5..=3.0).contains(&f),
+            "--critical-speed-factor {f}: expected 0.5 to 3 (the line speed's multiple)"
+        );
+        limits.critical_speed_factor = Some(f);
+    }
     let law_name = match args.law {
         LawName::Usfd => "usfd",
         LawName::Brr => "brr",

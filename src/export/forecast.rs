@@ -297,6 +297,12 @@ pub static EVOLUTION: TableSchema = TableSchema {
             "EN 15302 equivalent conicity at 3 mm amplitude on 60E1 1:40, 1435 mm",
         ),
         col(
+            "critical_speed_kmh",
+            Float,
+            true,
+            "linear critical speed on these wheels, the least over the load states (empty: stable to 540 km/h or unknown)",
+        ),
+        col(
             "cut_mm",
             Float,
             false,
@@ -403,6 +409,7 @@ pub fn limit_code(l: Limit) -> &'static str {
         Limit::SdMax => "sd_max",
         Limit::ShMax => "sh_max",
         Limit::QrMin => "qr_min",
+        Limit::CriticalSpeed => "critical_speed",
     }
 }
 
@@ -502,6 +509,7 @@ pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
                 ]);
             }
             row.push(r.conicity.into());
+            row.push(r.critical_speed.map(|v| v * 3.6).into());
             row.push((r.cut[0].max(r.cut[1]) * 1e3).into());
             evolution.push(row);
         }

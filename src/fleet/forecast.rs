@@ -492,12 +492,17 @@ fn export_points(t: &Trajectory) -> ProfilePair {
     })
 }
 
-/// Each wheel's limit margins at a step [m], left then right.
+/// Each wheel's gauge-limit margins at a step [m], left then right (the
+/// progress shown; the critical speed's is left out: it need not fall steadily).
 fn margins(r: &StepRecord, wl: &WearLoop) -> Vec<f64> {
     let l = &wl.params().limits;
     r.wheels
         .iter()
-        .flat_map(|w| l.margins(w.sd, w.sh, w.qr, w.diameter).map(|m| m.1))
+        .flat_map(|w| {
+            l.margins(w.sd, w.sh, w.qr, w.diameter, None, r.line_speed)
+                .map(|m| m.1)
+        })
+        .filter(|m| m.is_finite())
         .collect()
 }
 

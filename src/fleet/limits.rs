@@ -25,6 +25,10 @@ pub struct Limits {
     pub qr_min: f64,
     /// Wear allowance of the diameter: the scrap diameter is the new one less this [m].
     pub diameter_allowance: f64,
+    /// Reprofile, too, when the wheelset's linear critical speed (its worn
+    /// wheels' conicity at 3 mm, `crate::stability`) falls below the
+    /// route's line speed times this factor [-]; `None`: no such limit.
+    pub critical_speed_factor: Option<f64>,
 }
 
 impl Default for Limits {
@@ -39,6 +43,7 @@ impl Default for Limits {
             sh_max: 0.036,
             qr_min: 0.0065,
             diameter_allowance: 0.080,
+            critical_speed_factor: None,
         }
     }
 }
@@ -56,6 +61,8 @@ struct LimitsFile {
     qr_min_mm: Option<f64>,
     #[serde(default)]
     diameter_allowance_mm: Option<f64>,
+    #[serde(default)]
+    critical_speed_factor: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -76,11 +83,14 @@ pub enum Limit {
     ShMax,
     /// Flange face too steep.
     QrMin,
+    /// Linear critical speed below the line speed times the factor (worn treads hunt).
+    CriticalSpeed,
 }
 
 impl Limits {
     /// Reads overrides from a TOML file (`sd_min = [{ diameter_from_mm, sd_mm }, …]`,
-    /// `sd_max_mm`, `sh_max_mm`, `qr_min_mm`, `diameter_allowance_mm`);
+    /// `sd_max_mm`, `sh_max_mm`, `qr_min_mm`, `diameter_allowance_mm`,
+    /// `critical_speed_factor`);
     /// what the file leaves out keeps the default.
     pub fn from_toml(text: &str, file: &str) -> Result<Self> {
         let bad = |field: &str, message: String| Error::Input {
@@ -143,6 +153,16 @@ impl Limits {
                 1.0,
                 300.0,
             )?,
+            critical_speed_factor: match f.critical_speed_factor {
+                None => None,
+                Some(v) if (0.5..=3.0).contains(&v) => Some(v),
+                Some(v) => {
+                    return Err(bad(
+                        "critical_speed_factor",
+                        format!("{v}; expected 0.5 to 3 (the line speed's multiple)"),
+                    ));
+                }
+            },
         })
     }
 
@@ -161,14 +181,29 @@ impl Limits {
             .map_or(0.022, |r| r.1)
     }
 
-    /// How far each limit still is, positive while it holds [m]: for Sd
-    /// (min and max), Sh and qR at diameter `d` [m].
-    pub fn margins(&self, sd: f64, sh: f64, qr: f64, d: f64) -> [(Limit, f64); 4] {
+    /// How far each limit still is, positive while it holds: for Sd (min
+    /// and max), Sh and qR at diameter `d` [m], and the linear critical
+    /// speed `critical` above the line speed `line` times the factor [m/s]
+    /// (infinite where the limit is off, the speed unknown or infinite: stable).
+    pub fn margins(
+        &self,
+        sd: f64,
+        sh: f64,
+        qr: f64,
+        d: f64,
+        critical: Option<f64>,
+        line: f64,
+    ) -> [(Limit, f64); 5] {
+        let speed = match (self.critical_speed_factor, critical) {
+            (Some(f), Some(v)) => v - f * line,
+            _ => f64::INFINITY,
+        };
         [
             (Limit::SdMin, sd - self.sd_min_at(d)),
             (Limit::SdMax, self.sd_max - sd),
             (Limit::ShMax, self.sh_max - sh),
             (Limit::QrMin, qr - self.qr_min),
+            (Limit::CriticalSpeed, speed),
         ]
     }
 }
@@ -181,6 +216,10 @@ impl Limit {
             Limit::SdMax => format!("Sd > {:.1} mm", limits.sd_max * 1e3),
             Limit::ShMax => format!("Sh > {:.1} mm", limits.sh_max * 1e3),
             Limit::QrMin => format!("qR < {:.1} mm", limits.qr_min * 1e3),
+            Limit::CriticalSpeed => format!(
+                "linear critical speed < {:.2} × line speed",
+                limits.critical_speed_factor.unwrap_or(1.0)
+            ),
         }
     }
 }
@@ -221,8 +260,12 @@ pub fn reprofilings_left(cut: f64, allowance: f64) -> u32 {
 }
 
 /// Where along `x` the linear interpolation of `f` crosses zero between
-/// `(x0, f0)` (f0 > 0) and `(x1, f1)` (f1 ≤ 0).
+/// `(x0, f0)` (f0 > 0) and `(x1, f1)` (f1 ≤ 0); at `x1` where `f0` is
+/// infinite (a margin unknown or unbounded there).
 pub fn crossing(x0: f64, f0: f64, x1: f64, f1: f64) -> f64 {
+    if f0.is_infinite() {
+        return x1;
+    }
     if f0 <= 0.0 || f0 == f1 {
         return x0;
     }

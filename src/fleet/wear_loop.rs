@@ -39,6 +39,7 @@ use crate::kernels::distribute_wear::{PassWearGrids, WearBatch, WearSurfaces};
 use crate::pass::{PassParameters, PassResult, PassSetup, WearSample, WearWindow, WheelsetContact};
 use crate::profile::measure::measure;
 use crate::profile::{Profile, s1002};
+use crate::stability::{LinearContact, LinearVehicle};
 use crate::track::Alignment;
 use crate::vehicle::Vehicle;
 use crate::wear::distribute::{GRID_STEP, Heights, LateralGrid, ProfileWear, resampled, worn};
@@ -56,6 +57,8 @@ const FLANGE_FROM: f64 = -0.020;
 const GAUGE_FACE_SLOPE: f64 = 1.0;
 /// Amplitude of the equivalent conicity recorded after each step [m] (EN 15302's 3 mm).
 pub const CONICITY_AMPLITUDE: f64 = 3e-3;
+/// Highest speed the linear critical speed is sought to [m/s].
+const CRITICAL_SPEED_RANGE: f64 = 150.0;
 
 /// How a wear loop runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -154,6 +157,13 @@ pub struct StepRecord {
     /// amplitude (EN 15302) [-]; `None` until its contact table is built
     /// (the next step's) or where Δr does not centre the wheelset.
     pub conicity: Option<f64>,
+    /// Linear critical speed of the vehicle on these wheels (conicity and
+    /// contact angles at 3 mm, `crate::stability`), the least over the
+    /// route's load states [m/s]; infinite where stable up to 150 m/s,
+    /// `None` as the conicity.
+    pub critical_speed: Option<f64>,
+    /// The route's line speed, its fastest section's [m/s].
+    pub line_speed: f64,
 }
 
 /// When and why the wheelset is due for reprofiling.
@@ -453,15 +463,53 @@ impl WearLoop {
     }
 
     /// Equivalent conicity of the wheels `profiles` on the loop's track at
-    /// 3 mm amplitude (EN 15302), from the contact model's Δr.
-    fn conicity(&self, contact: &WheelsetContact) -> Option<f64> {
+    /// 3 mm amplitude (EN 15302), from the contact model's Δr, and the
+    /// linear critical speed on them, the least over the load states
+    /// (infinite where stable up to 150 m/s) [m/s]; `None` where Δr does
+    /// not centre the wheelset.
+    fn stability(&self, contact: &WheelsetContact) -> (Option<f64>, Option<f64>) {
         let ws = KinematicWheelset {
             r0: self.vehicles[0].0.wheel_radius,
             ..KinematicWheelset::default()
         };
-        equivalent_conicity(contact.delta_r(), CONICITY_AMPLITUDE, ws)
+        let conicity = equivalent_conicity(contact.delta_r(), CONICITY_AMPLITUDE, ws)
             .ok()
-            .map(|c| c.conicity)
+            .map(|c| c.conicity);
+        let critical = conicity.and_then(|_| {
+            self.vehicles
+                .iter()
+                .map(|(v, _)| {
+                    let linear = LinearContact::from_contact(
+                        contact,
+                        v.static_wheel_load(),
+                        CONICITY_AMPLITUDE,
+                    )
+                    .ok()?;
+                    let vc = LinearVehicle::new(v, linear)
+                        .ok()?
+                        .critical_speed(1.0, CRITICAL_SPEED_RANGE, 1.0)
+                        .ok()?;
+                    Some(vc.unwrap_or(f64::INFINITY))
+                })
+                .try_fold(f64::INFINITY, |a, v| v.map(|v| a.min(v)))
+        });
+        (conicity, critical)
+    }
+
+    /// Records the conicity and critical speed of `contact` (the trajectory's
+    /// current wheels) on its last step, and the forecast if the critical
+    /// speed has crossed its limit (which ends the trajectory like any limit).
+    fn record_stability(&self, t: &mut Trajectory, contact: &WheelsetContact) {
+        let (conicity, critical) = self.stability(contact);
+        let last = t.steps.last_mut().expect("a start record");
+        last.conicity = conicity;
+        last.critical_speed = critical;
+        if t.forecast.is_none() && self.params.limits.critical_speed_factor.is_some() {
+            t.forecast = self.forecast(&t.steps, t.limit_diameter_shift);
+            if t.forecast.is_some() && self.params.until_limit {
+                t.done = true;
+            }
+        }
     }
 
     /// The (section, load state) passes of one step, in that order.
@@ -722,7 +770,18 @@ impl WearLoop {
                 reprofiling_cut(&self.design, &profiles[1]),
             ],
             conicity: None,
+            critical_speed: None,
+            line_speed: self.line_speed(),
         })
+    }
+
+    /// The route's line speed: its fastest section's [m/s].
+    fn line_speed(&self) -> f64 {
+        self.route
+            .sections
+            .iter()
+            .map(|s| s.speed)
+            .fold(0.0, f64::max)
     }
 
     /// A trajectory from the design wheels, stopping at the loop's limits and distance.
@@ -816,23 +875,33 @@ impl WearLoop {
     }
 
     /// Runs one trajectory from the design wheels on the loop's backend;
-    /// `on_step` sees each step's record and profiles as soon as they exist
-    /// (to write them out: a long run keeps what it finished).
+    /// `on_step` sees each step's record and profiles as soon as they are
+    /// complete — when the next step has built the contact model that
+    /// gives the record its conicity and critical speed — to write them
+    /// out: a long run keeps what it finished.
     pub fn run(
         &self,
         mut on_step: impl FnMut(&StepRecord, &[Profile; 2]) -> Result<()>,
     ) -> Result<Evolution> {
         let mut t = self.trajectory()?;
-        on_step(&t.steps[0], &t.profiles)?;
+        let mut pending = Some((0, t.profiles.clone()));
         while !t.done {
-            let steps = t.steps.len();
             advance(&mut [(self, &mut t)], self.backend.as_ref())?;
+            if let Some((k, profiles)) = pending.take() {
+                on_step(&t.steps[k], &profiles)?;
+                if t.steps.len() > k + 1 {
+                    pending = Some((t.steps.len() - 1, t.profiles.clone()));
+                }
+            }
             if let Some(e) = t.failure.take() {
+                if let Some((k, profiles)) = pending.take() {
+                    on_step(&t.steps[k], &profiles)?;
+                }
                 return Err(e);
             }
-            if t.steps.len() > steps {
-                on_step(t.steps.last().expect("a step was taken"), &t.profiles)?;
-            }
+        }
+        if let Some((k, profiles)) = pending {
+            on_step(&t.steps[k], &profiles)?;
         }
         Ok(self.evolution(t))
     }
@@ -990,7 +1059,14 @@ fn crossing_after(
 ) -> Option<Crossing> {
     let margins = |r: &StepRecord, side: usize| {
         let w = &r.wheels[side];
-        limits.margins(w.sd, w.sh, w.qr, w.diameter + shift)
+        limits.margins(
+            w.sd,
+            w.sh,
+            w.qr,
+            w.diameter + shift,
+            r.critical_speed,
+            r.line_speed,
+        )
     };
     let lerp = |a: &StepRecord, b: &StepRecord, x: f64, f: &dyn Fn(&StepRecord) -> f64| {
         let t = if b.distance > a.distance {
@@ -1097,15 +1173,13 @@ fn contact_models(
     for (&i, c) in active.iter().zip(built) {
         match c {
             Ok(c) => {
-                let conicity = items[i].0.conicity(&c);
-                items[i]
-                    .1
-                    .steps
-                    .last_mut()
-                    .expect("a start record")
-                    .conicity = conicity;
-                ready.push(i);
-                contacts.push(c);
+                let (wl, t) = &mut items[i];
+                wl.record_stability(t, &c);
+                // A critical speed below its limit ends the trajectory here.
+                if !t.done {
+                    ready.push(i);
+                    contacts.push(c);
+                }
             }
             Err(e) => items[i].1.stop_with(e),
         }
@@ -1194,7 +1268,7 @@ fn apply_wears(items: &mut [(&WearLoop, &mut Trajectory)], wears: Vec<(usize, Re
         if t.done
             && let Ok(contact) = wl.contact(&t.profiles)
         {
-            t.steps.last_mut().expect("a record").conicity = wl.conicity(&contact);
+            wl.record_stability(t, &contact);
         }
     }
 }
