@@ -1,5 +1,5 @@
-//! FASTSIM against Kalker's linear theory (small creepage), the Coulomb
-//! limit μN (large creepage), its own grid convergence, and the energy
+//! FASTSIM against Kalker's linear theory with spin (the pure-creepage linear limit is the
+//! `kalker-linear` validation case), the Coulomb limit μN (large creepage), its own grid convergence, and the energy
 //! balance of steady rolling that the wear model relies on.
 
 use railwear::contact::creep::{CreepForces, CreepInput, linear, shen_hedrick_elkins};
@@ -36,25 +36,6 @@ fn weighted(n: usize) -> FastsimParameters {
     FastsimParameters {
         flexibility: Flexibility::Weighted,
         ..grid(n)
-    }
-}
-
-/// As creepage → 0 FASTSIM gives Kalker's linear Fx (ξ) and Fy (η, and φ
-/// through C23), within 2 % at 1e-5 on a 40 × 40 grid (issue requirement),
-/// for a/b from 0.2 to 5.
-#[test]
-fn linear_limit() {
-    for ratio in [0.2, 0.5, 1.0, 2.0, 5.0] {
-        for (x, y, p) in [(1e-5, 0.0, 0.0), (0.0, 1e-5, 0.0), (0.0, 0.0, 1e-3)] {
-            let inp = patch(ratio, x, y, p);
-            let f = fastsim(&inp, &grid(40));
-            let l = linear(&inp);
-            let (got, want) = if x != 0.0 { (f.fx, l.fx) } else { (f.fy, l.fy) };
-            assert!(
-                (got / want - 1.0).abs() < 0.02,
-                "a/b {ratio}, creep ({x},{y},{p}): {got} vs linear {want}"
-            );
-        }
     }
 }
 

@@ -3,11 +3,21 @@
 //! pass, the mark and the README's reason are out of date). Heavy cases
 //! (time-domain runs of minutes) are behind `--ignored`.
 
-use railwear::validate::case;
+use railwear::validate::{Context, case};
 
 fn check(name: &str) {
     let c = case(name).unwrap_or_else(|| panic!("no case {name}"));
-    let rows = (c.run)().unwrap_or_else(|e| panic!("{name}: {e}"));
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
+    let ctx = Context {
+        reference_dir: dir.is_dir().then_some(dir),
+    };
+    if c.needs_reference && ctx.reference_dir.is_none() {
+        println!(
+            "skipped: {name} needs the reference data folder ../shared/reference, absent here"
+        );
+        return;
+    }
+    let rows = (c.run)(&ctx).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert!(!rows.is_empty(), "{name}: no rows");
     let mut wrong = Vec::new();
     for r in &rows {
@@ -54,6 +64,10 @@ macro_rules! cases {
 }
 
 cases! {
+    en15302_annex_e = "en15302-annex-e";
+    hertz = "hertz";
+    kalker_linear = "kalker-linear";
+    fastsim_spin = "fastsim-spin";
     seed002_klingel = "seed002-klingel";
     seed004_linear_critical_speed = "seed004-linear-critical-speed";
     seed004_nonlinear_critical_speed = "seed004-nonlinear-critical-speed", ignore;
@@ -63,4 +77,5 @@ cases! {
     seed000_jointless = "seed000-jointless";
     seed001_coating = "seed001-coating";
     seed003_radius = "seed003-radius";
+    wear_field_bands = "wear-field-bands", ignore;
 }

@@ -21,6 +21,10 @@ pub struct ValidateArgs {
     /// File format of the table.
     #[arg(long, value_enum, default_value = "parquet")]
     format: Format,
+    /// Folder of the reference data that standards' benchmarks need
+    /// (EN 15302 Annex E, Hertz's exact table); the cases that need it are skipped without it.
+    #[arg(long)]
+    reference_dir: Option<PathBuf>,
     /// List the cases and stop.
     #[arg(long)]
     list: bool,
@@ -48,10 +52,24 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
             })
             .collect::<anyhow::Result<_>>()?
     };
+    if let Some(dir) = &args.reference_dir {
+        anyhow::ensure!(
+            dir.is_dir(),
+            "--reference-dir {}: no such folder",
+            dir.display()
+        );
+    }
+    let ctx = railwear::validate::Context {
+        reference_dir: args.reference_dir.clone(),
+    };
     let mut rows: Vec<Row> = Vec::new();
     for c in chosen {
+        if c.needs_reference && ctx.reference_dir.is_none() {
+            eprintln!("validate: {} skipped: it needs --reference-dir", c.name);
+            continue;
+        }
         eprintln!("validate: {}", c.name);
-        rows.extend((c.run)().with_context(|| format!("case {}", c.name))?);
+        rows.extend((c.run)(&ctx).with_context(|| format!("case {}", c.name))?);
     }
     print!("{}", markdown(&rows));
     let misses = rows.iter().filter(|r| !r.pass()).count();

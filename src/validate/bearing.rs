@@ -9,7 +9,7 @@
 //! underloaded one (Figure 10); the indicator `I = M_min / (0.5 d_m √(F_z² + F_y²))`
 //! of Table 3.
 
-use super::{Band, Published, Row};
+use super::{Band, Context, Published, Row};
 use crate::GRAVITY;
 use crate::error::Result;
 use crate::vehicle::bearing::{Bearing, BearingLoad};
@@ -48,7 +48,7 @@ fn minimum(bearing: &Bearing, load: &BearingLoad) -> Result<(f64, f64)> {
     Ok(best)
 }
 
-pub(super) fn seed004() -> Result<Vec<Row>> {
+pub(super) fn seed004(_: &Context) -> Result<Vec<Row>> {
     let weight = WAGON_MASS * GRAVITY;
     let axle = 0.25 * weight;
     let static_axlebox = 0.5 * (axle - WHEELSET_MASS * GRAVITY);

@@ -2,7 +2,7 @@
 //! are the built-in files; where a file assumes a value the paper does not
 //! give, it says so. S1002 wheels on UIC60 rails at 1:40, standard gauge.
 
-use super::{Band, Published, Row};
+use super::{Band, Context, Published, Row};
 use crate::contact::Side;
 use crate::contact::friction::Friction;
 use crate::contact::geometry::Track;
@@ -45,7 +45,7 @@ fn pass(vehicle: &str, layout: &Layout, speed_kmh: f64, friction: Friction) -> R
 /// Seed 004, Table 2: the Y25 wagons at R 150 m (150 mm cant, 50 m
 /// transitions), 15 m/s, μ 0.4: the outer leading wheel's wear number
 /// Tx γx + Ty γy (no spin) over the arc.
-pub(super) fn seed004_wear() -> Result<Vec<Row>> {
+pub(super) fn seed004_wear(_: &Context) -> Result<Vec<Row>> {
     let layout = Layout::curve(150.0, 0.15, 100.0, 50.0, 50.0, Direction::Right)?;
     let mu = Friction::constant(0.4)?;
     let wn = |v: &str| -> Result<f64> {
@@ -121,7 +121,7 @@ pub(super) fn seed004_wear() -> Result<Vec<Row>> {
 /// Seed 000: a friction modifier on the flange / gauge face, μ 0.25 → 0.05,
 /// cuts the flange wheel's wear number in a small-radius curve 3.5–4.5×
 /// (band 2.5–6×): the loaded Y25 in R 150 m, 100 mm cant, 30 km/h.
-pub(super) fn seed000_friction_modifier() -> Result<Vec<Row>> {
+pub(super) fn seed000_friction_modifier(_: &Context) -> Result<Vec<Row>> {
     let layout = Layout::curve(150.0, 0.1, 100.0, 30.0, 20.0, Direction::Right)?;
     let wn = |f: Friction| -> Result<f64> {
         let s = pass("y25-swing-bolster-loaded", &layout, 30.0, f)?;
@@ -147,7 +147,7 @@ pub(super) fn seed000_friction_modifier() -> Result<Vec<Row>> {
 /// 3 m vertically, 4 mm over 6 m laterally, eq. 13) cuts the lateral loads
 /// in a small-radius curve by 15–56 %: the loaded Y25 in R 250 m, 80 mm
 /// cant, 60 km/h, the outer leading wheel's largest lateral force.
-pub(super) fn seed000_jointless() -> Result<Vec<Row>> {
+pub(super) fn seed000_jointless(_: &Context) -> Result<Vec<Row>> {
     let layout = Layout::curve(250.0, 0.08, 150.0, 30.0, 20.0, Direction::Right)?;
     let mut p = PassParameters::new(60.0 / 3.6, Friction::constant(0.4)?);
     let welded = run("y25-swing-bolster-loaded", &layout, &p)?.wheels[0].y_max_kn;
@@ -170,7 +170,7 @@ pub(super) fn seed000_jointless() -> Result<Vec<Row>> {
 
 /// Seed 003: the smaller the radius, the more flange wear — R 50 m over
 /// R 100 m over R 200 m (the loaded Y25 at 20 km/h, no cant).
-pub(super) fn seed003_radius() -> Result<Vec<Row>> {
+pub(super) fn seed003_radius(_: &Context) -> Result<Vec<Row>> {
     let wear = |r: f64| -> Result<f64> {
         let layout = Layout::curve(r, 0.0, 60.0, 20.0, 20.0, Direction::Right)?;
         let s = pass(
@@ -202,7 +202,7 @@ pub(super) fn seed003_radius() -> Result<Vec<Row>> {
 /// eq. 11) on its S-curves (Table 2) with the laden two-axle wagon
 /// (Table 1): scenario 1, R 150 m at 30 km/h, the leading wheelset's flange
 /// wear and total wear numbers; scenario 2, R 1 200 m at 80 km/h, the total.
-pub(super) fn seed001_coating() -> Result<Vec<Row>> {
+pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
     let run_file = |text: &str, file: &str, kmh: f64, friction: Friction| -> Result<PassSummary> {
         let layout = Layout::from_toml(text, file)?;
         pass("two-axle-wagon", &layout, kmh, friction)

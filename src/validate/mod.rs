@@ -8,8 +8,10 @@
 //! if it starts to pass (so the mark and the README's reason are revisited).
 
 mod bearing;
+mod contact;
 mod curving;
 mod stability;
+mod wear;
 
 use crate::error::Result;
 use crate::export::{ColumnSpec, ColumnType, Table, TableSchema, Value};
@@ -154,6 +156,15 @@ fn signed(v: f64) -> String {
     }
 }
 
+/// What the cases may read: the project's reference data (standards'
+/// benchmark tables that do not ship with the engine), where the caller
+/// points to it; the cases that need it give no rows without it.
+#[derive(Debug, Clone, Default)]
+pub struct Context {
+    /// Folder of the reference CSVs (`../shared/reference` beside a checkout).
+    pub reference_dir: Option<std::path::PathBuf>,
+}
+
 /// A validation case: a name, whether it is heavy (minutes; behind
 /// `--ignored` in the tests and `--heavy` in the CLI), and what it computes.
 pub struct Case {
@@ -161,56 +172,97 @@ pub struct Case {
     pub name: &'static str,
     /// Takes minutes rather than seconds.
     pub heavy: bool,
+    /// Needs [`Context::reference_dir`] (gives no rows without it).
+    pub needs_reference: bool,
     /// Computes the rows.
-    pub run: fn() -> Result<Vec<Row>>,
+    pub run: fn(&Context) -> Result<Vec<Row>>,
 }
 
 /// Every case, in the README's order.
 pub const CASES: &[Case] = &[
     Case {
+        name: "en15302-annex-e",
+        heavy: false,
+        needs_reference: true,
+        run: contact::en15302,
+    },
+    Case {
+        name: "hertz",
+        heavy: false,
+        needs_reference: false,
+        run: contact::hertz_rows,
+    },
+    Case {
+        name: "kalker-linear",
+        heavy: false,
+        needs_reference: false,
+        run: contact::kalker_linear,
+    },
+    Case {
+        name: "fastsim-spin",
+        heavy: false,
+        needs_reference: false,
+        run: contact::fastsim_spin,
+    },
+    Case {
         name: "seed002-klingel",
         heavy: false,
+        needs_reference: false,
         run: stability::seed002_klingel,
     },
     Case {
         name: "seed004-linear-critical-speed",
         heavy: false,
+        needs_reference: false,
         run: stability::seed004_linear,
     },
     Case {
         name: "seed004-nonlinear-critical-speed",
         heavy: true,
+        needs_reference: false,
         run: stability::seed004_nonlinear,
     },
     Case {
         name: "seed004-wear",
         heavy: false,
+        needs_reference: false,
         run: curving::seed004_wear,
     },
     Case {
         name: "seed004-bearing",
         heavy: false,
+        needs_reference: false,
         run: bearing::seed004,
     },
     Case {
         name: "seed000-friction-modifier",
         heavy: false,
+        needs_reference: false,
         run: curving::seed000_friction_modifier,
     },
     Case {
         name: "seed000-jointless",
         heavy: false,
+        needs_reference: false,
         run: curving::seed000_jointless,
     },
     Case {
         name: "seed001-coating",
         heavy: false,
+        needs_reference: false,
         run: curving::seed001_coating,
     },
     Case {
         name: "seed003-radius",
         heavy: false,
+        needs_reference: false,
         run: curving::seed003_radius,
+    },
+    Case {
+        name: "wear-field-bands",
+        heavy: true,
+        needs_reference: false,
+        run: wear::field_bands,
     },
 ];
 

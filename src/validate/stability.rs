@@ -2,7 +2,7 @@
 //! rigid bogie from the linear model, and the Y25 wagons' linear critical
 //! speeds (seed 004, Table 1).
 
-use super::{Band, Published, Row};
+use super::{Band, Context, Published, Row};
 use crate::backend::{Backend, CpuBackend, PassBatch};
 use crate::contact::geometry::{Track, Wheelset};
 use crate::error::Result;
@@ -38,7 +38,7 @@ semi_spacing_m = 1.0
 /// 0.025, 0.05 and 0.1 (87.6, 61.9, 43.8 m), from the slowest mode of the
 /// linear model at 1 m/s (creep forces dwarf inertia; equal f11 and f22,
 /// no gravitational or spin terms, as Klingel assumes).
-pub(super) fn seed002_klingel() -> Result<Vec<Row>> {
+pub(super) fn seed002_klingel(_: &Context) -> Result<Vec<Row>> {
     let bogie = Vehicle::from_toml(RIGID_BOGIE, "<rigid bogie>")?;
     let mut rows = Vec::new();
     for (conicity, published) in [(0.025, 87.6), (0.05, 61.9), (0.1, 43.8)] {
@@ -76,7 +76,7 @@ pub(super) fn seed002_klingel() -> Result<Vec<Row>> {
 /// Seed 004, Table 1, linear critical speeds [m/s] of the four Y25 wagons
 /// on new S1002 / UIC60 1:40, conicity and contact angles at EN 15302's
 /// 3 mm; band ±15 %.
-pub(super) fn seed004_linear() -> Result<Vec<Row>> {
+pub(super) fn seed004_linear(_: &Context) -> Result<Vec<Row>> {
     let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435);
     let mut rows = Vec::new();
     for (name, published, known_miss) in [
@@ -112,7 +112,7 @@ pub(super) fn seed004_linear() -> Result<Vec<Row>> {
 /// Seed 004, Table 1, nonlinear critical speeds [m/s] by the paper's
 /// procedure (50 m/s down in 1 m/s steps, kicks of 1–7 mm on a 1 m wave
 /// after 30 m), all runs of a wagon one batch on the CPU backend; band ±15 %.
-pub(super) fn seed004_nonlinear() -> Result<Vec<Row>> {
+pub(super) fn seed004_nonlinear(_: &Context) -> Result<Vec<Row>> {
     let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435);
     let hunting = Hunting::new(HuntingParameters::default())?;
     let mut rows = Vec::new();
