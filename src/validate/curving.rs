@@ -220,6 +220,15 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
     let flange = leading(&a, |w| w.flange_wear_number_j_per_m)
         / leading(&b, |w| w.flange_wear_number_j_per_m);
     let total = leading(&a, |w| w.wear_number_j_per_m) / leading(&b, |w| w.wear_number_j_per_m);
+    // The paper's eq. 11 as written: μ2 on every contact of a wheelset shifted beyond ±6 mm.
+    let (e, g) = (
+        run_file(s1, "seed001_scenario1.toml", 30.0, dry.switched_by_shift())?,
+        run_file(s1, "seed001_scenario1.toml", 30.0, coated.switched_by_shift())?,
+    );
+    let whole = |s: &PassSummary| -> f64 { s.wheels.iter().map(|w| w.wear_number_j_per_m).sum() };
+    let total_eq11 =
+        leading(&e, |w| w.wear_number_j_per_m) / leading(&g, |w| w.wear_number_j_per_m);
+    let wagon_eq11 = whole(&e) / whole(&g);
     let (c, d) = (
         run_file(s2, "seed001_scenario2.toml", 80.0, dry)?,
         run_file(s2, "seed001_scenario2.toml", 80.0, coated)?,
@@ -248,9 +257,21 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
             Published::AtLeast(2.0),
             total,
             Band::AtLeast(2.0),
-            Some(
-                "the tread's saturated lateral creep at the rigid wheelbase's attack angle is untouched by the coating (README, limits)",
-            ),
+            Some(SEED001_MISS),
+        ),
+        row(
+            "scenario 1, leading wheelset's wear number, dry over coated, eq. 11's switch by shift",
+            Published::AtLeast(2.0),
+            total_eq11,
+            Band::AtLeast(2.0),
+            Some(SEED001_MISS),
+        ),
+        row(
+            "scenario 1, the wagon's wear number, dry over coated, eq. 11's switch by shift",
+            Published::AtLeast(2.0),
+            wagon_eq11,
+            Band::AtLeast(2.0),
+            Some(SEED001_MISS),
         ),
         row(
             "scenario 2, leading wheelset's wear number, dry over coated",
@@ -261,3 +282,5 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
         ),
     ])
 }
+
+const SEED001_MISS: &str = "half the leading wheelset's dry wear number is its treads' saturated lateral creep at 27 mrad attack; the coating leaves the tread at μ 0.4 (switch by angle) or lowers it only while the shift passes 6 mm (eq. 11: tread 1.67×) (README, limits)";
