@@ -604,3 +604,58 @@ fn bearing_command_and_pass_torque() {
         assert!((w["bearing_power_mean_w"].as_f64().unwrap() / t.power() - 1.0).abs() < 1e-9);
     }
 }
+
+/// `railwear validate` prints one Markdown row per validated quantity and
+/// writes the same rows as Parquet and CSV; an unknown case is refused
+/// with the list of cases.
+#[test]
+fn validate_table_and_exports() {
+    let dir = scratch("validation");
+    let out = ok(&[
+        "validate",
+        "--case",
+        "hertz,seed002-klingel",
+        "--output-dir",
+        dir.to_str().unwrap(),
+    ]);
+    let rows: Vec<&str> = out
+        .lines()
+        .filter(|l| l.starts_with("| hertz") || l.starts_with("| seed002"))
+        .collect();
+    assert_eq!(rows.len(), 8, "{out}");
+    assert!(rows.iter().all(|r| r.ends_with("| pass |")), "{out}");
+    let parquet = std::fs::read(dir.join("validation.parquet")).unwrap();
+    assert!(parquet.starts_with(b"PAR1") && parquet.ends_with(b"PAR1"));
+    ok(&[
+        "validate",
+        "--case",
+        "seed002-klingel",
+        "--format",
+        "csv",
+        "--output-dir",
+        dir.to_str().unwrap(),
+    ]);
+    let mut reader = csv::Reader::from_path(dir.join("validation.csv")).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(
+        &header[..7],
+        [
+            "case",
+            "source",
+            "quantity",
+            "unit",
+            "published",
+            "published_value",
+            "ours"
+        ]
+    );
+    let first = reader.records().next().unwrap().unwrap();
+    assert_eq!(&first[0], "seed002-klingel");
+    assert_eq!(first[5].parse::<f64>().unwrap(), 87.6);
+    assert!((first[6].parse::<f64>().unwrap() / 87.6 - 1.0).abs() < 0.01);
+    let e = fails(&["validate", "--case", "atlantis"]);
+    assert!(
+        e.contains("atlantis") && e.contains("seed004-bearing"),
+        "{e}"
+    );
+}

@@ -223,7 +223,12 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
     // The paper's eq. 11 as written: μ2 on every contact of a wheelset shifted beyond ±6 mm.
     let (e, g) = (
         run_file(s1, "seed001_scenario1.toml", 30.0, dry.switched_by_shift())?,
-        run_file(s1, "seed001_scenario1.toml", 30.0, coated.switched_by_shift())?,
+        run_file(
+            s1,
+            "seed001_scenario1.toml",
+            30.0,
+            coated.switched_by_shift(),
+        )?,
     );
     let whole = |s: &PassSummary| -> f64 { s.wheels.iter().map(|w| w.wear_number_j_per_m).sum() };
     let total_eq11 =
