@@ -42,12 +42,12 @@ fn kinematic_wavelength(v: &Vehicle, c: LinearContact) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Seed 002, eqs. 18–19: a free wheelset runs a sine of wavelength
-/// 2π √(r0 e / γ); in a rigid bogie of half wheelbase a, 2π √(r0 e/γ (1 + a²/e²)),
-/// 87.6 m at γ 0.025 with r0 0.61 m, e 0.76 m, a 2.34 m. The linear model
-/// at 1 m/s within 1 %.
+/// Seed 002, eq. 18: a free wheelset runs a sine of wavelength
+/// 2π √(r0 e / γ), 27.06 m at γ 0.025 with r0 0.61 m, e 0.76 m; the
+/// linear model at 1 m/s within 1 %. (The rigid bogie of eq. 19 is the
+/// `seed002-klingel` validation case.)
 #[test]
-fn klingel_wavelengths() {
+fn klingel_wavelength_of_a_free_wheelset() {
     let free = Vehicle::from_toml(
         &railwear::vehicle::BUILT_IN[1]
             .1
@@ -60,34 +60,6 @@ fn klingel_wavelengths() {
     let ours = kinematic_wavelength(&free, c);
     let theory = klingel_wavelength(0.61, 0.76, 0.025, 0.0);
     assert!((theory - 27.06).abs() < 0.01, "{theory}");
-    assert!((ours / theory - 1.0).abs() < 0.01, "{ours} vs {theory}");
-    // A rigid bogie: a frame with two wheelsets 4.68 m apart on stiff axleboxes.
-    let bogie = Vehicle::from_toml(
-        r#"name = "rigid bogie"
-description = "two wheelsets in a rigid frame (seed 002's TEP70 geometry)"
-[wheels]
-profile = "s1002"
-radius_m = 0.61
-flange_back_mm = 1360
-[body]
-mass_kg = 8000
-yaw_inertia_kg_m2 = 20000
-cg_height_m = 1.0
-[wheelset]
-mass_kg = 2000
-yaw_inertia_kg_m2 = 1000
-positions_m = [2.34, -2.34]
-[primary]
-kx_n_per_m = 1e10
-ky_n_per_m = 1e10
-semi_spacing_m = 1.0
-"#,
-        "rigid bogie",
-    )
-    .unwrap();
-    let ours = kinematic_wavelength(&bogie, c);
-    let theory = klingel_wavelength(0.61, 0.76, 0.025, 2.34);
-    assert!((theory - 87.6).abs() < 0.05, "{theory}");
     assert!((ours / theory - 1.0).abs() < 0.01, "{ours} vs {theory}");
 }
 

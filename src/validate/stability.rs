@@ -73,11 +73,23 @@ pub(super) fn seed002_klingel(_: &Context) -> Result<Vec<Row>> {
     Ok(rows)
 }
 
+/// A built-in vehicle and the contact model of its new S1002 wheels on UIC60 1:40, 1435 mm.
+fn on_new_wheels(name: &str) -> Result<(Vehicle, WheelsetContact)> {
+    let v = Vehicle::built_in(name)?;
+    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435);
+    let ws = Wheelset::symmetric(
+        crate::profile::s1002::s1002(),
+        v.flange_back_spacing,
+        v.wheel_radius,
+    );
+    let contact = WheelsetContact::build(&ws, &track)?;
+    Ok((v, contact))
+}
+
 /// Seed 004, Table 1, linear critical speeds [m/s] of the four Y25 wagons
 /// on new S1002 / UIC60 1:40, conicity and contact angles at EN 15302's
 /// 3 mm; band ±15 %.
 pub(super) fn seed004_linear(_: &Context) -> Result<Vec<Row>> {
-    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435);
     let mut rows = Vec::new();
     for (name, published, known_miss) in [
         ("y25-no-swing-bolster-empty", 33.0, Some(NO_SWING_MISS)),
@@ -85,13 +97,7 @@ pub(super) fn seed004_linear(_: &Context) -> Result<Vec<Row>> {
         ("y25-swing-bolster-empty", 49.0, Some(SWING_MISS)),
         ("y25-swing-bolster-loaded", 49.0, Some(SWING_MISS)),
     ] {
-        let v = Vehicle::built_in(name)?;
-        let ws = Wheelset::symmetric(
-            crate::profile::s1002::s1002(),
-            v.flange_back_spacing,
-            v.wheel_radius,
-        );
-        let contact = WheelsetContact::build(&ws, &track)?;
+        let (v, contact) = on_new_wheels(name)?;
         let linear =
             LinearContact::from_contact(&contact, v.static_wheel_load(), EN15302_AMPLITUDE)?;
         let vc = LinearVehicle::new(&v, linear)?.critical_speed(1.0, 100.0, 1.0)?;
@@ -113,7 +119,6 @@ pub(super) fn seed004_linear(_: &Context) -> Result<Vec<Row>> {
 /// procedure (50 m/s down in 1 m/s steps, kicks of 1–7 mm on a 1 m wave
 /// after 30 m), all runs of a wagon one batch on the CPU backend; band ±15 %.
 pub(super) fn seed004_nonlinear(_: &Context) -> Result<Vec<Row>> {
-    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435);
     let hunting = Hunting::new(HuntingParameters::default())?;
     let mut rows = Vec::new();
     for (name, published, known_miss) in [
@@ -126,13 +131,7 @@ pub(super) fn seed004_nonlinear(_: &Context) -> Result<Vec<Row>> {
         ("y25-swing-bolster-empty", 39.0, Some(SWING_MISS)),
         ("y25-swing-bolster-loaded", 47.0, Some(SWING_MISS)),
     ] {
-        let v = Vehicle::built_in(name)?;
-        let ws = Wheelset::symmetric(
-            crate::profile::s1002::s1002(),
-            v.flange_back_spacing,
-            v.wheel_radius,
-        );
-        let contact = WheelsetContact::build(&ws, &track)?;
+        let (v, contact) = on_new_wheels(name)?;
         let setups = hunting.setups(&v, &contact);
         let passes = hunting.jobs(&setups, &v)?;
         let results = CpuBackend.passes(&PassBatch { passes })?;
