@@ -1,6 +1,6 @@
 //! Linear stability (`railwear::stability`) against theory and the time
-//! domain: Klingel's kinematic wavelength of a free wheelset and of a
-//! rigid bogie (seed 002), the critical speed falling as conicity rises,
+//! domain: Klingel's kinematic wavelength of a free wheelset (seed 002),
+//! the critical speed falling as conicity rises,
 //! and the quasi-linear critical speed of a suspended wheelset against
 //! the limit cycles of the nonlinear pass model.
 
