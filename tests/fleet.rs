@@ -723,3 +723,41 @@ route = "metro"
     };
     assert!(v.iter().flatten().all(|&x| x > 0.0 && x < 540.0) && v.iter().flatten().count() > 5);
 }
+
+/// SHA-256 of the test fleet's five export tables as CSV, on the CPU: the
+/// committed value of this version. A change of the physics or of the
+/// exports changes it (update it with the value the failure prints, and
+/// say why in the commit).
+const FORECAST_SHA256: &str = "00793e0c53e96ddfc24130f92c0a272a0560ac734704ede77be1dd9ff5b679ea";
+
+/// Determinism as a contract: the test fleet's forecast on the CPU gives
+/// byte-identical exports on 1, 2 and 8 threads, and their hash is the
+/// committed one.
+#[test]
+fn forecast_is_bit_identical_on_1_2_and_8_threads() {
+    use sha2::{Digest, Sha256};
+    let dir = scratch("determinism");
+    let fleet = Fleet::from_file(&write_fleet(&dir)).unwrap();
+    let hash = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let f = pool
+            .install(|| forecast(&fleet, &ForecastParameters::default(), &CpuBackend, |_| {}))
+            .unwrap();
+        let mut h = Sha256::new();
+        for t in railwear::export::forecast::tables(&fleet, &f) {
+            h.update(t.schema.name.as_bytes());
+            h.update(railwear::export::csv::to_bytes(&t).unwrap());
+        }
+        h.finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect::<String>()
+    };
+    let one = hash(1);
+    assert_eq!(hash(2), one, "2 threads differ from 1");
+    assert_eq!(hash(8), one, "8 threads differ from 1");
+    assert_eq!(one, FORECAST_SHA256, "the forecast's exports changed");
+}
