@@ -1,0 +1,196 @@
+//! Randomised physics sweep (issue 14, item 6): random valid passes —
+//! radius 50–5 000 m, speed 5–160 km/h, μ 0.02–0.6, both load states,
+//! random alignment or none, new or measured worn wheels (the demo's
+//! profiles) — on the CPU backend. Every pass either returns a result
+//! whose reported numbers are all finite, flange climbing and derailment
+//! as flags, or a typed error; none panics or reports NaN. The CI-sized
+//! sweep runs 64 passes on short layouts; `--ignored` runs 10 000.
+
+use railwear::contact::friction::Friction;
+use railwear::contact::geometry::{Track, Wheelset};
+use railwear::pass::results::PassSummary;
+use railwear::pass::{PassParameters, PassSetup};
+use railwear::profile::ProfileKind;
+use railwear::profile::rail::RailHead;
+use railwear::track::{Direction, FraClass, Layout};
+use railwear::vehicle::{LoadState, Vehicle};
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+
+/// The demo fleet's measured worn wheel profiles (mm CSV).
+const WORN: [(&str, &str); 4] = [
+    (
+        "wagon-100k",
+        include_str!("../datasets/fleet/profiles/wagon-100k-left.csv"),
+    ),
+    (
+        "wagon-200k",
+        include_str!("../datasets/fleet/profiles/wagon-200k-right.csv"),
+    ),
+    (
+        "y25-6k",
+        include_str!("../datasets/fleet/profiles/y25-6k-left.csv"),
+    ),
+    (
+        "lrv-50k",
+        include_str!("../datasets/fleet/profiles/lrv-50k-left.csv"),
+    ),
+];
+
+/// A uniform number in [lo, hi).
+fn uniform(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> f64 {
+    let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    lo + u * (hi - lo)
+}
+
+/// Every number a pass reports is finite (the optional ones where given).
+fn finite_summary(s: &PassSummary) -> Result<(), String> {
+    let check = |what: &str, v: f64| {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("{what} = {v}"))
+        }
+    };
+    check("distance", s.distance_m)?;
+    for w in &s.wheels {
+        for (what, v) in [
+            ("q_max", w.q_max_kn),
+            ("q_min", w.q_min_kn),
+            ("q_mean", w.q_mean_kn),
+            ("y_max", w.y_max_kn),
+            ("y_mean", w.y_mean_kn),
+            ("y_over_q_mean", w.y_over_q_mean),
+            ("y_over_q_max", w.y_over_q_max),
+            ("y_over_q_2m_max", w.y_over_q_2m_max),
+            ("normal_force_max", w.normal_force_max_kn),
+            ("cksi", w.cksi_abs_mean),
+            ("ceta", w.ceta_abs_mean),
+            ("cphi", w.cphi_abs_mean_per_m),
+            ("t_gamma_max", w.t_gamma_max_n),
+            ("wear_number", w.wear_number_j_per_m),
+            ("flange_wear_number", w.flange_wear_number_j_per_m),
+            ("flange_contact_share", w.flange_contact_share),
+        ] {
+            check(what, v)?;
+        }
+        for (what, v) in [
+            ("arc_wear_number", w.arc_wear_number_j_per_m),
+            (
+                "arc_wear_number_without_spin",
+                w.arc_wear_number_without_spin_j_per_m,
+            ),
+            ("bearing_torque_mean", w.bearing_torque_mean_nm),
+            ("bearing_torque_max", w.bearing_torque_max_nm),
+            ("bearing_power_mean", w.bearing_power_mean_w),
+        ] {
+            if let Some(v) = v {
+                check(what, v)?;
+            }
+        }
+    }
+    for a in &s.axles {
+        check("sum_y_max", a.sum_y_max_kn)?;
+        check("attack_angle_max", a.attack_angle_max_mrad)?;
+        check("lateral_displacement_max", a.lateral_displacement_max_mm)?;
+    }
+    Ok(())
+}
+
+/// Runs `n` random passes from `seed`; returns (passed, typed errors, derailment flags).
+fn sweep(n: usize, seed: u64, arc_scale: f64) -> (usize, usize, usize) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+    let worn: Vec<_> = WORN
+        .iter()
+        .map(|(name, text)| {
+            railwear::profile::import::parse_csv(text, name, ProfileKind::Wheel)
+                .unwrap()
+                .smoothed(1e-3)
+                .unwrap()
+        })
+        .collect();
+    let names: Vec<&str> = railwear::vehicle::BUILT_IN.iter().map(|b| b.0).collect();
+    let (mut ok, mut errors, mut flags) = (0, 0, 0);
+    for k in 0..n {
+        let name = names[(rng.next_u64() % names.len() as u64) as usize];
+        let mut v = Vehicle::built_in(name).unwrap();
+        if v.empty_body.is_some() && rng.next_u64() % 2 == 0 {
+            v = v.in_state(LoadState::Empty).unwrap();
+        }
+        let radius = (uniform(&mut rng, 50f64.ln(), 5000f64.ln())).exp();
+        let speed_kmh = uniform(&mut rng, 5.0, 160.0);
+        let mu = uniform(&mut rng, 0.02, 0.6);
+        let flange_mu = uniform(&mut rng, 0.02, mu);
+        let cant = uniform(&mut rng, 0.0, 0.15);
+        let direction = if rng.next_u64() % 2 == 0 {
+            Direction::Left
+        } else {
+            Direction::Right
+        };
+        // Short layouts at low speed keep the CI-sized sweep quick.
+        let arc = (arc_scale * speed_kmh).clamp(10.0, 200.0);
+        let layout = Layout::curve(radius, cant, arc, 0.3 * arc, 10.0, direction).unwrap();
+        let setup = if rng.next_u64() % 2 == 0 {
+            let profile = worn[(rng.next_u64() % worn.len() as u64) as usize].clone();
+            let ws = Wheelset::symmetric(profile, v.flange_back_spacing, v.wheel_radius);
+            PassSetup::with_wheelset(&v, &layout, &track, &ws)
+        } else {
+            PassSetup::new(&v, &layout, &track)
+        };
+        let setup = match setup {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("pass {k}: no contact model ({e})");
+                errors += 1;
+                continue;
+            }
+        };
+        let setup = match rng.next_u64() % 3 {
+            0 => setup
+                .with_irregularities(FraClass::from_name("medium").unwrap(), k as u64)
+                .unwrap(),
+            1 => setup
+                .with_irregularities(FraClass::from_name("high").unwrap(), k as u64)
+                .unwrap(),
+            _ => setup,
+        };
+        let params = PassParameters::new(speed_kmh / 3.6, Friction::new(mu, flange_mu).unwrap());
+        match setup.run(&params) {
+            Ok(r) => {
+                let s = r.summary();
+                if let Err(e) = finite_summary(&s) {
+                    panic!(
+                        "pass {k} ({name}, R {radius:.0} m, {speed_kmh:.0} km/h, μ {mu:.2}/{flange_mu:.2}): {e}"
+                    );
+                }
+                if s.derailment {
+                    flags += 1;
+                }
+                ok += 1;
+            }
+            Err(e) => {
+                eprintln!("pass {k} ({name}, R {radius:.0} m, {speed_kmh:.0} km/h): {e}");
+                errors += 1;
+            }
+        }
+    }
+    (ok, errors, flags)
+}
+
+/// 64 random passes: no panic, no NaN; nearly all of them give a result.
+#[test]
+fn random_passes_stay_finite() {
+    let (ok, errors, flags) = sweep(64, 2026, 0.4);
+    eprintln!("{ok} passes finite ({flags} with a derailment flag), {errors} typed errors");
+    assert!(ok >= 56, "only {ok} of 64 passes ran");
+}
+
+/// The 10 000-pass sweep (run by hand, `--ignored`).
+#[test]
+#[ignore]
+fn ten_thousand_random_passes() {
+    let (ok, errors, flags) = sweep(10_000, 14, 1.0);
+    eprintln!("{ok} passes finite ({flags} with a derailment flag), {errors} typed errors");
+    assert!(ok > 9_000);
+}
