@@ -654,7 +654,9 @@ fn bad_inputs_are_refused() {
 fn readme_has_the_schema() {
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let schema = railwear::export::schema_markdown(&railwear::export::forecast::ALL);
+    use railwear::export::forecast::{ALL, RAIL_SHARES};
+    let schema = railwear::export::schema_markdown(&ALL)
+        + &railwear::export::schema_markdown(&[&RAIL_SHARES]);
     for line in schema.lines().filter(|l| l.starts_with("| `")) {
         assert!(readme.contains(line), "README lacks: {line}");
     }

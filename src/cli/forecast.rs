@@ -43,6 +43,11 @@ pub struct ForecastArgs {
     /// its route's line speed times this factor (e.g. 1.1); overrides the fleet's limits file [-].
     #[arg(long)]
     critical_speed_factor: Option<f64>,
+    /// Run only shard K of N (e.g. 3/8, from 1): a fixed part of the
+    /// fleet's trajectories, balanced by cost, written as Parquet partitions
+    /// OUTPUT_DIR/TABLE/shard=K/part.parquet for `railwear merge`.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<railwear::fleet::shard::Shard>,
     /// No progress and no summary; errors only.
     #[arg(long)]
     quiet: bool,
@@ -129,8 +134,15 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
         "--max-step-mm must be more than 0 and at most 2 (got {})",
         args.max_step_mm
     );
+    anyhow::ensure!(
+        args.shard.is_none() || args.format == Format::Parquet,
+        "--shard writes Parquet partitions; leave out --format csv (`railwear merge --format csv` writes the merged tables as CSV)"
+    );
     let backend = select(args.backend)?;
-    let mut params = ForecastParameters::default();
+    let mut params = ForecastParameters {
+        shard: args.shard,
+        ..ForecastParameters::default()
+    };
     params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
     params.loop_params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
     let show = if args.quiet {
@@ -149,10 +161,24 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.output_dir)
         .with_context(|| format!("creating {}", args.output_dir.display()))?;
     let mut written = Vec::new();
-    for table in railwear::export::forecast::tables(&fleet, &result) {
-        written.extend(write_table(&table, &args.output_dir, args.format, &meta)?);
+    match args.shard {
+        Some(shard) => {
+            let tables = railwear::export::forecast::shard_tables(&fleet, &result);
+            written = railwear::export::shard::write(&tables, &args.output_dir, shard, &meta)?;
+        }
+        None => {
+            for table in railwear::export::forecast::tables(&fleet, &result) {
+                written.extend(write_table(&table, &args.output_dir, args.format, &meta)?);
+            }
+        }
     }
     if !args.quiet {
+        if let Some(shard) = args.shard {
+            println!(
+                "shard {shard}: {} of the fleet's wheelsets; its rails go to `railwear merge` as rail_shares",
+                result.wheelsets.len()
+            );
+        }
         print!(
             "{}",
             summary(

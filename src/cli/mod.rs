@@ -4,6 +4,7 @@ mod bearing;
 mod bench;
 mod contact;
 mod forecast;
+mod merge;
 mod pass;
 mod profile;
 mod stability;
@@ -26,7 +27,9 @@ pub struct Cli {
 enum Command {
     /// Every wheelset of a fleet (the built-in demo by default): reprofiling dates, the maintenance plan, rail wear; Parquet or CSV exports.
     Forecast(forecast::ForecastArgs),
-    /// The columns of every file `forecast` writes, with types and units.
+    /// The partitions of a sharded forecast (`forecast --shard k/n`) merged into the files of one unsharded run.
+    Merge(merge::MergeArgs),
+    /// The columns of every file `forecast` writes (and a shard's `rail_shares`), with types and units.
     Schema,
     /// Wheel and rail profiles: export, measure.
     #[command(subcommand)]
@@ -52,11 +55,12 @@ enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Forecast(args) => forecast::run(args),
+        Command::Merge(args) => merge::run(args),
         Command::Schema => {
-            print!(
-                "{}",
-                railwear::export::schema_markdown(&railwear::export::forecast::ALL)
-            );
+            use railwear::export::{forecast, schema_markdown};
+            print!("{}", schema_markdown(&forecast::ALL));
+            println!("A shard (`forecast --shard k/n`) writes `rail_shares` instead of `rails`:\n");
+            print!("{}", schema_markdown(&[&forecast::RAIL_SHARES]));
             Ok(())
         }
         Command::Profile(cmd) => profile::run(cmd),

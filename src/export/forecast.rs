@@ -1,9 +1,10 @@
 //! The fleet forecast's five tables: `wheelsets`, `plan`, `evolution`,
 //! `profiles`, `rails` — their schemas (what `railwear schema` prints) and
-//! their rows from a [`FleetForecast`].
+//! their rows from a [`FleetForecast`]; and a shard's `rail_shares`, which
+//! stand for the rails until the merge.
 
 use super::{ColumnSpec, ColumnType, Table, TableSchema, Value};
-use crate::fleet::forecast::{FleetForecast, Start};
+use crate::fleet::forecast::{FleetForecast, RailShare, RouteRail, Start};
 use crate::fleet::inputs::Fleet;
 use crate::fleet::limits::Limit;
 
@@ -399,6 +400,38 @@ pub static RAILS: TableSchema = TableSchema {
     ],
 };
 
+/// One row per (group trajectory, section, rail, wear-grid node) of a shard.
+pub static RAIL_SHARES: TableSchema = TableSchema {
+    name: "rail_shares",
+    doc: "(group trajectory, route section, rail, wear-grid node) of a shard: its share of the rail wear, which `railwear merge` sums into `rails`",
+    columns: &[
+        col("trajectory_id", Text, false, "the group trajectory"),
+        col("route", Text, false, "its route"),
+        col("section", Text, false, "the route section"),
+        col(
+            "section_index",
+            Int,
+            false,
+            "the section's place in the route, from 0",
+        ),
+        col("rail", Text, false, "`left` or `right`"),
+        col(
+            "grid_y0_m",
+            Float,
+            false,
+            "lateral coordinate of the rail's first wear-grid node",
+        ),
+        col("grid_step_m", Float, false, "spacing of the wear grid"),
+        col("node", Int, false, "the node, from 0"),
+        col(
+            "area_m2_per_mgt",
+            Float,
+            false,
+            "worn area at the node per MGT of the fleet's traffic, weighted by the trajectory's share of it",
+        ),
+    ],
+};
+
 /// Every table of the forecast, in the order they are written.
 pub static ALL: [&TableSchema; 5] = [&WHEELSETS, &PLAN, &EVOLUTION, &PROFILES, &RAILS];
 
@@ -419,6 +452,20 @@ fn side_name(side: usize) -> &'static str {
 
 /// The forecast's tables, in the order of [`ALL`].
 pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
+    let mut out = wheelset_and_trajectory_tables(fleet, f);
+    out.push(rails_table(fleet, &f.rails));
+    out
+}
+
+/// A shard's tables: those of [`ALL`] but `rails`, then `rail_shares`.
+pub fn shard_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
+    let mut out = wheelset_and_trajectory_tables(fleet, f);
+    out.push(rail_shares_table(fleet, &f.rail_shares));
+    out
+}
+
+/// `wheelsets`, `plan`, `evolution`, `profiles`.
+fn wheelset_and_trajectory_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
     let mut wheelsets = Table::new(&WHEELSETS);
     let mut plan = Table::new(&PLAN);
     for wf in &f.wheelsets {
@@ -527,8 +574,13 @@ pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
             }
         }
     }
+    vec![wheelsets, plan, evolution, profiles]
+}
+
+/// The `rails` table of `rails`.
+pub fn rails_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
     let mut rails = Table::new(&RAILS);
-    for r in &f.rails {
+    for r in rails_of {
         let w = &r.wear;
         let route = &fleet.routes[r.route];
         let finite = |v: f64| v.is_finite().then_some(v);
@@ -547,5 +599,30 @@ pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
             r.limit_date.into(),
         ]);
     }
-    vec![wheelsets, plan, evolution, profiles, rails]
+    rails
+}
+
+/// The `rail_shares` table of `shares`.
+pub fn rail_shares_table(fleet: &Fleet, shares: &[RailShare]) -> Table {
+    let mut t = Table::new(&RAIL_SHARES);
+    for s in shares {
+        let route = &fleet.routes[s.route];
+        let section = &route.route.sections[s.section];
+        for (side, wear) in s.wear.iter().enumerate() {
+            for (node, a) in wear.area.iter().enumerate() {
+                t.push(vec![
+                    s.trajectory_id.as_str().into(),
+                    route.name.as_str().into(),
+                    section.name.as_str().into(),
+                    s.section.into(),
+                    side_name(side).into(),
+                    wear.grid.y0.into(),
+                    wear.grid.step.into(),
+                    node.into(),
+                    (*a).into(),
+                ]);
+            }
+        }
+    }
+    t
 }

@@ -10,6 +10,7 @@
 pub mod csv;
 pub mod forecast;
 pub mod parquet;
+pub mod shard;
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -236,6 +237,19 @@ impl Table {
                 ),
             }
         }
+    }
+
+    /// Row `i`, one value per column (a table's rows copied into another).
+    pub fn row(&self, i: usize) -> Vec<Value> {
+        self.columns
+            .iter()
+            .map(|c| match c {
+                Values::Text(v) => v[i].clone().into(),
+                Values::Int(v) => v[i].into(),
+                Values::Float(v) => v[i].into(),
+                Values::Date(v) => v[i].into(),
+            })
+            .collect()
     }
 
     /// The values of column `name`.

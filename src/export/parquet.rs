@@ -126,3 +126,80 @@ pub fn to_bytes(table: &Table, meta: &RunMetadata) -> Result<Vec<u8>> {
 pub fn date_from_days(days: i32) -> Option<chrono::NaiveDate> {
     chrono::NaiveDate::from_num_days_from_ce_opt(days + EPOCH_FROM_CE)
 }
+
+/// A Parquet file of ours read back: the table of `schema` (its columns
+/// by name and type, as [`to_bytes`] writes them) and the file's key-value
+/// metadata. `file` names the file in errors.
+pub fn read(
+    bytes: Vec<u8>,
+    schema: &'static super::TableSchema,
+    file: &str,
+) -> Result<(Table, RunMetadata)> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let bad = |what: String| Error::Simulation(format!("{file}: {what}"));
+    let reader = SerializedFileReader::new(bytes::Bytes::from(bytes))
+        .map_err(|e| bad(format!("not a readable Parquet file: {e}")))?;
+    let names: Vec<String> = reader
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    let expected: Vec<&str> = schema.columns.iter().map(|c| c.name).collect();
+    if names != expected {
+        return Err(bad(format!(
+            "columns {names:?}; expected the `{}` table's {expected:?}",
+            schema.name
+        )));
+    }
+    let meta = RunMetadata {
+        entries: reader
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .map(|kv| {
+                kv.iter()
+                    .map(|e| (e.key.clone(), e.value.clone().unwrap_or_default()))
+                    .collect()
+            })
+            .unwrap_or_default(),
+    };
+    let mut table = Table::new(schema);
+    let rows = reader
+        .get_row_iter(None)
+        .map_err(|e| bad(format!("reading rows: {e}")))?;
+    for (i, row) in rows.enumerate() {
+        let row = row.map_err(|e| bad(format!("row {}: {e}", i + 1)))?;
+        let mut cells = Vec::with_capacity(expected.len());
+        for ((name, field), spec) in row.get_column_iter().zip(schema.columns) {
+            cells.push(match (field, spec.kind) {
+                (Field::Null, _) if spec.nullable => super::Value::Null,
+                (Field::Str(s), ColumnType::Text) => super::Value::Text(s.clone()),
+                (Field::Long(v), ColumnType::Int) => super::Value::Int(*v),
+                (Field::Double(v), ColumnType::Float) => super::Value::Float(*v),
+                (Field::Date(d), ColumnType::Date) => match date_from_days(*d) {
+                    Some(d) => super::Value::Date(d),
+                    None => {
+                        return Err(bad(format!(
+                            "row {}, `{name}`: day {d} out of the calendar",
+                            i + 1
+                        )));
+                    }
+                },
+                (other, kind) => {
+                    return Err(bad(format!(
+                        "row {}, `{name}`: {other:?}; expected {}{}",
+                        i + 1,
+                        kind.name(),
+                        if spec.nullable { " or empty" } else { "" }
+                    )));
+                }
+            });
+        }
+        table.push(cells);
+    }
+    Ok((table, meta))
+}

@@ -36,6 +36,7 @@
 
 use super::inputs::{Fleet, Measured};
 use super::limits::Limit;
+use super::shard::{Shard, assign};
 use super::wear_loop::{
     Forecast, LoopParameters, RailWear, StepRecord, Trajectory, WearLoop, advance, first_crossing,
 };
@@ -61,6 +62,9 @@ pub struct ForecastParameters {
     /// The wear loop of every trajectory (its law, limits, flange friction
     /// and axle position are set by the fleet).
     pub loop_params: LoopParameters,
+    /// Run only this shard's trajectories and wheelsets ([`super::shard`]);
+    /// the rails are then left as [`FleetForecast::rail_shares`] for the merge.
+    pub shard: Option<Shard>,
 }
 
 /// Where a trajectory starts.
@@ -219,15 +223,34 @@ pub struct RouteRail {
     pub limit_date: Option<NaiveDate>,
 }
 
+/// One group trajectory's share of a route section's rail wear under the
+/// fleet's traffic: summed over a route's group trajectories in the
+/// fleet's order, the shares give the section's rail wear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailShare {
+    /// The group trajectory's id.
+    pub trajectory_id: String,
+    /// Index of the route in the fleet.
+    pub route: usize,
+    /// Index of the section in the route.
+    pub section: usize,
+    /// Left and right rail: worn area per MGT of the fleet's traffic on
+    /// the rail's wear grid [m² per MGT], weighted by the trajectory's share of the traffic.
+    pub wear: [ProfileWear; 2],
+}
+
 /// The outcome of a forecast.
 #[derive(Debug, Clone)]
 pub struct FleetForecast {
-    /// The trajectories.
+    /// The trajectories (a shard's only, under [`ForecastParameters::shard`]).
     pub trajectories: Vec<TrajectoryOutcome>,
-    /// One per wheelset of the fleet, in its order.
+    /// One per wheelset of the fleet, in its order (a shard's only).
     pub wheelsets: Vec<WheelsetForecast>,
-    /// Every section of every route.
+    /// Every section of every route (none for a shard: its
+    /// [`rail_shares`](Self::rail_shares) go to the merge).
     pub rails: Vec<RouteRail>,
+    /// The group trajectories' shares of the rails' wear, route by route in the fleet's order.
+    pub rail_shares: Vec<RailShare>,
     /// Lockstep steps taken (backend batches).
     pub lockstep_steps: usize,
     /// Passes run, all trajectories.
@@ -281,6 +304,122 @@ pub fn standard_track() -> Result<Track> {
     ))
 }
 
+/// The trajectories of a fleet and who rides on them.
+struct Layout {
+    /// The groups' trajectories first, then one per measured profile.
+    plans: Vec<Plan>,
+    /// How many of `plans` are groups.
+    groups: usize,
+    /// Each wheelset's group trajectory.
+    group_of: Vec<usize>,
+    /// Each wheelset's own trajectory, where it is measured as a profile.
+    own_of: Vec<Option<usize>>,
+}
+
+impl Layout {
+    /// One trajectory per (type, route, mirrored axle position) with
+    /// wheelsets, in the order of the wheelsets' first appearance, then one
+    /// per measured profile in the wheelsets' order.
+    fn of(fleet: &Fleet) -> Self {
+        let mut plans: Vec<Plan> = Vec::new();
+        let mut group_of = vec![0usize; fleet.wheelsets.len()];
+        for (w, ws) in fleet.wheelsets.iter().enumerate() {
+            let n = fleet.vehicle_types[ws.vehicle_type].vehicle.wheelsets.len();
+            let p = mirror(ws.axle_position, n);
+            let id = group_id(fleet, ws.vehicle_type, ws.route, p);
+            group_of[w] = match plans.iter().position(|q| q.id == id) {
+                Some(k) => k,
+                None => {
+                    plans.push(Plan {
+                        id,
+                        vehicle_type: ws.vehicle_type,
+                        route: ws.route,
+                        axle_position: p,
+                        start: Start::Design,
+                    });
+                    plans.len() - 1
+                }
+            };
+        }
+        let groups = plans.len();
+        let mut own_of = vec![None; fleet.wheelsets.len()];
+        for (w, ws) in fleet.wheelsets.iter().enumerate() {
+            if let Measured::Profile { files, .. } = &ws.measured {
+                let g = &plans[group_of[w]];
+                own_of[w] = Some(plans.len());
+                plans.push(Plan {
+                    id: format!("{}/{}", g.id, ws.id),
+                    vehicle_type: g.vehicle_type,
+                    route: g.route,
+                    axle_position: g.axle_position,
+                    start: Start::Measured {
+                        wheelset: w,
+                        file: if files[0] == files[1] {
+                            files[0].clone()
+                        } else {
+                            format!("{} + {}", files[0], files[1])
+                        },
+                    },
+                });
+            }
+        }
+        Self {
+            plans,
+            groups,
+            group_of,
+            own_of,
+        }
+    }
+
+    /// The sharding unit of trajectory `k`: its group's.
+    fn unit(&self, k: usize) -> usize {
+        match &self.plans[k].start {
+            Start::Measured { wheelset, .. } => self.group_of[*wheelset],
+            Start::Design => k,
+        }
+    }
+
+    /// Each trajectory's loop (the fleet's law, limits and flange friction).
+    fn loops(&self, fleet: &Fleet, params: &ForecastParameters) -> Result<Vec<WearLoop>> {
+        let track = standard_track()?;
+        self.plans
+            .iter()
+            .map(|p| {
+                let lp = LoopParameters {
+                    law: fleet.law,
+                    limits: fleet.limits.clone(),
+                    flange_mu: fleet.routes[p.route].scenario.flange_mu,
+                    axle_position: Some(p.axle_position),
+                    until_limit: true,
+                    ..params.loop_params.clone()
+                };
+                WearLoop::new(
+                    &fleet.vehicle_types[p.vehicle_type].vehicle,
+                    &fleet.routes[p.route].route,
+                    track.clone(),
+                    lp,
+                )
+            })
+            .collect()
+    }
+
+    /// Whether trajectory `k` is the shard's: its unit's expected cost (the
+    /// passes of one wear step of each of its trajectories) balanced over the shards.
+    fn selected(&self, loops: &[WearLoop], shard: Option<Shard>) -> Vec<bool> {
+        let Some(shard) = shard else {
+            return vec![true; self.plans.len()];
+        };
+        let mut cost = vec![0.0; self.groups];
+        for (k, wl) in loops.iter().enumerate() {
+            cost[self.unit(k)] += (wl.route().sections.len() * wl.route().loads.len()) as f64;
+        }
+        let to = assign(&cost, shard.count);
+        (0..self.plans.len())
+            .map(|k| to[self.unit(k)] == shard.index - 1)
+            .collect()
+    }
+}
+
 /// Runs the forecast of `fleet` on `backend`; `on_progress` sees every lockstep step.
 pub fn forecast(
     fleet: &Fleet,
@@ -288,73 +427,22 @@ pub fn forecast(
     backend: &dyn Backend,
     mut on_progress: impl FnMut(&Progress),
 ) -> Result<FleetForecast> {
-    let track = standard_track()?;
     let horizon = fleet.horizon_years;
-    // The trajectories: one per (type, route, mirrored axle position) with wheelsets, then one per measured profile.
-    let mut plans: Vec<Plan> = Vec::new();
-    let mut group_of = vec![0usize; fleet.wheelsets.len()];
-    for (w, ws) in fleet.wheelsets.iter().enumerate() {
-        let n = fleet.vehicle_types[ws.vehicle_type].vehicle.wheelsets.len();
-        let p = mirror(ws.axle_position, n);
-        let id = group_id(fleet, ws.vehicle_type, ws.route, p);
-        group_of[w] = match plans.iter().position(|q| q.id == id) {
-            Some(k) => k,
-            None => {
-                plans.push(Plan {
-                    id,
-                    vehicle_type: ws.vehicle_type,
-                    route: ws.route,
-                    axle_position: p,
-                    start: Start::Design,
-                });
-                plans.len() - 1
-            }
-        };
-    }
-    let groups = plans.len();
-    let mut own_of = vec![None; fleet.wheelsets.len()];
-    for (w, ws) in fleet.wheelsets.iter().enumerate() {
-        if let Measured::Profile { files, .. } = &ws.measured {
-            let g = &plans[group_of[w]];
-            own_of[w] = Some(plans.len());
-            plans.push(Plan {
-                id: format!("{}/{}", g.id, ws.id),
-                vehicle_type: g.vehicle_type,
-                route: g.route,
-                axle_position: g.axle_position,
-                start: Start::Measured {
-                    wheelset: w,
-                    file: if files[0] == files[1] {
-                        files[0].clone()
-                    } else {
-                        format!("{} + {}", files[0], files[1])
-                    },
-                },
-            });
-        }
-    }
-    // Each trajectory's loop, and the trajectory with its stopping rule.
-    let loops: Vec<WearLoop> = plans
-        .iter()
-        .map(|p| {
-            let lp = LoopParameters {
-                law: fleet.law,
-                limits: fleet.limits.clone(),
-                flange_mu: fleet.routes[p.route].scenario.flange_mu,
-                axle_position: Some(p.axle_position),
-                until_limit: true,
-                ..params.loop_params.clone()
-            };
-            WearLoop::new(
-                &fleet.vehicle_types[p.vehicle_type].vehicle,
-                &fleet.routes[p.route].route,
-                track.clone(),
-                lp,
-            )
-        })
-        .collect::<Result<_>>()?;
-    let mut trajectories: Vec<Trajectory> = Vec::with_capacity(plans.len());
-    for (k, (plan, wl)) in plans.iter().zip(&loops).enumerate() {
+    let layout = Layout::of(fleet);
+    let Layout {
+        plans,
+        groups,
+        group_of,
+        own_of,
+    } = &layout;
+    let groups = *groups;
+    let loops = layout.loops(fleet, params)?;
+    let selected = layout.selected(&loops, params.shard);
+    // The trajectories this run advances, by index into `plans`.
+    let run: Vec<usize> = (0..plans.len()).filter(|&k| selected[k]).collect();
+    let mut trajectories: Vec<Trajectory> = Vec::with_capacity(run.len());
+    for &k in &run {
+        let (plan, wl) = (&plans[k], &loops[k]);
         let mut t = match &plan.start {
             Start::Design => wl.trajectory()?,
             Start::Measured { wheelset, .. } => match &fleet.wheelsets[*wheelset].measured {
@@ -403,8 +491,8 @@ pub fn forecast(
     // Lockstep.
     let start_margins: Vec<Vec<f64>> = trajectories
         .iter()
-        .zip(&loops)
-        .map(|(t, wl)| margins(&t.steps[0], wl))
+        .zip(&run)
+        .map(|(t, &k)| margins(&t.steps[0], &loops[k]))
         .collect();
     let mut profiles: Vec<Vec<ProfilePair>> = trajectories
         .iter()
@@ -414,28 +502,31 @@ pub fn forecast(
     loop {
         let batch_passes: usize = trajectories
             .iter()
-            .zip(&loops)
+            .zip(&run)
             .filter(|(t, _)| !t.done)
-            .map(|(_, wl)| wl.route().sections.len() * wl.route().loads.len())
+            .map(|(_, &k)| loops[k].route().sections.len() * loops[k].route().loads.len())
             .sum();
         if batch_passes == 0 {
             break;
         }
-        let mut items: Vec<(&WearLoop, &mut Trajectory)> =
-            loops.iter().zip(trajectories.iter_mut()).collect();
+        let mut items: Vec<(&WearLoop, &mut Trajectory)> = run
+            .iter()
+            .map(|&k| &loops[k])
+            .zip(trajectories.iter_mut())
+            .collect();
         let before: Vec<usize> = items.iter().map(|(_, t)| t.steps.len()).collect();
         advance(&mut items, backend)?;
-        for (k, (_, t)) in items.iter().enumerate() {
-            if t.steps.len() > before[k] {
-                profiles[k].push(export_points(t));
+        for (i, (_, t)) in items.iter().enumerate() {
+            if t.steps.len() > before[i] {
+                profiles[i].push(export_points(t));
             }
         }
         lockstep_steps += 1;
         let done: f64 = trajectories
             .iter()
-            .zip(&loops)
+            .zip(&run)
             .zip(&start_margins)
-            .map(|((t, wl), m0)| progress_of(t, wl, m0))
+            .map(|((t, &k), m0)| progress_of(t, &loops[k], m0))
             .sum::<f64>()
             / trajectories.len() as f64;
         on_progress(&Progress {
@@ -447,38 +538,55 @@ pub fn forecast(
             done,
         });
     }
-    let rails = rail_wear(fleet, &plans, &loops, &trajectories, groups, &group_of);
+    let rail_shares = rail_shares(fleet, &layout, &loops, &run, &trajectories);
+    let rails = match params.shard {
+        None => mix_rails(fleet, &layout, &loops, &rail_shares)?,
+        Some(_) => Vec::new(),
+    };
     let passes = trajectories.iter().map(|t| t.passes).sum();
-    let outcomes: Vec<TrajectoryOutcome> = plans
-        .into_iter()
+    // Where each plan's outcome is, if this run has it.
+    let mut outcome_of = vec![None; plans.len()];
+    for (i, &k) in run.iter().enumerate() {
+        outcome_of[k] = Some(i);
+    }
+    let outcomes: Vec<TrajectoryOutcome> = run
+        .iter()
         .zip(trajectories)
         .zip(profiles)
-        .map(|((plan, t), profiles)| TrajectoryOutcome {
-            stopped: t.failure.as_ref().map(|e| {
-                format!(
-                    "stopped at {:.0} km: {e}",
-                    t.steps.last().map_or(0.0, |s| s.distance) / 1e3
-                )
-            }),
-            id: plan.id,
-            vehicle_type: plan.vehicle_type,
-            route: plan.route,
-            axle_position: plan.axle_position,
-            start: plan.start,
-            steps: t.steps,
-            profiles,
-            forecast: t.forecast,
-            passes: t.passes,
-            warnings: t.warnings,
+        .map(|((&k, t), profiles)| {
+            let plan = &plans[k];
+            TrajectoryOutcome {
+                stopped: t.failure.as_ref().map(|e| {
+                    format!(
+                        "stopped at {:.0} km: {e}",
+                        t.steps.last().map_or(0.0, |s| s.distance) / 1e3
+                    )
+                }),
+                id: plan.id.clone(),
+                vehicle_type: plan.vehicle_type,
+                route: plan.route,
+                axle_position: plan.axle_position,
+                start: plan.start.clone(),
+                steps: t.steps,
+                profiles,
+                forecast: t.forecast,
+                passes: t.passes,
+                warnings: t.warnings,
+            }
         })
         .collect();
     let wheelsets = (0..fleet.wheelsets.len())
-        .map(|w| project(fleet, &outcomes, w, group_of[w], own_of[w]))
+        .filter_map(|w| {
+            let group = outcome_of[group_of[w]]?;
+            let own = own_of[w].map(|k| outcome_of[k].expect("a unit runs whole"));
+            Some(project(fleet, &outcomes, w, group, own))
+        })
         .collect::<Result<_>>()?;
     Ok(FleetForecast {
         trajectories: outcomes,
         wheelsets,
         rails,
+        rail_shares,
         lockstep_steps,
         passes,
     })
@@ -525,15 +633,19 @@ fn progress_of(t: &Trajectory, wl: &WearLoop, m0: &[f64]) -> f64 {
     used.max(along).clamp(0.0, 1.0)
 }
 
-/// The rails of every route section under the fleet's traffic.
-fn rail_wear(
+/// The run group trajectories' shares of the rail wear of their routes'
+/// sections: a group's rail wear over its distance, weighted by its
+/// vehicle type's share of the gross tonne-km on the route and by its
+/// share of the type's followed wheelsets there; route by route, then in
+/// the fleet's order.
+fn rail_shares(
     fleet: &Fleet,
-    plans: &[Plan],
+    layout: &Layout,
     loops: &[WearLoop],
+    run: &[usize],
     trajectories: &[Trajectory],
-    groups: usize,
-    group_of: &[usize],
-) -> Vec<RouteRail> {
+) -> Vec<RailShare> {
+    let (plans, groups) = (&layout.plans, layout.groups);
     let mut out = Vec::new();
     for r in 0..fleet.routes.len() {
         // Each vehicle type's gross tonne-km on the route, from its wheelsets' distances.
@@ -543,16 +655,16 @@ fn rail_wear(
                 continue;
             }
             let n = fleet.vehicle_types[ws.vehicle_type].vehicle.wheelsets.len() as f64;
-            tonne_km[ws.vehicle_type] += ws.annual_distance / n * loops[group_of[w]].mean_mass();
+            tonne_km[ws.vehicle_type] +=
+                ws.annual_distance / n * loops[layout.group_of[w]].mean_mass();
         }
         let total: f64 = tonne_km.iter().sum();
-        let Some(any) = (0..groups).find(|&k| plans[k].route == r) else {
-            continue;
-        };
-        let mut mixed: Vec<[ProfileWear; 2]> = Vec::new();
-        for k in (0..groups).filter(|&k| plans[k].route == r) {
+        for (i, &k) in run.iter().enumerate() {
+            if k >= groups || plans[k].route != r {
+                continue;
+            }
             let t = plans[k].vehicle_type;
-            // The type's wheelsets its present trajectories follow, for the ones missing from the list.
+            // The type's wheelsets its trajectories on the route follow, for the ones missing from the list.
             let followed: usize = (0..groups)
                 .filter(|&j| plans[j].route == r && plans[j].vehicle_type == t)
                 .map(|j| loops[j].followed_wheelsets().0.len())
@@ -560,14 +672,64 @@ fn rail_wear(
             let n = loops[k].followed_wheelsets().1;
             let weight = tonne_km[t] / total * n as f64
                 / followed as f64
-                / trajectories[k].distance.max(f64::MIN_POSITIVE);
-            for (i, sums) in trajectories[k].rail_sums().iter().enumerate() {
-                if mixed.len() <= i {
-                    mixed.push(sums.clone().map(|s| ProfileWear::new(s.grid)));
+                / trajectories[i].distance.max(f64::MIN_POSITIVE);
+            for (section, sums) in trajectories[i].rail_sums().iter().enumerate() {
+                out.push(RailShare {
+                    trajectory_id: plans[k].id.clone(),
+                    route: r,
+                    section,
+                    wear: sums.clone().map(|s| ProfileWear {
+                        area: s.area.iter().map(|a| weight * a).collect(),
+                        grid: s.grid,
+                    }),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The rails of every route section from the group trajectories' shares
+/// of their wear, each section's summed in the fleet's order of the trajectories.
+fn mix_rails(
+    fleet: &Fleet,
+    layout: &Layout,
+    loops: &[WearLoop],
+    shares: &[RailShare],
+) -> Result<Vec<RouteRail>> {
+    let index = |id: &str| {
+        layout.plans[..layout.groups]
+            .iter()
+            .position(|p| p.id == id)
+            .ok_or_else(|| {
+                Error::Simulation(format!(
+                    "rail wear of trajectory `{id}`: the fleet has no such group trajectory"
+                ))
+            })
+    };
+    let mut ordered: Vec<(usize, &RailShare)> = shares
+        .iter()
+        .map(|s| Ok((index(&s.trajectory_id)?, s)))
+        .collect::<Result<_>>()?;
+    ordered.sort_by_key(|(k, s)| (s.route, *k));
+    let mut out = Vec::new();
+    for r in 0..fleet.routes.len() {
+        let Some(any) = (0..layout.groups).find(|&k| layout.plans[k].route == r) else {
+            continue;
+        };
+        let mut mixed: Vec<[ProfileWear; 2]> = Vec::new();
+        for (_, s) in ordered.iter().filter(|(_, s)| s.route == r) {
+            while mixed.len() <= s.section {
+                mixed.push(s.wear.clone().map(|w| ProfileWear::new(w.grid)));
+            }
+            for side in 0..2 {
+                if s.wear[side].grid != mixed[s.section][side].grid {
+                    return Err(Error::Simulation(format!(
+                        "rail wear of trajectory `{}`, route `{}` section {}: its wear grid differs from the route's",
+                        s.trajectory_id, fleet.routes[r].name, s.section
+                    )));
                 }
-                for side in 0..2 {
-                    mixed[i][side].add_scaled(&sums[side], weight);
-                }
+                mixed[s.section][side].add_scaled(&s.wear[side], 1.0);
             }
         }
         for wear in loops[any].rail_report(&mixed, 1.0) {
@@ -583,7 +745,25 @@ fn rail_wear(
             });
         }
     }
-    out
+    Ok(out)
+}
+
+/// The rails of every route section of `fleet` from the shares of all its
+/// group trajectories (the shards' of a sharded forecast, in any order).
+pub fn rails_from_shares(
+    fleet: &Fleet,
+    params: &ForecastParameters,
+    shares: &[RailShare],
+) -> Result<Vec<RouteRail>> {
+    let layout = Layout::of(fleet);
+    let loops = layout.loops(fleet, params)?;
+    mix_rails(fleet, &layout, &loops, shares)
+}
+
+/// The ids of `fleet`'s trajectories in the order an unsharded forecast
+/// exports them (groups, then measured starts).
+pub fn trajectory_ids(fleet: &Fleet) -> Vec<String> {
+    Layout::of(fleet).plans.into_iter().map(|p| p.id).collect()
 }
 
 /// The date `years` after `start`.

@@ -8,4 +8,5 @@ pub mod forecast;
 pub mod inputs;
 pub mod limits;
 pub mod route;
+pub mod shard;
 pub mod wear_loop;

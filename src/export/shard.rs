@@ -1,0 +1,320 @@
+//! A sharded forecast's files, and their merge.
+//!
+//! Shard k of n writes each of its tables as one partition of a
+//! Hive-partitioned Parquet dataset, `DIR/TABLE/shard=k/part.parquet`
+//! (`wheelsets`, `plan`, `evolution`, `profiles`, and `rail_shares` for the
+//! rails), so that pyarrow, polars or DuckDB read `DIR/TABLE` as one
+//! table. [`merge`] reads every partition of every shard and writes
+//! exactly the tables of one unsharded run: rows in the unsharded order,
+//! and the rails summed from the shares in the unsharded order (bit for
+//! bit the same sums).
+
+use super::forecast::{EVOLUTION, PLAN, PROFILES, RAIL_SHARES, WHEELSETS, rails_table};
+use super::{RunMetadata, Table, TableSchema, Values};
+use crate::error::{Error, Result};
+use crate::fleet::forecast::{ForecastParameters, RailShare, rails_from_shares, trajectory_ids};
+use crate::fleet::inputs::Fleet;
+use crate::fleet::shard::Shard;
+use crate::wear::distribute::{LateralGrid, ProfileWear};
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+/// The tables a shard writes, in order.
+pub static SHARD_TABLES: [&TableSchema; 5] =
+    [&WHEELSETS, &PLAN, &EVOLUTION, &PROFILES, &RAIL_SHARES];
+
+/// The metadata key of a shard's `k/n`.
+pub const SHARD_KEY: &str = "railwear.shard";
+
+/// Where shard `shard` writes table `name` under `dir`.
+pub fn partition_path(dir: &Path, name: &str, shard: Shard) -> PathBuf {
+    dir.join(name)
+        .join(format!("shard={}", shard.index))
+        .join("part.parquet")
+}
+
+/// Writes a shard's `tables` (in [`SHARD_TABLES`] order) under `dir`,
+/// each atomically, with `meta` and the shard's `k/n`. Returns the files.
+pub fn write(
+    tables: &[Table],
+    dir: &Path,
+    shard: Shard,
+    meta: &RunMetadata,
+) -> Result<Vec<PathBuf>> {
+    let mut meta = meta.clone();
+    meta.entries.push((SHARD_KEY.into(), shard.to_string()));
+    let mut out = Vec::new();
+    for t in tables {
+        let path = partition_path(dir, t.schema.name, shard);
+        let parent = path.parent().expect("a partition folder");
+        std::fs::create_dir_all(parent).map_err(|source| Error::Io {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+        super::write_atomically(&path, &super::parquet::to_bytes(t, &meta)?)?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+/// The merged tables, and what the shards' metadata says about them.
+#[derive(Debug, Clone)]
+pub struct Merged {
+    /// The tables of an unsharded run, in the order of [`super::forecast::ALL`].
+    pub tables: Vec<Table>,
+    /// The shards' backends (one name where they all ran on one kind).
+    pub backend: String,
+    /// How many shards there were.
+    pub shards: usize,
+}
+
+fn entry<'a>(meta: &'a RunMetadata, key: &str) -> Option<&'a str> {
+    meta.entries
+        .iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| v.as_str())
+}
+
+/// Merges the partitions found under `dirs` (every shard exactly once,
+/// all of one run of `fleet`) into the tables of one unsharded run.
+pub fn merge(fleet: &Fleet, dirs: &[PathBuf]) -> Result<Merged> {
+    let fleet_inputs = RunMetadata::new(
+        "",
+        "",
+        &fleet
+            .inputs
+            .iter()
+            .map(|i| (i.name.clone(), i.sha256.clone()))
+            .collect::<Vec<_>>(),
+    );
+    let inputs = entry(&fleet_inputs, "railwear.inputs").unwrap_or_default();
+    let mut count: Option<(usize, PathBuf)> = None;
+    let mut backends: Vec<String> = Vec::new();
+    // Per table, the partitions by shard index.
+    let mut parts: Vec<BTreeMap<usize, (PathBuf, Table)>> = vec![BTreeMap::new(); 5];
+    for dir in dirs {
+        if !dir.is_dir() {
+            return Err(Error::Simulation(format!(
+                "{}: not a folder of shard outputs",
+                dir.display()
+            )));
+        }
+        for (t, schema) in SHARD_TABLES.iter().enumerate() {
+            let table_dir = dir.join(schema.name);
+            let Ok(entries) = std::fs::read_dir(&table_dir) else {
+                continue;
+            };
+            let mut found: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path().join("part.parquet")))
+                .filter(|p| p.is_file())
+                .collect();
+            found.sort();
+            for path in found {
+                let name = path.display().to_string();
+                let bytes = std::fs::read(&path).map_err(|source| Error::Io {
+                    path: path.clone(),
+                    source,
+                })?;
+                let (table, meta) = super::parquet::read(bytes, schema, &name)?;
+                let shard: Shard = entry(&meta, SHARD_KEY)
+                    .ok_or_else(|| {
+                        Error::Simulation(format!(
+                            "{name}: no `{SHARD_KEY}` in its metadata; not written by `railwear forecast --shard`"
+                        ))
+                    })?
+                    .parse()?;
+                if entry(&meta, "railwear.inputs") != Some(inputs) {
+                    return Err(Error::Simulation(format!(
+                        "{name}: made from other inputs than the fleet given to the merge (its `railwear.inputs` {}; the fleet's {inputs})",
+                        entry(&meta, "railwear.inputs").unwrap_or("missing")
+                    )));
+                }
+                match &count {
+                    None => count = Some((shard.count, path.clone())),
+                    Some((n, first)) if *n != shard.count => {
+                        return Err(Error::Simulation(format!(
+                            "{name}: shard {shard}, but {} is of {n} shards",
+                            first.display()
+                        )));
+                    }
+                    Some(_) => {}
+                }
+                if let Some(b) = entry(&meta, "railwear.backend")
+                    && !backends.iter().any(|x| x == b)
+                {
+                    backends.push(b.to_string());
+                }
+                if let Some((other, _)) = parts[t].get(&shard.index) {
+                    return Err(Error::Simulation(format!(
+                        "shard {shard} of `{}` twice: {} and {name}",
+                        schema.name,
+                        other.display()
+                    )));
+                }
+                parts[t].insert(shard.index, (path, table));
+            }
+        }
+    }
+    let Some((n, _)) = count else {
+        return Err(Error::Simulation(format!(
+            "no shard partitions (TABLE/shard=k/part.parquet) under {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    };
+    for (t, schema) in SHARD_TABLES.iter().enumerate() {
+        let missing: Vec<String> = (1..=n)
+            .filter(|k| !parts[t].contains_key(k))
+            .map(|k| k.to_string())
+            .collect();
+        if !missing.is_empty() {
+            return Err(Error::Simulation(format!(
+                "`{}`: shards {} of {n} missing",
+                schema.name,
+                missing.join(", ")
+            )));
+        }
+    }
+    // Rows in the unsharded order: wheelsets as in the fleet, trajectories as the forecast plans them.
+    let wheelset_index: HashMap<&str, usize> = fleet
+        .wheelsets
+        .iter()
+        .enumerate()
+        .map(|(i, w)| (w.id.as_str(), i))
+        .collect();
+    let ids = trajectory_ids(fleet);
+    let trajectory_index: HashMap<&str, usize> = ids
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (t.as_str(), i))
+        .collect();
+    let mut tables = Vec::new();
+    for (t, (schema, key, index)) in [
+        (&WHEELSETS, "wheelset_id", &wheelset_index),
+        (&PLAN, "wheelset_id", &wheelset_index),
+        (&EVOLUTION, "trajectory_id", &trajectory_index),
+        (&PROFILES, "trajectory_id", &trajectory_index),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut rows: Vec<(usize, &Table, usize)> = Vec::new();
+        for (path, table) in parts[t].values() {
+            let Some(Values::Text(keys)) = table.column(key) else {
+                unreachable!("the schema has `{key}`")
+            };
+            for (i, k) in keys.iter().enumerate() {
+                let k = k.as_deref().unwrap_or_default();
+                let at = *index.get(k).ok_or_else(|| {
+                    Error::Simulation(format!(
+                        "{}, row {}: `{k}` is not in the fleet given to the merge",
+                        path.display(),
+                        i + 1
+                    ))
+                })?;
+                rows.push((at, table, i));
+            }
+        }
+        rows.sort_by_key(|r| r.0);
+        let mut merged = Table::new(schema);
+        for (_, table, i) in rows {
+            merged.push(table.row(i));
+        }
+        tables.push(merged);
+    }
+    let shares = shares_of(fleet, &parts[4])?;
+    let rails = rails_from_shares(fleet, &ForecastParameters::default(), &shares)?;
+    tables.push(rails_table(fleet, &rails));
+    Ok(Merged {
+        tables,
+        backend: backends.join(" + "),
+        shards: n,
+    })
+}
+
+/// The rail shares of the `rail_shares` partitions.
+fn shares_of(fleet: &Fleet, parts: &BTreeMap<usize, (PathBuf, Table)>) -> Result<Vec<RailShare>> {
+    let mut out: Vec<RailShare> = Vec::new();
+    for (path, table) in parts.values() {
+        let text = |name: &str| match table.column(name) {
+            Some(Values::Text(v)) => v,
+            _ => unreachable!("`{name}` is text"),
+        };
+        let int = |name: &str| match table.column(name) {
+            Some(Values::Int(v)) => v,
+            _ => unreachable!("`{name}` is an integer"),
+        };
+        let float = |name: &str| match table.column(name) {
+            Some(Values::Float(v)) => v,
+            _ => unreachable!("`{name}` is a float"),
+        };
+        let (ids, routes, rails) = (text("trajectory_id"), text("route"), text("rail"));
+        let (sections, nodes) = (int("section_index"), int("node"));
+        let (y0, step, area) = (
+            float("grid_y0_m"),
+            float("grid_step_m"),
+            float("area_m2_per_mgt"),
+        );
+        for i in 0..table.len() {
+            let bad = |what: String| {
+                Error::Simulation(format!("{}, row {}: {what}", path.display(), i + 1))
+            };
+            let route_name = routes[i].as_deref().unwrap_or_default();
+            let route = fleet
+                .routes
+                .iter()
+                .position(|r| r.name == route_name)
+                .ok_or_else(|| bad(format!("route `{route_name}` is not in the fleet")))?;
+            let section = usize::try_from(sections[i].unwrap_or(-1))
+                .ok()
+                .filter(|&s| s < fleet.routes[route].route.sections.len())
+                .ok_or_else(|| {
+                    bad(format!(
+                        "section_index {:?}: expected 0 to {}",
+                        sections[i],
+                        fleet.routes[route].route.sections.len() - 1
+                    ))
+                })?;
+            let side = match rails[i].as_deref() {
+                Some("left") => 0,
+                Some("right") => 1,
+                other => return Err(bad(format!("rail {other:?}: expected `left` or `right`"))),
+            };
+            let id = ids[i].clone().unwrap_or_default();
+            let node = nodes[i].unwrap_or(-1);
+            let grid = LateralGrid {
+                y0: y0[i].unwrap_or(f64::NAN),
+                step: step[i].unwrap_or(f64::NAN),
+                n: 0,
+            };
+            let same = out
+                .last()
+                .is_some_and(|s| s.trajectory_id == id && s.section == section && s.route == route);
+            if !same {
+                out.push(RailShare {
+                    trajectory_id: id,
+                    route,
+                    section,
+                    wear: [
+                        ProfileWear::new(grid.clone()),
+                        ProfileWear::new(grid.clone()),
+                    ],
+                });
+            }
+            let w = &mut out.last_mut().expect("just pushed").wear[side];
+            if node != w.area.len() as i64 || w.grid.y0 != grid.y0 || w.grid.step != grid.step {
+                return Err(bad(format!(
+                    "node {node} of a grid from {} m by {} m: expected node {} of one grid",
+                    grid.y0,
+                    grid.step,
+                    w.area.len()
+                )));
+            }
+            w.area.push(area[i].unwrap_or(f64::NAN));
+            w.grid.n += 1;
+        }
+    }
+    Ok(out)
+}
