@@ -47,6 +47,9 @@ pub enum Error {
     /// The wheel and rail profiles do not meet for this wheelset position.
     #[error("no contact: {0}")]
     NoContact(String),
+    /// An error of an earlier run, restored from its checkpoint (its words as it said them).
+    #[error("{0}")]
+    Restored(String),
     /// A time integration could not go on.
     #[error("simulation stopped: {0}")]
     Simulation(String),

@@ -14,6 +14,7 @@ pub mod contact;
 pub mod csv;
 pub mod error;
 pub mod export;
+pub mod files;
 pub mod fleet;
 pub mod gpu;
 pub mod kernels;

@@ -7,6 +7,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use railwear::backend::{Backend, BackendChoice, select};
 use railwear::export::{Format, RunMetadata, write_table};
+use railwear::fleet::checkpoint::Checkpoint;
 use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Progress, forecast};
 use railwear::fleet::inputs::Fleet;
 use std::collections::BTreeMap;
@@ -48,6 +49,13 @@ pub struct ForecastArgs {
     /// OUTPUT_DIR/TABLE/shard=K/part.parquet for `railwear merge`.
     #[arg(long, value_name = "K/N")]
     shard: Option<railwear::fleet::shard::Shard>,
+    /// Checkpoint every trajectory after each wear step in this folder
+    /// (it must hold no other run's checkpoints), so that a killed run can go on with --resume.
+    #[arg(long, value_name = "DIR")]
+    state_dir: Option<PathBuf>,
+    /// Continue the run checkpointed in --state-dir: the same outputs as an uninterrupted run.
+    #[arg(long, requires = "state_dir")]
+    resume: bool,
     /// No progress and no summary; errors only.
     #[arg(long)]
     quiet: bool,
@@ -141,6 +149,10 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     let backend = select(args.backend)?;
     let mut params = ForecastParameters {
         shard: args.shard,
+        checkpoint: args.state_dir.clone().map(|dir| Checkpoint {
+            dir,
+            resume: args.resume,
+        }),
         ..ForecastParameters::default()
     };
     params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
@@ -173,6 +185,17 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
         }
     }
     if !args.quiet {
+        if args.resume {
+            println!(
+                "resumed from {}: {} trajectories, {} wear steps restored from their checkpoints",
+                args.state_dir
+                    .as_deref()
+                    .unwrap_or(std::path::Path::new(""))
+                    .display(),
+                result.restored.0,
+                result.restored.1
+            );
+        }
         if let Some(shard) = args.shard {
             println!(
                 "shard {shard}: {} of the fleet's wheelsets; its rails go to `railwear merge` as rail_shares",

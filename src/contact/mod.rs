@@ -23,7 +23,7 @@ pub mod kalker;
 pub mod table;
 
 /// A side of the track or of the wheelset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Side {
     /// The left rail / wheel (positive track `y`).
     Left,

@@ -12,7 +12,7 @@ pub mod forecast;
 pub mod parquet;
 pub mod shard;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use std::path::{Path, PathBuf};
 
 /// A column's type.
@@ -310,30 +310,6 @@ impl Format {
     }
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder,
-/// flushed to disk, then renamed over `path`.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    use std::io::Write;
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let name = path
-        .file_name()
-        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp: PathBuf = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(io)
-}
-
 /// Writes `table` into `dir` as `NAME.EXT` in `format`, with `meta`.
 /// Returns the files written.
 pub fn write_table(
@@ -345,11 +321,11 @@ pub fn write_table(
     let path = dir.join(format!("{}.{}", table.schema.name, format.extension()));
     match format {
         Format::Parquet => {
-            write_atomically(&path, &parquet::to_bytes(table, meta)?)?;
+            crate::files::write_atomically(&path, &parquet::to_bytes(table, meta)?)?;
             Ok(vec![path])
         }
         Format::Csv => {
-            write_atomically(&path, &csv::to_bytes(table)?)?;
+            crate::files::write_atomically(&path, &csv::to_bytes(table)?)?;
             let meta_path = dir.join(format!("{}.csv.meta.json", table.schema.name));
             let json: serde_json::Map<String, serde_json::Value> = meta
                 .entries
@@ -357,7 +333,7 @@ pub fn write_table(
                 .map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone())))
                 .collect();
             let text = serde_json::to_string_pretty(&json).expect("a map of strings serialises");
-            write_atomically(&meta_path, text.as_bytes())?;
+            crate::files::write_atomically(&meta_path, text.as_bytes())?;
             Ok(vec![path, meta_path])
         }
     }

@@ -51,7 +51,7 @@ pub fn write(
             path: parent.to_path_buf(),
             source,
         })?;
-        super::write_atomically(&path, &super::parquet::to_bytes(t, &meta)?)?;
+        crate::files::write_atomically(&path, &super::parquet::to_bytes(t, &meta)?)?;
         out.push(path);
     }
     Ok(out)

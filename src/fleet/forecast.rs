@@ -34,6 +34,7 @@
 //!   annual tonnage. Wheelsets on their own measured trajectories are left
 //!   out of the rails (their group's trajectory stands for them).
 
+use super::checkpoint::{Checkpoint, StateDir};
 use super::inputs::{Fleet, Measured};
 use super::limits::Limit;
 use super::shard::{Shard, assign};
@@ -65,6 +66,9 @@ pub struct ForecastParameters {
     /// Run only this shard's trajectories and wheelsets ([`super::shard`]);
     /// the rails are then left as [`FleetForecast::rail_shares`] for the merge.
     pub shard: Option<Shard>,
+    /// Checkpoint every trajectory after each wear step ([`super::checkpoint`]),
+    /// and continue a killed run's checkpoints.
+    pub checkpoint: Option<Checkpoint>,
 }
 
 /// Where a trajectory starts.
@@ -253,6 +257,8 @@ pub struct FleetForecast {
     pub rail_shares: Vec<RailShare>,
     /// Lockstep steps taken (backend batches).
     pub lockstep_steps: usize,
+    /// Trajectories and wear steps taken from checkpoints (a resumed run).
+    pub restored: (usize, usize),
     /// Passes run, all trajectories.
     pub passes: usize,
 }
@@ -498,6 +504,35 @@ pub fn forecast(
         .iter()
         .map(|t| vec![export_points(t)])
         .collect();
+    let mut restored = (0, 0);
+    let mut state = match &params.checkpoint {
+        Some(cp) => {
+            let inputs: serde_json::Map<String, serde_json::Value> = fleet
+                .inputs
+                .iter()
+                .map(|i| (i.name.clone(), i.sha256.clone().into()))
+                .collect();
+            let name = backend.name();
+            let run_description = serde_json::json!({
+                "railwear": env!("CARGO_PKG_VERSION"),
+                "backend": name.split_whitespace().next().unwrap_or_default(),
+                "inputs": inputs,
+                "parameters": format!("{:?}", params.loop_params),
+                "shard": params.shard.map(|s| s.to_string()),
+            });
+            let mut dir = StateDir::open(cp, &run_description, plans.len())?;
+            for (i, &k) in run.iter().enumerate() {
+                if let Some((saved, points)) = dir.load(k, &plans[k].id)? {
+                    restored.0 += 1;
+                    restored.1 += saved.steps.len() - 1;
+                    trajectories[i].restore(saved)?;
+                    profiles[i] = points;
+                }
+            }
+            Some(dir)
+        }
+        None => None,
+    };
     let mut lockstep_steps = 0;
     loop {
         let batch_passes: usize = trajectories
@@ -514,11 +549,17 @@ pub fn forecast(
             .map(|&k| &loops[k])
             .zip(trajectories.iter_mut())
             .collect();
-        let before: Vec<usize> = items.iter().map(|(_, t)| t.steps.len()).collect();
+        let before: Vec<(usize, bool)> =
+            items.iter().map(|(_, t)| (t.steps.len(), t.done)).collect();
         advance(&mut items, backend)?;
         for (i, (_, t)) in items.iter().enumerate() {
-            if t.steps.len() > before[i] {
+            if t.steps.len() > before[i].0 {
                 profiles[i].push(export_points(t));
+            }
+            if let Some(dir) = &mut state
+                && !before[i].1
+            {
+                dir.save(run[i], &plans[run[i]].id, &t.state(), &profiles[i])?;
             }
         }
         lockstep_steps += 1;
@@ -588,6 +629,7 @@ pub fn forecast(
         rails,
         rail_shares,
         lockstep_steps,
+        restored,
         passes,
     })
 }

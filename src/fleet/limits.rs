@@ -73,7 +73,7 @@ struct SdRow {
 }
 
 /// Which limit a wheel reached.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Limit {
     /// Flange too thin.
     SdMin,

@@ -4,6 +4,7 @@
 //! fleet, its trajectories in lockstep, the maintenance plan, the rails).
 //! Nothing below this layer imports it.
 
+pub mod checkpoint;
 pub mod forecast;
 pub mod inputs;
 pub mod limits;

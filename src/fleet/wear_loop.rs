@@ -45,6 +45,7 @@ use crate::vehicle::Vehicle;
 use crate::wear::distribute::{GRID_STEP, Heights, LateralGrid, ProfileWear, resampled, worn};
 use crate::wear::law::WearLaw;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// Standard deviation of the Gaussian that smooths each step's wear [m].
@@ -118,7 +119,7 @@ impl Default for LoopParameters {
 }
 
 /// Gauges of one wheel after a step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WheelGauges {
     /// Flange thickness Sd [m].
     pub sd: f64,
@@ -136,7 +137,7 @@ pub struct WheelGauges {
 }
 
 /// The state after one step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepRecord {
     /// Step number (0: the new wheel).
     pub step: usize,
@@ -167,7 +168,7 @@ pub struct StepRecord {
 }
 
 /// When and why the wheelset is due for reprofiling.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Forecast {
     /// Distance to the first limit [m].
     pub distance: f64,
@@ -305,6 +306,90 @@ pub struct Trajectory {
     /// wheels no longer make contact, a pass derailed before the end of
     /// its section or diverged. The steps before it stand.
     pub failure: Option<Error>,
+}
+
+/// All a trajectory carries from one wear step to the next (what a
+/// checkpoint holds): its current profiles as points, the worn area, the
+/// step records, the rail wear so far, its stopping state. The start
+/// profiles come from the loop again, and no random state is carried (the
+/// passes' irregularities come from fixed seeds).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryState {
+    /// The current profiles (left, right): name and points (y, z) [m].
+    pub profiles: [(String, Vec<(f64, f64)>); 2],
+    /// Area worn from the start so far on each wheel [m² per node].
+    pub worn_area: [ProfileWear; 2],
+    /// Every step, the start first.
+    pub steps: Vec<StepRecord>,
+    /// The first limit crossed.
+    pub forecast: Option<Forecast>,
+    /// Passes run.
+    pub passes: usize,
+    /// Derailment notes of passes.
+    pub warnings: Vec<String>,
+    /// Rail wear of each section summed over the distance run [m² per MGT × m].
+    pub rail_sum: Vec<[ProfileWear; 2]>,
+    /// Distance run [m].
+    pub distance: f64,
+    /// Distance at which it stops in any case [m].
+    pub max_distance: f64,
+    /// Diameter shift of the stopping limit [m].
+    pub limit_diameter_shift: f64,
+    /// No further steps.
+    pub done: bool,
+    /// What stopped it before its end, in words.
+    pub failure: Option<String>,
+}
+
+impl Trajectory {
+    /// Its state now.
+    pub fn state(&self) -> TrajectoryState {
+        TrajectoryState {
+            profiles: self
+                .profiles
+                .clone()
+                .map(|p| (p.name().to_string(), p.points().to_vec())),
+            worn_area: self.worn_area.clone(),
+            steps: self.steps.clone(),
+            forecast: self.forecast.clone(),
+            passes: self.passes,
+            warnings: self.warnings.clone(),
+            rail_sum: self.rail_sum.clone(),
+            distance: self.distance,
+            max_distance: self.max_distance,
+            limit_diameter_shift: self.limit_diameter_shift,
+            done: self.done,
+            failure: self.failure.as_ref().map(ToString::to_string),
+        }
+    }
+
+    /// This trajectory (fresh from its start) carried on to `state`: the
+    /// same trajectory as the one `state` was taken of.
+    pub fn restore(&mut self, state: TrajectoryState) -> Result<()> {
+        let kind = self.start[0].kind();
+        let [(l, lp), (r, rp)] = state.profiles;
+        self.profiles = [Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?];
+        for (side, w) in state.worn_area.iter().enumerate() {
+            if w.grid != self.worn_area[side].grid {
+                return Err(Error::Simulation(format!(
+                    "a checkpoint's wear grid ({} nodes from {} m) is not the trajectory's ({} from {} m)",
+                    w.grid.n, w.grid.y0, self.worn_area[side].grid.n, self.worn_area[side].grid.y0
+                )));
+            }
+        }
+        self.worn_area = state.worn_area;
+        self.steps = state.steps;
+        self.forecast = state.forecast;
+        self.passes = state.passes;
+        self.warnings = state.warnings;
+        self.rail_sum = state.rail_sum;
+        self.distance = state.distance;
+        self.max_distance = state.max_distance;
+        self.limit_diameter_shift = state.limit_diameter_shift;
+        self.done = state.done;
+        self.failure = state.failure.map(Error::Restored);
+        Ok(())
+    }
 }
 
 impl WearLoop {

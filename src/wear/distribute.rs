@@ -218,7 +218,7 @@ pub struct Placement<'a> {
 
 /// A fixed lateral grid over a profile: nodes `y0 + i·step`, cell `i`
 /// spanning the node ± step/2.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LateralGrid {
     /// First node [m].
     pub y0: f64,
@@ -284,7 +284,7 @@ impl LateralGrid {
 }
 
 /// Material removed from one profile, cell by cell of its grid.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ProfileWear {
     /// The grid.
     pub grid: LateralGrid,
