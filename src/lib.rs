@@ -19,6 +19,7 @@ pub mod fleet;
 pub mod gpu;
 pub mod kernels;
 pub mod pass;
+pub mod plot;
 pub mod profile;
 pub mod stability;
 pub mod track;

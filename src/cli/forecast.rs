@@ -56,6 +56,10 @@ pub struct ForecastArgs {
     /// Continue the run checkpointed in --state-dir: the same outputs as an uninterrupted run.
     #[arg(long, requires = "state_dir")]
     resume: bool,
+    /// Also write the standard plots (every trajectory's gauges and worn
+    /// profiles, the plan per month, rail side wear) in OUTPUT_DIR/plots, SVG and PNG.
+    #[arg(long, conflicts_with = "shard")]
+    plots: bool,
     /// No progress and no summary; errors only.
     #[arg(long)]
     quiet: bool,
@@ -179,8 +183,16 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
             written = railwear::export::shard::write(&tables, &args.output_dir, shard, &meta)?;
         }
         None => {
-            for table in railwear::export::forecast::tables(&fleet, &result) {
-                written.extend(write_table(&table, &args.output_dir, args.format, &meta)?);
+            let tables = railwear::export::forecast::tables(&fleet, &result);
+            for table in &tables {
+                written.extend(write_table(table, &args.output_dir, args.format, &meta)?);
+            }
+            if args.plots {
+                written.extend(super::plot::standard(
+                    &fleet,
+                    &tables,
+                    &args.output_dir.join("plots"),
+                )?);
             }
         }
     }

@@ -6,6 +6,7 @@ mod contact;
 mod forecast;
 mod merge;
 mod pass;
+mod plot;
 mod profile;
 mod stability;
 mod validate;
@@ -39,6 +40,8 @@ enum Command {
     Contact(contact::ContactCommand),
     /// One vehicle through one curve: wheel loads, forces, wear numbers, safety margins (JSON).
     Pass(pass::PassArgs),
+    /// Plots of a forecast's exports: gauges against km with the limits, worn profiles, the plan per month, rail side wear (SVG, PNG).
+    Plot(plot::PlotArgs),
     /// Hunting stability on straight track: modes, linear and (--nonlinear) nonlinear critical speed (JSON).
     Stability(stability::StabilityArgs),
     /// Wheel profile evolution on a route until reprofiling is due; rail wear per MGT.
@@ -66,6 +69,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Profile(cmd) => profile::run(cmd),
         Command::Contact(cmd) => contact::run(cmd),
         Command::Pass(args) => pass::run(args),
+        Command::Plot(args) => plot::run(args),
         Command::Stability(args) => stability::run(args),
         Command::Wear(args) => wear::run(args),
         Command::Bearing(args) => bearing::run(args),
