@@ -90,12 +90,27 @@ pub fn read_text(path: &std::path::Path) -> Result<String> {
 
 /// A TOML parse error of `file` as an input error, with the line it points at.
 pub fn toml_error(text: &str, file: &str, e: &toml::de::Error) -> Error {
+    let start = e.span().map(|s| s.start.min(text.len()));
+    // The key of the line the error points at (`key = value`), or its table (`[table]`).
+    let field = start
+        .and_then(|at| {
+            let begin = text[..at].rfind('\n').map_or(0, |i| i + 1);
+            let line = text[begin..].lines().next()?.trim();
+            let key = match line.split_once('=') {
+                Some((k, _)) => k.trim(),
+                None => line.trim_matches(|c| c == '[' || c == ']'),
+            };
+            (!key.is_empty()
+                && key
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_-.\"".contains(c)))
+            .then(|| key.to_string())
+        })
+        .unwrap_or_else(|| "toml".into());
     Error::Input {
         file: file.to_string(),
-        line: e.span().map_or(0, |s| {
-            text[..s.start.min(text.len())].lines().count().max(1)
-        }),
-        field: "toml".into(),
+        line: start.map_or(0, |at| text[..at].lines().count().max(1)),
+        field,
         message: e.message().to_string(),
     }
 }

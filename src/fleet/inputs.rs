@@ -239,6 +239,7 @@ fn input_error(file: &str, line: usize, field: &str, message: String) -> Error {
 enum Source {
     Files(PathBuf),
     Demo,
+    Memory(std::collections::BTreeMap<String, Vec<u8>>),
 }
 
 impl Source {
@@ -268,6 +269,10 @@ impl Source {
                 })?;
                 Ok((text.as_bytes().to_vec(), format!("<built-in demo>/{name}")))
             }
+            Source::Memory(files) => files
+                .get(name)
+                .map(|b| (b.clone(), name.to_string()))
+                .ok_or_else(|| input_error(name, 0, "file", "not among the files given".into())),
         }
     }
 }
@@ -276,6 +281,16 @@ impl Fleet {
     /// The built-in demo fleet.
     pub fn demo() -> Result<Self> {
         Self::parse(demo::FLEET, "<built-in demo>/demo.toml", Source::Demo)
+    }
+
+    /// A fleet from its file's text (`file` names it in errors) and the
+    /// files it names, given by name (a service that receives uploads, the fuzz targets).
+    pub fn from_memory(
+        text: &str,
+        file: &str,
+        files: std::collections::BTreeMap<String, Vec<u8>>,
+    ) -> Result<Self> {
+        Self::parse(text, file, Source::Memory(files))
     }
 
     /// Reads a fleet file and everything it names (relative to its folder).

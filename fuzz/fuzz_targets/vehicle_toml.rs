@@ -1,0 +1,8 @@
+//! Fuzz target `vehicle_toml`: see `fuzz/targets.rs`.
+#![no_main]
+
+#[path = "../targets.rs"]
+#[allow(dead_code)]
+mod targets;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| targets::vehicle_toml(data));
