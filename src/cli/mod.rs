@@ -2,6 +2,7 @@
 
 mod bearing;
 mod bench;
+mod compare;
 mod contact;
 mod forecast;
 mod merge;
@@ -28,6 +29,8 @@ pub struct Cli {
 enum Command {
     /// Every wheelset of a fleet (the built-in demo by default): reprofiling dates, the maintenance plan, rail wear; Parquet or CSV exports.
     Forecast(forecast::ForecastArgs),
+    /// One fleet under several scenarios (friction management, speeds, vehicles) in one batch: change in reprofiling interval, reprofilings per year and rail life.
+    Compare(compare::CompareArgs),
     /// The partitions of a sharded forecast (`forecast --shard k/n`) merged into the files of one unsharded run.
     Merge(merge::MergeArgs),
     /// The columns of every file `forecast` writes (and a shard's `rail_shares`), with types and units.
@@ -59,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Forecast(args) => forecast::run(args),
         Command::Merge(args) => merge::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Schema => {
             use railwear::export::{forecast, schema_markdown};
             print!("{}", schema_markdown(&forecast::ALL));

@@ -7,6 +7,7 @@
 //! command line, the SHA-256 of every input (Parquet: key-value metadata;
 //! CSV: a `NAME.csv.meta.json` beside it).
 
+pub mod compare;
 pub mod csv;
 pub mod forecast;
 pub mod parquet;

@@ -94,24 +94,154 @@ struct RouteEntry {
     gauge_face_mu: Option<f64>,
     #[serde(default)]
     top_of_rail_mu: Option<f64>,
+    #[serde(default)]
+    speed_factor: Option<f64>,
 }
 
-/// Friction management laid over a route's own (a scenario): where set,
-/// it replaces the value of every section (`flange_mu`) or of every curve
-/// (`gauge_face_mu`, `top_of_rail_mu`).
+/// Friction management and speeds laid over a route's own (a scenario):
+/// where set, it replaces the friction of every section (`flange_mu`) or
+/// of every curve (`gauge_face_mu`, `top_of_rail_mu`), and multiplies
+/// every section's speed (`speed_factor`).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct FrictionScenario {
+pub struct RouteScenario {
     /// Wheel flange friction on every section (on-board flange lubrication) [-].
     pub flange_mu: Option<f64>,
     /// High-rail gauge-face friction in every curve (wayside lubricators) [-].
     pub gauge_face_mu: Option<f64>,
     /// Top-of-rail friction in every curve (a friction modifier) [-].
     pub top_of_rail_mu: Option<f64>,
+    /// Every section's speed times this [-] (0.1 to 2).
+    pub speed_factor: Option<f64>,
 }
 
-impl FrictionScenario {
+/// What a scenario file changes in a fleet (`railwear compare`): vehicle
+/// types replaced by other vehicles, and routes' friction and speeds.
+/// Its keys are the fleet file's; a key the fleet lacks is an error.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Its name (in the comparison's rows).
+    pub name: String,
+    /// One line on what it stands for.
+    #[serde(default)]
+    pub description: String,
+    /// Vehicle type name → built-in vehicle or vehicle file, replacing the fleet's.
+    #[serde(default)]
+    vehicle_types: BTreeMap<String, String>,
+    /// Route name → what changes on it.
+    #[serde(default)]
+    routes: BTreeMap<String, RouteOverlay>,
+    /// Where it was read from, and its hash.
+    #[serde(skip)]
+    input: Option<InputFile>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RouteOverlay {
+    #[serde(default)]
+    flange_mu: Option<f64>,
+    #[serde(default)]
+    gauge_face_mu: Option<f64>,
+    #[serde(default)]
+    top_of_rail_mu: Option<f64>,
+    #[serde(default)]
+    speed_factor: Option<f64>,
+}
+
+impl Scenario {
+    /// The scenario that changes nothing, named `name`.
+    pub fn unchanged(name: &str) -> Self {
+        Self {
+            name: name.into(),
+            ..Self::default()
+        }
+    }
+
+    /// A scenario file's text (`file` names it in errors).
+    pub fn from_toml(text: &str, file: &str) -> Result<Self> {
+        let mut s: Scenario =
+            toml::from_str(text).map_err(|e| crate::error::toml_error(text, file, &e))?;
+        if s.name.trim().is_empty() || s.name.contains(['/', '@']) {
+            return Err(input_error(
+                file,
+                0,
+                "name",
+                format!("`{}`: expected a name without `/` or `@`", s.name),
+            ));
+        }
+        s.input = Some(InputFile {
+            name: file.to_string(),
+            sha256: sha256_hex(text.as_bytes()),
+        });
+        Ok(s)
+    }
+
+    /// Reads a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        Self::from_toml(&crate::error::read_text(path)?, &path.display().to_string())
+    }
+
+    /// Lays the scenario over a fleet file's contents.
+    fn apply(&self, f: &mut FleetFile, file: &str) -> Result<()> {
+        let shown = self
+            .input
+            .as_ref()
+            .map_or(self.name.as_str(), |i| i.name.as_str());
+        for (name, src) in &self.vehicle_types {
+            let slot = f.vehicle_types.get_mut(name).ok_or_else(|| {
+                input_error(
+                    shown,
+                    0,
+                    &format!("vehicle_types.{name}"),
+                    format!("the fleet `{file}` has no vehicle type `{name}`"),
+                )
+            })?;
+            *slot = src.clone();
+        }
+        for (name, o) in &self.routes {
+            let entry = f.routes.get_mut(name).ok_or_else(|| {
+                input_error(
+                    shown,
+                    0,
+                    &format!("routes.{name}"),
+                    format!("the fleet `{file}` has no route `{name}`"),
+                )
+            })?;
+            entry.flange_mu = o.flange_mu.or(entry.flange_mu);
+            entry.gauge_face_mu = o.gauge_face_mu.or(entry.gauge_face_mu);
+            entry.top_of_rail_mu = o.top_of_rail_mu.or(entry.top_of_rail_mu);
+            entry.speed_factor = o.speed_factor.or(entry.speed_factor);
+        }
+        Ok(())
+    }
+}
+
+impl RouteScenario {
     fn is_empty(&self) -> bool {
         *self == Self::default()
+    }
+
+    /// Checks every value against its range, naming the field of route `name`.
+    fn check(&self, file: &str, name: &str) -> Result<()> {
+        for (field, v, lo, hi) in [
+            ("flange_mu", self.flange_mu, 0.01, 1.0),
+            ("gauge_face_mu", self.gauge_face_mu, 0.01, 1.0),
+            ("top_of_rail_mu", self.top_of_rail_mu, 0.01, 1.0),
+            ("speed_factor", self.speed_factor, 0.1, 2.0),
+        ] {
+            if let Some(v) = v
+                && !(lo..=hi).contains(&v)
+            {
+                return Err(input_error(
+                    file,
+                    0,
+                    &format!("routes.{name}.{field}"),
+                    format!("{v}; expected {lo} to {hi}"),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -136,7 +266,7 @@ pub struct FleetRoute {
     /// The route, the scenario's curve friction applied.
     pub route: Route,
     /// The scenario.
-    pub scenario: FrictionScenario,
+    pub scenario: RouteScenario,
 }
 
 /// What is known of a wheelset's wear since its last reprofiling, beyond the distance.
@@ -280,7 +410,7 @@ impl Source {
 impl Fleet {
     /// The built-in demo fleet.
     pub fn demo() -> Result<Self> {
-        Self::parse(demo::FLEET, "<built-in demo>/demo.toml", Source::Demo)
+        Self::parse(demo::FLEET, "<built-in demo>/demo.toml", Source::Demo, None)
     }
 
     /// A fleet from its file's text (`file` names it in errors) and the
@@ -290,23 +420,49 @@ impl Fleet {
         file: &str,
         files: std::collections::BTreeMap<String, Vec<u8>>,
     ) -> Result<Self> {
-        Self::parse(text, file, Source::Memory(files))
+        Self::parse(text, file, Source::Memory(files), None)
     }
 
     /// Reads a fleet file and everything it names (relative to its folder).
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = crate::error::read_text(path)?;
         let dir = path.parent().map_or(PathBuf::from("."), Path::to_path_buf);
-        Self::parse(&text, &path.display().to_string(), Source::Files(dir))
+        Self::parse(&text, &path.display().to_string(), Source::Files(dir), None)
     }
 
-    fn parse(text: &str, file: &str, source: Source) -> Result<Self> {
-        let f: FleetFile =
+    /// The fleet of `path` (the built-in demo without one) under `scenario`.
+    pub fn with_scenario(path: Option<&Path>, scenario: &Scenario) -> Result<Self> {
+        match path {
+            None => Self::parse(
+                demo::FLEET,
+                "<built-in demo>/demo.toml",
+                Source::Demo,
+                Some(scenario),
+            ),
+            Some(path) => {
+                let text = crate::error::read_text(path)?;
+                let dir = path.parent().map_or(PathBuf::from("."), Path::to_path_buf);
+                Self::parse(
+                    &text,
+                    &path.display().to_string(),
+                    Source::Files(dir),
+                    Some(scenario),
+                )
+            }
+        }
+    }
+
+    fn parse(text: &str, file: &str, source: Source, scenario: Option<&Scenario>) -> Result<Self> {
+        let mut f: FleetFile =
             toml::from_str(text).map_err(|e| crate::error::toml_error(text, file, &e))?;
         let mut inputs = vec![InputFile {
             name: file.to_string(),
             sha256: sha256_hex(text.as_bytes()),
         }];
+        if let Some(s) = scenario {
+            s.apply(&mut f, file)?;
+            inputs.extend(s.input.clone());
+        }
         let start_date =
             chrono::NaiveDate::parse_from_str(&f.start_date, "%Y-%m-%d").map_err(|e| {
                 input_error(
@@ -369,27 +525,13 @@ impl Fleet {
         }
         let mut routes = Vec::new();
         for (name, entry) in &f.routes {
-            let scenario = FrictionScenario {
+            let scenario = RouteScenario {
                 flange_mu: entry.flange_mu,
                 gauge_face_mu: entry.gauge_face_mu,
                 top_of_rail_mu: entry.top_of_rail_mu,
+                speed_factor: entry.speed_factor,
             };
-            for (field, v) in [
-                ("flange_mu", scenario.flange_mu),
-                ("gauge_face_mu", scenario.gauge_face_mu),
-                ("top_of_rail_mu", scenario.top_of_rail_mu),
-            ] {
-                if let Some(v) = v
-                    && !(0.01..=1.0).contains(&v)
-                {
-                    return Err(input_error(
-                        file,
-                        0,
-                        &format!("routes.{name}.{field}"),
-                        format!("{v}; expected 0.01 to 1"),
-                    ));
-                }
-            }
+            scenario.check(file, name)?;
             let (route, input) = load_route(&entry.route, &source, &scenario)?;
             inputs.push(input);
             routes.push(FleetRoute {
@@ -461,11 +603,7 @@ fn load_vehicle(src: &str, source: &Source) -> Result<(Vehicle, InputFile)> {
     ))
 }
 
-fn load_route(
-    src: &str,
-    source: &Source,
-    scenario: &FrictionScenario,
-) -> Result<(Route, InputFile)> {
+fn load_route(src: &str, source: &Source, scenario: &RouteScenario) -> Result<(Route, InputFile)> {
     let (text, shown) = match super::route::BUILT_IN.iter().find(|(n, _)| *n == src) {
         Some((_, text)) => (text.to_string(), format!("<built-in route {src}>")),
         None => {
@@ -490,6 +628,13 @@ fn load_route(
         for sec in sections.iter_mut().filter_map(toml::Value::as_table_mut) {
             if let Some(mu) = scenario.flange_mu {
                 sec.insert("flange_mu".into(), toml::Value::Float(mu));
+            }
+            if let Some(k) = scenario.speed_factor
+                && let Some(v) = sec
+                    .get("speed_kmh")
+                    .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            {
+                sec.insert("speed_kmh".into(), toml::Value::Float(v * k));
             }
             if sec.contains_key("radius_m") {
                 if let Some(mu) = scenario.gauge_face_mu {

@@ -5,6 +5,7 @@
 //! Nothing below this layer imports it.
 
 pub mod checkpoint;
+pub mod compare;
 pub mod forecast;
 pub mod inputs;
 pub mod limits;
