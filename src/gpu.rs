@@ -68,6 +68,10 @@ pub struct GpuContext {
     pipelines: Vec<(&'static str, wgpu::ComputePipeline)>,
     /// Invocations per workgroup of every pipeline.
     workgroup: u32,
+    /// The first fault the device reported outside an error scope (an
+    /// allocation out of memory, the device lost): every later dispatch
+    /// fails with it, never a result from a broken device.
+    fault: std::sync::Arc<std::sync::Mutex<Option<String>>>,
 }
 
 impl GpuContext {
@@ -98,6 +102,25 @@ impl GpuContext {
             ..Default::default()
         }))
         .map_err(|e| Error::Gpu(format!("no device on the adapter: {e}")))?;
+        // Faults become errors of the next dispatch instead of wgpu's default panic.
+        let fault = std::sync::Arc::new(std::sync::Mutex::new(None::<String>));
+        let record = |fault: &std::sync::Arc<std::sync::Mutex<Option<String>>>, what: String| {
+            if let Ok(mut f) = fault.lock() {
+                f.get_or_insert(what);
+            }
+        };
+        {
+            let fault = fault.clone();
+            device.on_uncaptured_error(std::sync::Arc::new(move |e: wgpu::Error| {
+                record(&fault, e.to_string())
+            }));
+        }
+        {
+            let fault = fault.clone();
+            device.set_device_lost_callback(move |reason, message| {
+                record(&fault, format!("device lost ({reason:?}): {message}"))
+            });
+        }
         let workgroup = if is_software {
             SOFTWARE_WORKGROUP
         } else {
@@ -112,11 +135,26 @@ impl GpuContext {
         Ok(Some(Self {
             pipelines,
             workgroup,
+            fault,
             device,
             queue,
             info: adapter.get_info(),
             limits,
         }))
+    }
+
+    /// The device's fault, if it reported one: an error naming it.
+    pub fn check(&self) -> Result<()> {
+        match self.fault.lock().ok().and_then(|f| f.clone()) {
+            Some(f) => Err(Error::Gpu(format!("the device failed: {f}"))),
+            None => Ok(()),
+        }
+    }
+
+    /// Loses the device on purpose, as a driver reset would (the fault
+    /// tests: every later dispatch must fail with an error, not answer).
+    pub fn lose_device(&self) {
+        self.device.destroy();
     }
 
     /// The adapter's name and graphics API, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)`.
@@ -168,17 +206,28 @@ impl GpuContext {
         n: usize,
         repeat: usize,
     ) -> Result<Vec<Vec<u8>>> {
-        use wgpu::util::DeviceExt;
+        self.check()?;
         let pipeline = self.pipeline(entry)?;
         let device = &self.device;
         let storage = wgpu::BufferUsages::STORAGE;
         let read_back = storage | wgpu::BufferUsages::COPY_SRC;
-        let init = |contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        // Written through the queue, not mapped at creation: on a lost
+        // device a mapping panics inside wgpu, a write only reports the fault.
+        let init = |contents: &[u8], usage: wgpu::BufferUsages| {
+            // The size `create_buffer_init` gives: the contents, padded to the copy alignment.
+            let size = contents
+                .len()
+                .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT as usize);
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
                 label: None,
-                contents,
-                usage,
-            })
+                size: size as u64,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let mut padded = contents.to_vec();
+            padded.resize(size, 0);
+            self.queue.write_buffer(&buffer, 0, &padded);
+            buffer
         };
         // A binding may not be empty: 16 bytes at least.
         let fresh = |size: usize, usage| {
@@ -256,6 +305,8 @@ impl GpuContext {
                 s
             })
             .collect();
+        self.check()?;
+        let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         self.queue.submit([encoder.finish()]);
         let (tx, rx) = std::sync::mpsc::channel();
@@ -271,6 +322,10 @@ impl GpuContext {
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(Error::Gpu(format!("the kernel's dispatch failed: {e}")));
         }
+        if let Some(e) = pollster::block_on(memory.pop()) {
+            return Err(Error::Gpu(format!("out of GPU memory: {e}")));
+        }
+        self.check()?;
         drop(tx);
         for (k, r) in rx.iter() {
             r.map_err(|e| Error::Gpu(format!("reading back buffer {k}: {e}")))?;

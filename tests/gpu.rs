@@ -421,7 +421,13 @@ fn wear_loop_on_the_gpu_matches_the_cpu() {
 /// The fleet forecast of the small test fleet (three routes, one batch per
 /// wear step) with the GPU backend: the same trajectories, and each one's
 /// first limit within 2 % of the CPU's distance (the loop's f32 spread on
-/// a limit this close to the new wheel, as in the wear-loop test above).
+/// a limit this close to the new wheel, as in the wear-loop test above),
+/// or within twice the CPU's own spread where that is larger: the CPU
+/// forecast again with the wear step 1e-6 longer. The lubricated route's
+/// trajectory (Sh reached after 3.7 million km in 20 steps, its worn
+/// shape wandering) moves by 4.7 % under that perturbation on the CPU
+/// alone (2.8 % at 1e-7), so no backend can hold it to 2 %; measured on an
+/// AVX-512 machine, llvmpipe gave −5.1 % there, −0.0 % and −0.2 % on the others.
 #[test]
 fn forecast_on_the_gpu_matches_the_cpu() {
     use railwear::fleet::forecast::{ForecastParameters, forecast};
@@ -430,20 +436,32 @@ fn forecast_on_the_gpu_matches_the_cpu() {
     let dir = std::env::temp_dir().join(format!("railwear-gpu-fleet-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let fleet = Fleet::from_file(&fleet_data::write_fleet(&dir)).unwrap();
-    let run =
-        |b: &dyn Backend| forecast(&fleet, &ForecastParameters::default(), b, |_| {}).unwrap();
-    let (cpu, on_gpu) = (run(&CpuBackend), run(&gpu));
+    let run = |b: &dyn Backend, p: &ForecastParameters| forecast(&fleet, p, b, |_| {}).unwrap();
+    let params = ForecastParameters::default();
+    let mut nudged = params.clone();
+    nudged.loop_params.max_step_depth *= 1.0 + 1e-6;
+    let (cpu, on_gpu, cpu_nudged) = (
+        run(&CpuBackend, &params),
+        run(&gpu, &params),
+        run(&CpuBackend, &nudged),
+    );
     assert_eq!(cpu.trajectories.len(), on_gpu.trajectories.len());
-    for (c, g) in cpu.trajectories.iter().zip(&on_gpu.trajectories) {
+    let limit =
+        |t: &railwear::fleet::forecast::TrajectoryOutcome| t.forecast.as_ref().unwrap().distance;
+    for ((c, g), n) in cpu
+        .trajectories
+        .iter()
+        .zip(&on_gpu.trajectories)
+        .zip(&cpu_nudged.trajectories)
+    {
         assert_eq!(c.id, g.id);
-        let (kc, kg) = (
-            c.forecast.as_ref().unwrap().distance,
-            g.forecast.as_ref().unwrap().distance,
-        );
+        let (kc, kg, kn) = (limit(c), limit(g), limit(n));
+        let tolerance = f64::max(0.02, 2.0 * (kn / kc - 1.0).abs());
         assert!(
-            (kg / kc - 1.0).abs() < 0.02,
-            "{}: gpu {kg:.0} m vs cpu {kc:.0} m",
-            c.id
+            (kg / kc - 1.0).abs() < tolerance,
+            "{}: gpu {kg:.0} m vs cpu {kc:.0} m (tolerance {:.1} %)",
+            c.id,
+            tolerance * 100.0
         );
     }
 }
@@ -762,4 +780,39 @@ fn hunting_batch_on_the_gpu_matches_the_cpu() {
     }
     assert!(cpu.critical_speed().is_some());
     assert_eq!(cpu.critical_speed(), on_gpu.critical_speed());
+}
+
+/// A GPU fault during a run: after the device is lost (as a driver reset
+/// loses it), a batch on the GPU backend is an error naming the device,
+/// not a panic and not an answer; under `--backend auto`'s fallback the
+/// same batch comes back from the CPU, bit for bit the CPU backend's, and
+/// so does every later one, with the failure recorded.
+#[test]
+fn lost_device_is_an_error_or_a_cpu_fallback() {
+    use railwear::backend::FallbackBackend;
+    let Some(gpu) = gpu() else { return };
+    let problems: Vec<_> = sweep().into_iter().map(|p| (p.input, p.kalker)).collect();
+    let batch = CreepBatch {
+        problems,
+        method: CreepMethod::ShenHedrickElkins,
+    };
+    let cpu = CpuBackend.creep(&batch).unwrap();
+    let gpu = std::sync::Arc::new(gpu);
+    let auto = FallbackBackend::new(gpu.clone());
+    let before = auto.creep(&batch).unwrap();
+    assert!(auto.failure().is_none());
+    assert_eq!(before.len(), cpu.len());
+    gpu.lose_device();
+    match gpu.creep(&batch) {
+        Err(railwear::Error::Gpu(e)) => assert!(e.contains("device"), "{e}"),
+        other => panic!("a batch on a lost device gave {other:?}"),
+    }
+    let after = auto.creep(&batch).unwrap();
+    assert!(auto.failure().is_some());
+    assert!(auto.name().starts_with("cpu"), "{}", auto.name());
+    assert!(
+        after == cpu,
+        "the fallback's answer is not the CPU backend's"
+    );
+    assert!(auto.creep(&batch).unwrap() == cpu);
 }

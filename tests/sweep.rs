@@ -1,7 +1,8 @@
 //! Randomised physics sweep (issue 14, item 6): random valid passes —
 //! radius 50–5 000 m, speed 5–160 km/h, μ 0.02–0.6, both load states,
 //! random alignment or none, new or measured worn wheels (the demo's
-//! profiles) — on the CPU backend. Every pass either returns a result
+//! profiles) — on the CPU backend, and 16 as one batch on the GPU
+//! backend. Every pass either returns a result
 //! whose reported numbers are all finite, flange climbing and derailment
 //! as flags, or a typed error; none panics or reports NaN. The CI-sized
 //! sweep runs 64 passes on short layouts; `--ignored` runs 10 000.
@@ -97,9 +98,68 @@ fn finite_summary(s: &PassSummary) -> Result<(), String> {
     Ok(())
 }
 
-/// Runs `n` random passes from `seed`; returns (passed, typed errors, derailment flags).
-fn sweep(n: usize, seed: u64, arc_scale: f64) -> (usize, usize, usize) {
+/// One random pass: its vehicle, layout, wheels and parameters.
+struct Case {
+    label: String,
+    vehicle: Vehicle,
+    layout: Layout,
+    worn: Option<usize>,
+    irregularities: Option<&'static str>,
+    params: PassParameters,
+}
+
+/// `n` random valid passes from `seed` (layouts `arc_scale` m per km/h long).
+fn cases(n: usize, seed: u64, arc_scale: f64) -> Vec<Case> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let names: Vec<&str> = railwear::vehicle::BUILT_IN.iter().map(|b| b.0).collect();
+    (0..n)
+        .map(|k| {
+            let name = names[(rng.next_u64() % names.len() as u64) as usize];
+            let mut v = Vehicle::built_in(name).unwrap();
+            if v.empty_body.is_some() && rng.next_u64() % 2 == 0 {
+                v = v.in_state(LoadState::Empty).unwrap();
+            }
+            let radius = (uniform(&mut rng, 50f64.ln(), 5000f64.ln())).exp();
+            let speed_kmh = uniform(&mut rng, 5.0, 160.0);
+            let mu = uniform(&mut rng, 0.02, 0.6);
+            let flange_mu = uniform(&mut rng, 0.02, mu);
+            let cant = uniform(&mut rng, 0.0, 0.15);
+            let direction = if rng.next_u64() % 2 == 0 {
+                Direction::Left
+            } else {
+                Direction::Right
+            };
+            // Short layouts at low speed keep the CI-sized sweep quick.
+            let arc = (arc_scale * speed_kmh).clamp(10.0, 200.0);
+            let layout = Layout::curve(radius, cant, arc, 0.3 * arc, 10.0, direction).unwrap();
+            let worn = (rng.next_u64() % 2 == 0).then(|| (rng.next_u64() % WORN.len() as u64) as usize);
+            let irregularities = match rng.next_u64() % 3 {
+                0 => Some("medium"),
+                1 => Some("high"),
+                _ => None,
+            };
+            Case {
+                label: format!(
+                    "pass {k} ({name}, R {radius:.0} m, {speed_kmh:.0} km/h, μ {mu:.2}/{flange_mu:.2})"
+                ),
+                vehicle: v,
+                layout,
+                worn,
+                irregularities,
+                params: PassParameters::new(speed_kmh / 3.6, Friction::new(mu, flange_mu).unwrap()),
+            }
+        })
+        .collect()
+}
+
+/// Runs `n` random passes from `seed`, one by one on the CPU or, with
+/// `backend`, as one batch on it; returns (passed, typed errors, derailment flags).
+fn sweep(
+    n: usize,
+    seed: u64,
+    arc_scale: f64,
+    backend: Option<&dyn railwear::backend::Backend>,
+) -> (usize, usize, usize) {
     let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
     let worn: Vec<_> = WORN
         .iter()
@@ -110,87 +170,114 @@ fn sweep(n: usize, seed: u64, arc_scale: f64) -> (usize, usize, usize) {
                 .unwrap()
         })
         .collect();
-    let names: Vec<&str> = railwear::vehicle::BUILT_IN.iter().map(|b| b.0).collect();
+    let cases = cases(n, seed, arc_scale);
     let (mut ok, mut errors, mut flags) = (0, 0, 0);
-    for k in 0..n {
-        let name = names[(rng.next_u64() % names.len() as u64) as usize];
-        let mut v = Vehicle::built_in(name).unwrap();
-        if v.empty_body.is_some() && rng.next_u64() % 2 == 0 {
-            v = v.in_state(LoadState::Empty).unwrap();
-        }
-        let radius = (uniform(&mut rng, 50f64.ln(), 5000f64.ln())).exp();
-        let speed_kmh = uniform(&mut rng, 5.0, 160.0);
-        let mu = uniform(&mut rng, 0.02, 0.6);
-        let flange_mu = uniform(&mut rng, 0.02, mu);
-        let cant = uniform(&mut rng, 0.0, 0.15);
-        let direction = if rng.next_u64() % 2 == 0 {
-            Direction::Left
-        } else {
-            Direction::Right
-        };
-        // Short layouts at low speed keep the CI-sized sweep quick.
-        let arc = (arc_scale * speed_kmh).clamp(10.0, 200.0);
-        let layout = Layout::curve(radius, cant, arc, 0.3 * arc, 10.0, direction).unwrap();
-        let setup = if rng.next_u64() % 2 == 0 {
-            let profile = worn[(rng.next_u64() % worn.len() as u64) as usize].clone();
-            let ws = Wheelset::symmetric(profile, v.flange_back_spacing, v.wheel_radius);
-            PassSetup::with_wheelset(&v, &layout, &track, &ws)
-        } else {
-            PassSetup::new(&v, &layout, &track)
+    let mut ready = Vec::new();
+    for (k, c) in cases.iter().enumerate() {
+        let setup = match c.worn {
+            Some(w) => {
+                let ws = Wheelset::symmetric(
+                    worn[w].clone(),
+                    c.vehicle.flange_back_spacing,
+                    c.vehicle.wheel_radius,
+                );
+                PassSetup::with_wheelset(&c.vehicle, &c.layout, &track, &ws)
+            }
+            None => PassSetup::new(&c.vehicle, &c.layout, &track),
         };
         let setup = match setup {
             Ok(s) => s,
             Err(e) => {
-                eprintln!("pass {k}: no contact model ({e})");
+                eprintln!("{}: no contact model ({e})", c.label);
                 errors += 1;
                 continue;
             }
         };
-        let setup = match rng.next_u64() % 3 {
-            0 => setup
-                .with_irregularities(FraClass::from_name("medium").unwrap(), k as u64)
+        let setup = match c.irregularities {
+            Some(class) => setup
+                .with_irregularities(FraClass::from_name(class).unwrap(), k as u64)
                 .unwrap(),
-            1 => setup
-                .with_irregularities(FraClass::from_name("high").unwrap(), k as u64)
-                .unwrap(),
-            _ => setup,
+            None => setup,
         };
-        let params = PassParameters::new(speed_kmh / 3.6, Friction::new(mu, flange_mu).unwrap());
-        match setup.run(&params) {
-            Ok(r) => {
-                let s = r.summary();
-                if let Err(e) = finite_summary(&s) {
-                    panic!(
-                        "pass {k} ({name}, R {radius:.0} m, {speed_kmh:.0} km/h, μ {mu:.2}/{flange_mu:.2}): {e}"
-                    );
-                }
-                if s.derailment {
-                    flags += 1;
-                }
-                ok += 1;
+        match backend {
+            // One by one on the CPU: a contact model at a time in memory.
+            None => {
+                let r = setup.run(&c.params);
+                tally(c, r, &mut ok, &mut errors, &mut flags);
             }
-            Err(e) => {
-                eprintln!("pass {k} ({name}, R {radius:.0} m, {speed_kmh:.0} km/h): {e}");
-                errors += 1;
-            }
+            Some(_) => ready.push((c, setup)),
+        }
+    }
+    if let Some(b) = backend {
+        let batch = railwear::backend::PassBatch {
+            passes: ready.iter().map(|(c, s)| (s, c.params)).collect(),
+        };
+        for ((c, _), r) in ready.iter().zip(b.passes(&batch).unwrap()) {
+            tally(c, Ok(r), &mut ok, &mut errors, &mut flags);
         }
     }
     (ok, errors, flags)
 }
 
+/// Counts one pass's outcome: a result must report only finite numbers.
+fn tally(
+    c: &Case,
+    r: railwear::Result<railwear::pass::results::PassResult>,
+    ok: &mut usize,
+    errors: &mut usize,
+    flags: &mut usize,
+) {
+    {
+        match r {
+            Ok(r) => {
+                let s = r.summary();
+                if let Err(e) = finite_summary(&s) {
+                    panic!("{}: {e}", c.label);
+                }
+                if s.derailment {
+                    *flags += 1;
+                }
+                *ok += 1;
+            }
+            Err(e) => {
+                eprintln!("{}: {e}", c.label);
+                *errors += 1;
+            }
+        }
+    }
+}
+
 /// 64 random passes: no panic, no NaN; nearly all of them give a result.
 #[test]
 fn random_passes_stay_finite() {
-    let (ok, errors, flags) = sweep(64, 2026, 0.4);
+    let (ok, errors, flags) = sweep(64, 2026, 0.4, None);
     eprintln!("{ok} passes finite ({flags} with a derailment flag), {errors} typed errors");
     assert!(ok >= 56, "only {ok} of 64 passes ran");
+}
+
+/// 16 random passes as one batch on the GPU backend (f32): every reported
+/// number finite, derailment as a flag. Skipped with a printed reason where
+/// no adapter exists and `RAILWEAR_REQUIRE_GPU` is not set.
+#[test]
+fn random_passes_stay_finite_on_the_gpu() {
+    let Some(gpu) = railwear::backend::gpu::GpuBackend::new().unwrap() else {
+        assert!(
+            std::env::var_os("RAILWEAR_REQUIRE_GPU").is_none(),
+            "RAILWEAR_REQUIRE_GPU is set but no GPU adapter was found"
+        );
+        eprintln!("skipped: no GPU adapter");
+        return;
+    };
+    let (ok, errors, flags) = sweep(16, 77, 0.4, Some(&gpu));
+    eprintln!("gpu: {ok} passes finite ({flags} with a derailment flag), {errors} typed errors");
+    assert!(ok >= 14, "only {ok} of 16 passes ran");
 }
 
 /// The 10 000-pass sweep (run by hand, `--ignored`).
 #[test]
 #[ignore]
 fn ten_thousand_random_passes() {
-    let (ok, errors, flags) = sweep(10_000, 14, 1.0);
+    let (ok, errors, flags) = sweep(10_000, 14, 1.0, None);
     eprintln!("{ok} passes finite ({flags} with a derailment flag), {errors} typed errors");
     assert!(ok > 9_000);
 }

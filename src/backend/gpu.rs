@@ -29,6 +29,11 @@ impl GpuBackend {
         Ok(GpuContext::new(software, &sources)?.map(|context| Self { context }))
     }
 
+    /// Loses the device on purpose, as a driver reset would (the fault tests).
+    pub fn lose_device(&self) {
+        self.context.lose_device();
+    }
+
     /// The adapter's name and graphics API, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)`.
     pub fn adapter(&self) -> String {
         self.context.adapter()

@@ -104,9 +104,90 @@ pub enum BackendChoice {
     Gpu,
 }
 
+/// `--backend auto` on a GPU: the GPU, and from its first error (the
+/// device lost, out of memory) the CPU — for the batch that failed, run
+/// again whole, and for every later one — with the error logged once on
+/// standard error. An answer is never taken from a failed batch.
+pub struct FallbackBackend {
+    primary: std::sync::Arc<dyn Backend>,
+    failure: std::sync::Mutex<Option<String>>,
+}
+
+impl FallbackBackend {
+    /// `primary` (a GPU backend) with the CPU behind it.
+    pub fn new(primary: std::sync::Arc<dyn Backend>) -> Self {
+        Self {
+            primary,
+            failure: std::sync::Mutex::new(None),
+        }
+    }
+
+    /// Why it fell back to the CPU, if it did.
+    pub fn failure(&self) -> Option<String> {
+        self.failure.lock().ok().and_then(|f| f.clone())
+    }
+
+    /// `run` on the primary backend while it works, else (and after its
+    /// first GPU error) `fallback` on the CPU.
+    fn either<T>(
+        &self,
+        run: impl FnOnce(&dyn Backend) -> Result<T>,
+        fallback: impl FnOnce(&CpuBackend) -> Result<T>,
+    ) -> Result<T> {
+        if self.failure().is_none() {
+            match run(self.primary.as_ref()) {
+                Err(Error::Gpu(e)) => {
+                    eprintln!(
+                        "warning: {} failed ({e}); this batch and the rest run on the CPU",
+                        self.primary.name()
+                    );
+                    if let Ok(mut f) = self.failure.lock() {
+                        *f = Some(e);
+                    }
+                }
+                other => return other,
+            }
+        }
+        fallback(&CpuBackend)
+    }
+}
+
+impl Backend for FallbackBackend {
+    fn name(&self) -> String {
+        match self.failure() {
+            Some(_) => format!("{} after {} failed", CpuBackend.name(), self.primary.name()),
+            None => self.primary.name(),
+        }
+    }
+
+    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
+        self.either(|b| b.passes(batch), |c| c.passes(batch))
+    }
+
+    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
+        self.either(|b| b.distribute(batch), |c| c.distribute(batch))
+    }
+
+    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
+        self.either(|b| b.fastsim(batch), |c| c.fastsim(batch))
+    }
+
+    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
+        self.either(|b| b.creep(batch), |c| c.creep(batch))
+    }
+
+    fn solves_inline(&self) -> bool {
+        match self.failure() {
+            Some(_) => CpuBackend.solves_inline(),
+            None => self.primary.solves_inline(),
+        }
+    }
+}
+
 /// The backend for `choice`. `auto` takes a hardware adapter only (a
-/// software one is slower than the CPU backend for whole runs) and falls
-/// back to the CPU with a one-line message on standard error.
+/// software one is slower than the CPU backend for whole runs), behind a
+/// [`FallbackBackend`], and falls back to the CPU with a one-line message
+/// on standard error where there is none.
 pub fn select(choice: BackendChoice) -> Result<std::sync::Arc<dyn Backend>> {
     match choice {
         BackendChoice::Cpu => Ok(std::sync::Arc::new(CpuBackend)),
@@ -119,7 +200,7 @@ pub fn select(choice: BackendChoice) -> Result<std::sync::Arc<dyn Backend>> {
             },
         )?)),
         BackendChoice::Auto => match gpu::GpuBackend::with_software(false)? {
-            Some(g) => Ok(std::sync::Arc::new(g)),
+            Some(g) => Ok(std::sync::Arc::new(FallbackBackend::new(std::sync::Arc::new(g)))),
             None => {
                 eprintln!("no hardware GPU adapter: running on the CPU");
                 Ok(std::sync::Arc::new(CpuBackend))
