@@ -730,7 +730,7 @@ route = "metro"
 /// committed value of this version. A change of the physics or of the
 /// exports changes it (update it with the value the failure prints, and
 /// say why in the commit).
-const FORECAST_SHA256: &str = "00793e0c53e96ddfc24130f92c0a272a0560ac734704ede77be1dd9ff5b679ea";
+const FORECAST_SHA256: &str = "7cf4cd80be0d82e1c316b475cfecf0abc08581ef219a86153eb8a53ba96d8107";
 
 /// Determinism as a contract: the test fleet's forecast on the CPU gives
 /// byte-identical exports on 1, 2 and 8 threads, and their hash is the

@@ -265,6 +265,66 @@ fn plots_show_the_exports() {
         let values: Vec<f64> = curves.iter().map(|&i| v[i].unwrap()).collect();
         assert!(bars_drawn(&r, colour, &values), "{side} rail side wear");
     }
+    // Each curve's worn rails: the new head and the worn one at the last
+    // tonnage drawn, moved along the exported normal by tonnage × wear.
+    let profiles = read(&out, &railwear::export::forecast::RAIL_PROFILES);
+    let fleet_in = railwear::fleet::inputs::Fleet::from_file(&fleet).unwrap();
+    for &i in &curves {
+        let (route, section) = (
+            texts(&rails, "route")[i].clone().unwrap(),
+            texts(&rails, "section")[i].clone().unwrap(),
+        );
+        let m = *railwear::plot::rail_traffic(&fleet_in, &rails, i)
+            .last()
+            .unwrap();
+        assert!(m > 0.0);
+        let g = svg(&format!(
+            "rails-{}-{}",
+            railwear::plot::file_stem(&route),
+            railwear::plot::file_stem(&section)
+        ));
+        for side in ["left", "right"] {
+            let rows: Vec<usize> = (0..profiles.len())
+                .filter(|&k| {
+                    texts(&profiles, "route")[k].as_deref() == Some(&route)
+                        && texts(&profiles, "section")[k].as_deref() == Some(&section)
+                        && texts(&profiles, "rail")[k].as_deref() == Some(side)
+                })
+                .collect();
+            assert!(
+                rows.len() > 100,
+                "{route} {section} {side}: {} nodes",
+                rows.len()
+            );
+            let col = |n: &str| floats(&profiles, n);
+            let (y, z, ny, nz, w) = (
+                col("y_mm"),
+                col("z_new_mm"),
+                col("normal_y"),
+                col("normal_z"),
+                col("wear_mm_per_mgt"),
+            );
+            let new: Vec<(f64, f64)> = rows
+                .iter()
+                .map(|&k| (y[k].unwrap(), z[k].unwrap()))
+                .collect();
+            let worn: Vec<(f64, f64)> = rows
+                .iter()
+                .map(|&k| {
+                    let d = m * w[k].unwrap();
+                    (
+                        y[k].unwrap() - d * ny[k].unwrap(),
+                        z[k].unwrap() - d * nz[k].unwrap(),
+                    )
+                })
+                .collect();
+            assert!(drawn(&g, &new), "{route} {section}: new {side} rail");
+            assert!(
+                drawn(&g, &worn),
+                "{route} {section}: {side} rail after {m} MGT"
+            );
+        }
+    }
     // Every PNG decodes, at the SVG's size.
     for entry in std::fs::read_dir(&plots).unwrap() {
         let path = entry.unwrap().path();

@@ -53,6 +53,7 @@ pub fn standard(
         evolution: &tables[2],
         profiles: &tables[3],
         rails: &tables[4],
+        rail_profiles: &tables[5],
     };
     let figs = figures(fleet, &t, &[], &[])?;
     Ok(write(&figs, dir, &[PlotFormat::Svg, PlotFormat::Png])?)
@@ -61,12 +62,13 @@ pub fn standard(
 pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     let fleet = super::forecast::load_fleet(args.fleet.as_ref())?;
     let read_all = |s| read(&args.from, s);
-    let (wheelsets, plan, evolution, profiles, rails) = (
+    let (wheelsets, plan, evolution, profiles, rails, rail_profiles) = (
         read_all(&schemas::WHEELSETS)?,
         read_all(&schemas::PLAN)?,
         read_all(&schemas::EVOLUTION)?,
         read_all(&schemas::PROFILES)?,
         read_all(&schemas::RAILS)?,
+        read_all(&schemas::RAIL_PROFILES)?,
     );
     let t = Tables {
         wheelsets: &wheelsets,
@@ -74,6 +76,7 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
         evolution: &evolution,
         profiles: &profiles,
         rails: &rails,
+        rail_profiles: &rail_profiles,
     };
     let figs = figures(&fleet, &t, &args.trajectories, &args.wheelsets)?;
     let dir = args.output_dir.unwrap_or_else(|| args.from.join("plots"));

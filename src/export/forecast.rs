@@ -1,5 +1,5 @@
-//! The fleet forecast's five tables: `wheelsets`, `plan`, `evolution`,
-//! `profiles`, `rails` — their schemas (what `railwear schema` prints) and
+//! The fleet forecast's six tables: `wheelsets`, `plan`, `evolution`,
+//! `profiles`, `rails`, `rail_profiles` — their schemas (what `railwear schema` prints) and
 //! their rows from a [`FleetForecast`]; and a shard's `rail_shares`, which
 //! stand for the rails until the merge.
 
@@ -400,6 +400,47 @@ pub static RAILS: TableSchema = TableSchema {
     ],
 };
 
+/// One row per (route, section, rail, wear-grid node).
+pub static RAIL_PROFILES: TableSchema = TableSchema {
+    name: "rail_profiles",
+    doc: "(route, section, rail, wear-grid node): the new rail head and its wear per MGT, the worn rail's shape",
+    columns: &[
+        col("route", Text, false, "the route (the fleet file's name)"),
+        col("section", Text, false, "the route section"),
+        col("rail", Text, false, "`left` or `right`"),
+        col(
+            "y_mm",
+            Float,
+            false,
+            "lateral position on the rail head, from its centre line, field side positive",
+        ),
+        col(
+            "z_new_mm",
+            Float,
+            false,
+            "height of the new (inclined) rail head there",
+        ),
+        col(
+            "normal_y",
+            Float,
+            false,
+            "lateral component of the new head's outward unit normal there",
+        ),
+        col(
+            "normal_z",
+            Float,
+            false,
+            "vertical component of that normal",
+        ),
+        col(
+            "wear_mm_per_mgt",
+            Float,
+            false,
+            "depth worn there normal to the surface per MGT of the fleet's traffic (the worn rail after M MGT: the new point less M × this × the normal)",
+        ),
+    ],
+};
+
 /// One row per (group trajectory, section, rail, wear-grid node) of a shard.
 pub static RAIL_SHARES: TableSchema = TableSchema {
     name: "rail_shares",
@@ -433,7 +474,14 @@ pub static RAIL_SHARES: TableSchema = TableSchema {
 };
 
 /// Every table of the forecast, in the order they are written.
-pub static ALL: [&TableSchema; 5] = [&WHEELSETS, &PLAN, &EVOLUTION, &PROFILES, &RAILS];
+pub static ALL: [&TableSchema; 6] = [
+    &WHEELSETS,
+    &PLAN,
+    &EVOLUTION,
+    &PROFILES,
+    &RAILS,
+    &RAIL_PROFILES,
+];
 
 /// The code of a limit in the exports.
 pub fn limit_code(l: Limit) -> &'static str {
@@ -454,6 +502,7 @@ fn side_name(side: usize) -> &'static str {
 pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
     let mut out = wheelset_and_trajectory_tables(fleet, f);
     out.push(rails_table(fleet, &f.rails));
+    out.push(rail_profiles_table(fleet, &f.rails));
     out
 }
 
@@ -600,6 +649,40 @@ pub fn rails_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
         ]);
     }
     rails
+}
+
+/// The `rail_profiles` table of `rails`: each rail's nodes with the new
+/// rail head's height (the forecast's standard track) and the depth worn per MGT.
+pub fn rail_profiles_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
+    let mut t = Table::new(&RAIL_PROFILES);
+    let Ok(track) = crate::fleet::forecast::standard_track() else {
+        return t;
+    };
+    let heads = [&track.left, &track.right];
+    for r in rails_of {
+        let route = &fleet.routes[r.route];
+        for (side, worn) in r.worn.iter().enumerate() {
+            for (i, d) in worn.normal_depth(heads[side]).iter().enumerate() {
+                let y = worn.grid.y(i);
+                let Some(p) = heads[side].spline().at_y(y) else {
+                    continue;
+                };
+                // Outward (out of the steel) for a head traversed with y increasing.
+                let length = p.dy.hypot(p.dz);
+                t.push(vec![
+                    route.name.as_str().into(),
+                    r.wear.section.as_str().into(),
+                    side_name(side).into(),
+                    (y * 1e3).into(),
+                    (p.z * 1e3).into(),
+                    (-p.dz / length).into(),
+                    (p.dy / length).into(),
+                    (d * 1e3).into(),
+                ]);
+            }
+        }
+    }
+    t
 }
 
 /// The `rail_shares` table of `shares`.

@@ -9,7 +9,9 @@
 //! and the rails summed from the shares in the unsharded order (bit for
 //! bit the same sums).
 
-use super::forecast::{EVOLUTION, PLAN, PROFILES, RAIL_SHARES, WHEELSETS, rails_table};
+use super::forecast::{
+    EVOLUTION, PLAN, PROFILES, RAIL_SHARES, WHEELSETS, rail_profiles_table, rails_table,
+};
 use super::{RunMetadata, Table, TableSchema, Values};
 use crate::error::{Error, Result};
 use crate::fleet::forecast::{ForecastParameters, RailShare, rails_from_shares, trajectory_ids};
@@ -227,6 +229,7 @@ pub fn merge(fleet: &Fleet, dirs: &[PathBuf]) -> Result<Merged> {
     let shares = shares_of(fleet, &parts[4])?;
     let rails = rails_from_shares(fleet, &ForecastParameters::default(), &shares)?;
     tables.push(rails_table(fleet, &rails));
+    tables.push(rail_profiles_table(fleet, &rails));
     Ok(Merged {
         tables,
         backend: backends.join(" + "),

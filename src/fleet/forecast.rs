@@ -225,6 +225,9 @@ pub struct RouteRail {
     pub wear: RailWear,
     /// The date the side-wear limit is reached, at the route's tonnage.
     pub limit_date: Option<NaiveDate>,
+    /// Left and right rail: the worn area per MGT of the fleet's traffic
+    /// on each rail's wear grid [m² per MGT] (the worn rail's shape).
+    pub worn: [ProfileWear; 2],
 }
 
 /// One group trajectory's share of a route section's rail wear under the
@@ -774,7 +777,7 @@ fn mix_rails(
                 mixed[s.section][side].add_scaled(&s.wear[side], 1.0);
             }
         }
-        for wear in loops[any].rail_report(&mixed, 1.0) {
+        for (wear, worn) in loops[any].rail_report(&mixed, 1.0).into_iter().zip(mixed) {
             let limit_date = wear
                 .years_to_limit
                 .is_finite()
@@ -784,6 +787,7 @@ fn mix_rails(
                 route: r,
                 wear,
                 limit_date,
+                worn,
             });
         }
     }

@@ -3,7 +3,7 @@
 //! Sh, qR and the diameter against distance with the limits drawn, per
 //! trajectory or wheelset; the worn wheel profiles step by step over the
 //! design; reprofilings and replacements per month from the plan; rail
-//! side wear per curve. Each [`Figure`] holds its data; [`render`] draws it
+//! side wear per curve, and each curve's worn rails over the new ones. Each [`Figure`] holds its data; [`render`] draws it
 //! as SVG or PNG (plotters, with the DejaVu Sans font built in).
 
 pub mod render;
@@ -359,6 +359,79 @@ pub fn rail_side_wear(rails: &Table) -> Figure {
     }
 }
 
+/// Traffic at which a curve's worn rails are drawn [MGT]: thirds of the
+/// way to the side-wear limit (the `rails` table's), or of the horizon's
+/// traffic where the rails do not reach it within the horizon.
+pub fn rail_traffic(fleet: &Fleet, rails: &Table, row: usize) -> Vec<f64> {
+    let limit = float(rails, "mgt_to_side_wear_limit")[row];
+    let annual = float(rails, "annual_traffic_mgt")[row].unwrap_or(0.0);
+    let horizon = annual * fleet.horizon_years;
+    let full = match limit {
+        Some(m) if m <= horizon => m,
+        _ => horizon,
+    };
+    [1.0, 2.0, 3.0].iter().map(|k| full * k / 3.0).collect()
+}
+
+/// The worn rails of curve `row` of `rails` over the new ones (left and
+/// right rail), from `rail_profiles`, at [`rail_traffic`]'s tonnages.
+pub fn rail_profiles(fleet: &Fleet, rails: &Table, profiles: &Table, row: usize) -> Figure {
+    let route = text(rails, "route")[row].clone().unwrap_or_default();
+    let section = text(rails, "section")[row].clone().unwrap_or_default();
+    let (r, s, side) = (
+        text(profiles, "route"),
+        text(profiles, "section"),
+        text(profiles, "rail"),
+    );
+    let (y, z, w) = (
+        float(profiles, "y_mm"),
+        float(profiles, "z_new_mm"),
+        float(profiles, "wear_mm_per_mgt"),
+    );
+    let (ny, nz) = (float(profiles, "normal_y"), float(profiles, "normal_z"));
+    let traffic = rail_traffic(fleet, rails, row);
+    let mut panels = Vec::new();
+    for rail in ["left", "right"] {
+        let rows: Vec<usize> = (0..profiles.len())
+            .filter(|&i| {
+                r[i].as_deref() == Some(&route)
+                    && s[i].as_deref() == Some(&section)
+                    && side[i].as_deref() == Some(rail)
+            })
+            .collect();
+        let mut p = Panel::new(
+            format!("{rail} rail"),
+            "lateral position from the rail's centre line [mm]",
+            "height [mm]",
+        );
+        p.series.push(Series {
+            label: "new".into(),
+            points: rows.iter().filter_map(|&i| Some((y[i]?, z[i]?))).collect(),
+            kind: SeriesKind::Line,
+        });
+        for &m in &traffic {
+            p.series.push(Series {
+                label: format!("after {m:.1} MGT"),
+                points: rows
+                    .iter()
+                    .filter_map(|&i| {
+                        let d = m * w[i]?;
+                        Some((y[i]? - d * ny[i]?, z[i]? - d * nz[i]?))
+                    })
+                    .collect(),
+                kind: SeriesKind::Line,
+            });
+        }
+        panels.push(p);
+    }
+    Figure {
+        name: format!("rails-{}-{}", file_stem(&route), file_stem(&section)),
+        title: format!("worn rails of {route} {section} under the fleet's traffic"),
+        panels,
+        columns: 2,
+    }
+}
+
 /// The forecast's tables a plot set reads, by name.
 pub struct Tables<'a> {
     /// `wheelsets`.
@@ -371,6 +444,8 @@ pub struct Tables<'a> {
     pub profiles: &'a Table,
     /// `rails`.
     pub rails: &'a Table,
+    /// `rail_profiles`.
+    pub rail_profiles: &'a Table,
 }
 
 /// Most worn-profile curves in one profile plot.
@@ -378,7 +453,7 @@ pub const PROFILE_CURVES: usize = 12;
 
 /// The figures for `trajectories` and `wheelsets` (ids); with neither, the
 /// standard set: every trajectory's gauges and profiles, the plan per
-/// month and the rails' side wear.
+/// month, the rails' side wear and every curve's worn rails.
 pub fn figures(
     fleet: &Fleet,
     t: &Tables,
@@ -424,6 +499,10 @@ pub fn figures(
     if standard {
         out.push(plan_per_month(fleet, t.plan));
         out.push(rail_side_wear(t.rails));
+        let radius = float(t.rails, "radius_m");
+        for row in (0..t.rails.len()).filter(|&i| radius[i].is_some()) {
+            out.push(rail_profiles(fleet, t.rails, t.rail_profiles, row));
+        }
     }
     Ok(out)
 }
