@@ -53,8 +53,6 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let backend = select(args.backend)?;
     let mut params = ForecastParameters::default();
     params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
-    // The joined fleet's inputs (every scenario's files) for the metadata.
-    let joined = railwear::fleet::compare::join(&fleets)?;
     let show = if args.quiet {
         super::forecast::Show::Quiet
     } else {
@@ -80,7 +78,8 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     };
     print!("{}", railwear::export::compare::text(&c));
     let command = std::env::args().collect::<Vec<_>>().join(" ");
-    let inputs: Vec<(String, String)> = joined
+    let inputs: Vec<(String, String)> = c
+        .fleet
         .inputs
         .iter()
         .map(|i| (i.name.clone(), i.sha256.clone()))

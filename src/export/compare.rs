@@ -1,21 +1,7 @@
 //! The comparison of scenarios (`railwear compare`) as a table.
 
-use super::{ColumnSpec, ColumnType, Table, TableSchema};
+use super::{ColumnType, Table, TableSchema, col};
 use crate::fleet::compare::{Comparison, change};
-
-const fn col(
-    name: &'static str,
-    kind: ColumnType,
-    nullable: bool,
-    doc: &'static str,
-) -> ColumnSpec {
-    ColumnSpec {
-        name,
-        kind,
-        nullable,
-        doc,
-    }
-}
 
 use ColumnType::{Float, Int, Text};
 

@@ -3,24 +3,10 @@
 //! their rows from a [`FleetForecast`]; and a shard's `rail_shares`, which
 //! stand for the rails until the merge.
 
-use super::{ColumnSpec, ColumnType, Table, TableSchema, Value};
+use super::{ColumnType, Table, TableSchema, Value, col};
 use crate::fleet::forecast::{FleetForecast, RailShare, RouteRail, Start};
 use crate::fleet::inputs::Fleet;
 use crate::fleet::limits::Limit;
-
-const fn col(
-    name: &'static str,
-    kind: ColumnType,
-    nullable: bool,
-    doc: &'static str,
-) -> ColumnSpec {
-    ColumnSpec {
-        name,
-        kind,
-        nullable,
-        doc,
-    }
-}
 
 use ColumnType::{Date, Float, Int, Text};
 

@@ -54,6 +54,21 @@ pub struct ColumnSpec {
     pub doc: &'static str,
 }
 
+/// A column of a schema (the tables' `static` schemas are built with it).
+pub(crate) const fn col(
+    name: &'static str,
+    kind: ColumnType,
+    nullable: bool,
+    doc: &'static str,
+) -> ColumnSpec {
+    ColumnSpec {
+        name,
+        kind,
+        nullable,
+        doc,
+    }
+}
+
 /// A table's schema: its file name (without extension) and columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TableSchema {

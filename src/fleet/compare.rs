@@ -41,6 +41,8 @@ pub struct ScenarioRow {
 pub struct Comparison {
     /// Per scenario, vehicle type and route (in the fleet's order).
     pub rows: Vec<ScenarioRow>,
+    /// The joined fleet (every scenario's vehicle types, routes, wheelsets and inputs).
+    pub fleet: Fleet,
     /// The joined forecast (all scenarios' trajectories).
     pub forecast: FleetForecast,
 }
@@ -174,5 +176,9 @@ pub fn compare(
         t0 += fleet.vehicle_types.len();
         r0 += fleet.routes.len();
     }
-    Ok(Comparison { rows, forecast: f })
+    Ok(Comparison {
+        rows,
+        fleet: joined,
+        forecast: f,
+    })
 }
