@@ -223,18 +223,23 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
                 started.elapsed().as_secs_f64()
             )
         );
-        println!(
-            "exports ({}): {}",
-            args.format.extension(),
-            written
-                .iter()
-                .filter(|p| p.extension().is_some_and(|e| e != "json"))
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        println!("{}", exports_line(args.format, &written));
     }
     Ok(())
+}
+
+/// The line naming the files written (metadata files left out).
+pub fn exports_line(format: Format, written: &[PathBuf]) -> String {
+    format!(
+        "exports ({}): {}",
+        format.extension(),
+        written
+            .iter()
+            .filter(|p| p.extension().is_some_and(|e| e != "json"))
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }
 
 /// The readable summary of a forecast.

@@ -48,15 +48,6 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
         merged.tables[1].len(),
         merged.tables[4].len()
     );
-    println!(
-        "exports ({}): {}",
-        args.format.extension(),
-        written
-            .iter()
-            .filter(|p| p.extension().is_some_and(|e| e != "json"))
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    println!("{}", super::forecast::exports_line(args.format, &written));
     Ok(())
 }
