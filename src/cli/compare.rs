@@ -78,12 +78,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     };
     print!("{}", railwear::export::compare::text(&c));
     let command = std::env::args().collect::<Vec<_>>().join(" ");
-    let inputs: Vec<(String, String)> = c
-        .fleet
-        .inputs
-        .iter()
-        .map(|i| (i.name.clone(), i.sha256.clone()))
-        .collect();
+    let inputs = c.fleet.input_hashes();
     let meta = RunMetadata::new(&backend.name(), &command, &inputs);
     std::fs::create_dir_all(&args.output_dir)
         .with_context(|| format!("creating {}", args.output_dir.display()))?;

@@ -168,11 +168,7 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     };
     let result = run_forecast(&fleet, &params, backend.as_ref(), show)?;
     let command = std::env::args().collect::<Vec<_>>().join(" ");
-    let inputs: Vec<(String, String)> = fleet
-        .inputs
-        .iter()
-        .map(|i| (i.name.clone(), i.sha256.clone()))
-        .collect();
+    let inputs = fleet.input_hashes();
     let meta = RunMetadata::new(&backend.name(), &command, &inputs);
     std::fs::create_dir_all(&args.output_dir)
         .with_context(|| format!("creating {}", args.output_dir.display()))?;

@@ -28,11 +28,7 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
     let fleet = super::forecast::load_fleet(args.fleet.as_ref())?;
     let merged = railwear::export::shard::merge(&fleet, &args.dirs)?;
     let command = std::env::args().collect::<Vec<_>>().join(" ");
-    let inputs: Vec<(String, String)> = fleet
-        .inputs
-        .iter()
-        .map(|i| (i.name.clone(), i.sha256.clone()))
-        .collect();
+    let inputs = fleet.input_hashes();
     let meta = RunMetadata::new(&merged.backend, &command, &inputs);
     std::fs::create_dir_all(&args.output_dir)
         .with_context(|| format!("creating {}", args.output_dir.display()))?;

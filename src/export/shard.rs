@@ -80,15 +80,7 @@ fn entry<'a>(meta: &'a RunMetadata, key: &str) -> Option<&'a str> {
 /// Merges the partitions found under `dirs` (every shard exactly once,
 /// all of one run of `fleet`) into the tables of one unsharded run.
 pub fn merge(fleet: &Fleet, dirs: &[PathBuf]) -> Result<Merged> {
-    let fleet_inputs = RunMetadata::new(
-        "",
-        "",
-        &fleet
-            .inputs
-            .iter()
-            .map(|i| (i.name.clone(), i.sha256.clone()))
-            .collect::<Vec<_>>(),
-    );
+    let fleet_inputs = RunMetadata::new("", "", &fleet.input_hashes());
     let inputs = entry(&fleet_inputs, "railwear.inputs").unwrap_or_default();
     let mut count: Option<(usize, PathBuf)> = None;
     let mut backends: Vec<String> = Vec::new();

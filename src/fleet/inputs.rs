@@ -423,6 +423,14 @@ impl Fleet {
         Self::parse(text, file, Source::Memory(files), None)
     }
 
+    /// Every input file and its SHA-256, as the exports' metadata lists them.
+    pub fn input_hashes(&self) -> Vec<(String, String)> {
+        self.inputs
+            .iter()
+            .map(|i| (i.name.clone(), i.sha256.clone()))
+            .collect()
+    }
+
     /// Reads a fleet file and everything it names (relative to its folder).
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = crate::error::read_text(path)?;
