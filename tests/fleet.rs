@@ -11,7 +11,7 @@
 //! reaches its limit in a few wear steps of the default 0.1 mm.
 
 use railwear::backend::CpuBackend;
-use railwear::export::{Format, RunMetadata, Values, write_table};
+use railwear::export::{Format, ROWS_PER_GROUP, RunMetadata, Values, table_path, write_table};
 use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Start, forecast};
 use railwear::fleet::inputs::Fleet;
 use railwear::fleet::wear_loop::{LoopParameters, WearLoop, advance};
@@ -244,9 +244,10 @@ fn group_equals_railwear_wear() {
     );
 }
 
-/// Exports as Parquet, read back with the parquet crate: each file's
-/// columns are the documented schema's, in order, with its types, and
-/// every value equals the in-memory table's; the metadata names the
+/// Exports streamed as Parquet, read back with the parquet crate: each
+/// file's columns are the documented schema's, in order, with its types,
+/// in a row group per `ROWS_PER_GROUP` rows, and every value equals the
+/// in-memory table's; the metadata names the
 /// version, backend, command and input hashes. CSV has the same columns.
 #[test]
 fn parquet_reads_back() {
@@ -259,13 +260,28 @@ fn parquet_reads_back() {
         "railwear forecast --test",
         &[("fleet.toml".into(), "abc".into())],
     );
-    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast);
+    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast, false).unwrap();
+    // Streamed as `railwear forecast` writes them.
+    for format in [Format::Parquet, Format::Csv] {
+        railwear::export::forecast::stream(&r.fleet, &r.forecast, false, format, &meta, |s| {
+            Ok(table_path(&dir, s, format))
+        })
+        .unwrap();
+    }
+    let mut groups_seen = 0;
     for table in &tables {
         assert!(!table.is_empty(), "{} is empty", table.schema.name);
-        write_table(table, &dir, Format::Parquet, &meta).unwrap();
-        write_table(table, &dir, Format::Csv, &meta).unwrap();
         let file = std::fs::File::open(dir.join(format!("{}.parquet", table.schema.name))).unwrap();
         let reader = SerializedFileReader::new(file).unwrap();
+        // A row group per ROWS_PER_GROUP rows: what a streamed table holds in memory.
+        let groups = reader.metadata().num_row_groups();
+        assert_eq!(
+            groups,
+            table.len().div_ceil(ROWS_PER_GROUP),
+            "{}",
+            table.schema.name
+        );
+        groups_seen = groups_seen.max(groups);
         let md = reader.metadata().file_metadata();
         let kv = md.key_value_metadata().unwrap();
         for key in [
@@ -311,6 +327,10 @@ fn parquet_reads_back() {
         }
         assert_eq!(n, table.len());
     }
+    assert!(
+        groups_seen > 1,
+        "no table is long enough to span row groups"
+    );
 }
 
 /// pyarrow reads every Parquet file: the row counts, the column names,
@@ -321,7 +341,7 @@ fn pyarrow_reads_the_exports() {
     let r = run();
     let dir = scratch("pyarrow");
     let meta = RunMetadata::new("cpu (test)", "test", &[]);
-    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast);
+    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast, false).unwrap();
     for t in &tables {
         write_table(t, &dir, Format::Parquet, &meta).unwrap();
     }
@@ -709,7 +729,7 @@ route = "metro"
         "{}",
         first.criterion
     );
-    let tables = railwear::export::forecast::tables(&fleet, &f);
+    let tables = railwear::export::forecast::tables(&fleet, &f, false).unwrap();
     let plan = tables.iter().find(|t| t.schema.name == "plan").unwrap();
     let codes = plan.columns.iter().find_map(|c| match c {
         Values::Text(v) if v.iter().flatten().any(|s| s == "critical_speed") => Some(()),
@@ -749,7 +769,7 @@ fn forecast_is_bit_identical_on_1_2_and_8_threads() {
             .install(|| forecast(&fleet, &ForecastParameters::default(), &CpuBackend, |_| {}))
             .unwrap();
         let mut h = Sha256::new();
-        for t in railwear::export::forecast::tables(&fleet, &f) {
+        for t in railwear::export::forecast::tables(&fleet, &f, false).unwrap() {
             h.update(t.schema.name.as_bytes());
             h.update(railwear::export::csv::to_bytes(&t).unwrap());
         }

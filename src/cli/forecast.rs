@@ -6,7 +6,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use railwear::backend::{Backend, BackendChoice, select};
-use railwear::export::{Format, RunMetadata, write_table};
+use railwear::export::{Format, RunMetadata, table_path};
 use railwear::fleet::checkpoint::Checkpoint;
 use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Progress, forecast};
 use railwear::fleet::inputs::Fleet;
@@ -172,26 +172,32 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
     let meta = RunMetadata::new(&backend.name(), &command, &inputs);
     std::fs::create_dir_all(&args.output_dir)
         .with_context(|| format!("creating {}", args.output_dir.display()))?;
-    let mut written = Vec::new();
-    match args.shard {
+    let written = match args.shard {
         Some(shard) => {
-            let tables = railwear::export::forecast::shard_tables(&fleet, &result);
-            written = railwear::export::shard::write(&tables, &args.output_dir, shard, &meta)?;
+            railwear::export::shard::write(&fleet, &result, &args.output_dir, shard, &meta)?
         }
         None => {
-            let tables = railwear::export::forecast::tables(&fleet, &result);
-            for table in &tables {
-                written.extend(write_table(table, &args.output_dir, args.format, &meta)?);
-            }
+            // Streamed: a few thousand rows per table in memory, whatever the fleet.
+            let mut written = railwear::export::forecast::stream(
+                &fleet,
+                &result,
+                false,
+                args.format,
+                &meta,
+                |schema| Ok(table_path(&args.output_dir, schema, args.format)),
+            )?;
             if args.plots {
+                // The plots take the tables whole (see the README's Plots).
+                let tables = railwear::export::forecast::tables(&fleet, &result, false)?;
                 written.extend(super::plot::standard(
                     &fleet,
                     &tables,
                     &args.output_dir.join("plots"),
                 )?);
             }
+            written
         }
-    }
+    };
     if !args.quiet {
         if args.resume {
             println!(

@@ -3,10 +3,12 @@
 //! their rows from a [`FleetForecast`]; and a shard's `rail_shares`, which
 //! stand for the rails until the merge.
 
-use super::{ColumnType, Table, TableSchema, Value, col};
+use super::{ColumnType, Format, RowSink, RunMetadata, Table, TableFile, TableSchema, Value, col};
+use crate::error::Result;
 use crate::fleet::forecast::{FleetForecast, RailShare, RouteRail, Start};
 use crate::fleet::inputs::Fleet;
 use crate::fleet::limits::Limit;
+use std::path::PathBuf;
 
 use ColumnType::{Date, Float, Int, Text};
 
@@ -484,25 +486,89 @@ fn side_name(side: usize) -> &'static str {
     if side == 0 { "left" } else { "right" }
 }
 
-/// The forecast's tables, in the order of [`ALL`].
-pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
-    let mut out = wheelset_and_trajectory_tables(fleet, f);
-    out.push(rails_table(fleet, &f.rails));
-    out.push(rail_profiles_table(fleet, &f.rails));
-    out
+/// Fills the forecast's tables — those of [`ALL`], or with `sharded` those
+/// of a shard (`rails` and `rail_profiles` replaced by `rail_shares`) —
+/// one at a time or two together: `open` gives a table's sink, `close`
+/// takes it once its last row is in. Only the sinks hold rows, so a
+/// streamed export holds none but theirs.
+pub fn fill<S: RowSink>(
+    fleet: &Fleet,
+    f: &FleetForecast,
+    sharded: bool,
+    mut open: impl FnMut(&'static TableSchema) -> Result<S>,
+    mut close: impl FnMut(S) -> Result<()>,
+) -> Result<()> {
+    let (mut wheelsets, mut plan) = (open(&WHEELSETS)?, open(&PLAN)?);
+    wheelset_rows(fleet, f, &mut wheelsets, &mut plan)?;
+    close(wheelsets)?;
+    close(plan)?;
+    let (mut evolution, mut profiles) = (open(&EVOLUTION)?, open(&PROFILES)?);
+    trajectory_rows(fleet, f, &mut evolution, &mut profiles)?;
+    close(evolution)?;
+    close(profiles)?;
+    if sharded {
+        let mut shares = open(&RAIL_SHARES)?;
+        rail_share_rows(fleet, &f.rail_shares, &mut shares)?;
+        close(shares)
+    } else {
+        let mut rails = open(&RAILS)?;
+        rail_rows(fleet, &f.rails, &mut rails)?;
+        close(rails)?;
+        let mut rail_profiles = open(&RAIL_PROFILES)?;
+        rail_profile_rows(fleet, &f.rails, &mut rail_profiles)?;
+        close(rail_profiles)
+    }
 }
 
-/// A shard's tables: those of [`ALL`] but `rails`, then `rail_shares`.
-pub fn shard_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
-    let mut out = wheelset_and_trajectory_tables(fleet, f);
-    out.push(rail_shares_table(fleet, &f.rail_shares));
-    out
+/// The forecast's tables in memory, in the order of [`ALL`] (or, with
+/// `sharded`, of a shard's).
+pub fn tables(fleet: &Fleet, f: &FleetForecast, sharded: bool) -> Result<Vec<Table>> {
+    let mut out = Vec::new();
+    fill(
+        fleet,
+        f,
+        sharded,
+        |schema| Ok(Table::new(schema)),
+        |t| {
+            out.push(t);
+            Ok(())
+        },
+    )?;
+    Ok(out)
 }
 
-/// `wheelsets`, `plan`, `evolution`, `profiles`.
-fn wheelset_and_trajectory_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table> {
-    let mut wheelsets = Table::new(&WHEELSETS);
-    let mut plan = Table::new(&PLAN);
+/// Streams the forecast's tables to their files (`path` of each table's
+/// schema), [`super::ROWS_PER_GROUP`] rows in memory per open table.
+/// Returns the files written.
+pub fn stream(
+    fleet: &Fleet,
+    f: &FleetForecast,
+    sharded: bool,
+    format: Format,
+    meta: &RunMetadata,
+    path: impl Fn(&'static TableSchema) -> Result<PathBuf>,
+) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    fill(
+        fleet,
+        f,
+        sharded,
+        |schema| TableFile::create(&path(schema)?, schema, format, meta),
+        |file| {
+            written.extend(file.finish()?);
+            Ok(())
+        },
+    )?;
+    Ok(written)
+}
+
+/// The rows of `wheelsets` and `plan`.
+fn wheelset_rows(
+    fleet: &Fleet,
+    f: &FleetForecast,
+    wheelsets: &mut impl RowSink,
+    plan: &mut impl RowSink,
+) -> Result<()> {
     for wf in &f.wheelsets {
         let ws = &fleet.wheelsets[wf.wheelset];
         let (ty, route) = (
@@ -510,7 +576,7 @@ fn wheelset_and_trajectory_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table
             &fleet.routes[ws.route].name,
         );
         let next = wf.next.as_ref();
-        wheelsets.push(vec![
+        wheelsets.push_row(vec![
             ws.id.as_str().into(),
             ws.vehicle_id.as_str().into(),
             ty.as_str().into(),
@@ -537,9 +603,9 @@ fn wheelset_and_trajectory_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table
                 .clone()
                 .or_else(|| f.trajectories[wf.group_trajectory].stopped.clone())
                 .into(),
-        ]);
+        ])?;
         for (i, e) in wf.events.iter().enumerate() {
-            plan.push(vec![
+            plan.push_row(vec![
                 ws.id.as_str().into(),
                 ws.vehicle_id.as_str().into(),
                 ty.as_str().into(),
@@ -557,11 +623,19 @@ fn wheelset_and_trajectory_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table
                 (e.diameter_before * 1e3).into(),
                 (e.diameter_after * 1e3).into(),
                 (e.sd_limit * 1e3).into(),
-            ]);
+            ])?;
         }
     }
-    let mut evolution = Table::new(&EVOLUTION);
-    let mut profiles = Table::new(&PROFILES);
+    Ok(())
+}
+
+/// The rows of `evolution` and `profiles`.
+fn trajectory_rows(
+    fleet: &Fleet,
+    f: &FleetForecast,
+    evolution: &mut impl RowSink,
+    profiles: &mut impl RowSink,
+) -> Result<()> {
     for t in &f.trajectories {
         let start = match &t.start {
             Start::Design => "design".to_string(),
@@ -593,33 +667,32 @@ fn wheelset_and_trajectory_tables(fleet: &Fleet, f: &FleetForecast) -> Vec<Table
             row.push(r.conicity.into());
             row.push(r.critical_speed.map(|v| v * 3.6).into());
             row.push((r.cut[0].max(r.cut[1]) * 1e3).into());
-            evolution.push(row);
+            evolution.push_row(row)?;
         }
         for (step, sides) in t.profiles.iter().enumerate() {
             for (side, points) in sides.iter().enumerate() {
                 for &(y, z) in points {
-                    profiles.push(vec![
+                    profiles.push_row(vec![
                         t.id.as_str().into(),
                         step.into(),
                         side_name(side).into(),
                         (y * 1e3).into(),
                         (z * 1e3).into(),
-                    ]);
+                    ])?;
                 }
             }
         }
     }
-    vec![wheelsets, plan, evolution, profiles]
+    Ok(())
 }
 
-/// The `rails` table of `rails`.
-pub fn rails_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
-    let mut rails = Table::new(&RAILS);
+/// The rows of the `rails` table of `rails_of`.
+pub fn rail_rows(fleet: &Fleet, rails_of: &[RouteRail], rails: &mut impl RowSink) -> Result<()> {
     for r in rails_of {
         let w = &r.wear;
         let route = &fleet.routes[r.route];
         let finite = |v: f64| v.is_finite().then_some(v);
-        rails.push(vec![
+        rails.push_row(vec![
             route.name.as_str().into(),
             w.section.as_str().into(),
             w.radius.into(),
@@ -632,18 +705,20 @@ pub fn rails_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
             route.route.annual_traffic_mgt.into(),
             finite(w.years_to_limit).into(),
             r.limit_date.into(),
-        ]);
+        ])?;
     }
-    rails
+    Ok(())
 }
 
-/// The `rail_profiles` table of `rails`: each rail's nodes with the new
-/// rail head's height (the forecast's standard track) and the depth worn per MGT.
-pub fn rail_profiles_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
-    let mut t = Table::new(&RAIL_PROFILES);
-    let Ok(track) = crate::fleet::forecast::standard_track() else {
-        return t;
-    };
+/// The rows of the `rail_profiles` table of `rails_of`: each rail's nodes
+/// with the new rail head's height (the forecast's standard track) and
+/// the depth worn per MGT.
+pub fn rail_profile_rows(
+    fleet: &Fleet,
+    rails_of: &[RouteRail],
+    t: &mut impl RowSink,
+) -> Result<()> {
+    let track = crate::fleet::forecast::standard_track()?;
     let heads = [&track.left, &track.right];
     for r in rails_of {
         let route = &fleet.routes[r.route];
@@ -655,7 +730,7 @@ pub fn rail_profiles_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
                 };
                 // Outward (out of the steel) for a head traversed with y increasing.
                 let length = p.dy.hypot(p.dz);
-                t.push(vec![
+                t.push_row(vec![
                     route.name.as_str().into(),
                     r.wear.section.as_str().into(),
                     side_name(side).into(),
@@ -664,22 +739,21 @@ pub fn rail_profiles_table(fleet: &Fleet, rails_of: &[RouteRail]) -> Table {
                     (-p.dz / length).into(),
                     (p.dy / length).into(),
                     (d * 1e3).into(),
-                ]);
+                ])?;
             }
         }
     }
-    t
+    Ok(())
 }
 
-/// The `rail_shares` table of `shares`.
-pub fn rail_shares_table(fleet: &Fleet, shares: &[RailShare]) -> Table {
-    let mut t = Table::new(&RAIL_SHARES);
+/// The rows of the `rail_shares` table of `shares`.
+fn rail_share_rows(fleet: &Fleet, shares: &[RailShare], t: &mut impl RowSink) -> Result<()> {
     for s in shares {
         let route = &fleet.routes[s.route];
         let section = &route.route.sections[s.section];
         for (side, wear) in s.wear.iter().enumerate() {
             for (node, a) in wear.area.iter().enumerate() {
-                t.push(vec![
+                t.push_row(vec![
                     s.trajectory_id.as_str().into(),
                     route.name.as_str().into(),
                     section.name.as_str().into(),
@@ -689,9 +763,9 @@ pub fn rail_shares_table(fleet: &Fleet, shares: &[RailShare]) -> Table {
                     wear.grid.step.into(),
                     node.into(),
                     (*a).into(),
-                ]);
+                ])?;
             }
         }
     }
-    t
+    Ok(())
 }

@@ -326,7 +326,126 @@ impl Format {
     }
 }
 
-/// Writes `table` into `dir` as `NAME.EXT` in `format`, with `meta`.
+/// Where `schema`'s table goes in `dir` in `format`: `dir/NAME.EXT`.
+pub fn table_path(dir: &Path, schema: &TableSchema, format: Format) -> PathBuf {
+    dir.join(format!("{}.{}", schema.name, format.extension()))
+}
+
+/// Where a table's rows go: a [`Table`] in memory, or a [`TableFile`]
+/// being written.
+pub trait RowSink {
+    /// Appends a row, one value per column in schema order (as [`Table::push`]).
+    fn push_row(&mut self, row: Vec<Value>) -> Result<()>;
+}
+
+impl RowSink for Table {
+    fn push_row(&mut self, row: Vec<Value>) -> Result<()> {
+        self.push(row);
+        Ok(())
+    }
+}
+
+/// Rows a [`TableFile`] holds in memory before it writes them out (a
+/// Parquet row group each): what bounds an export's memory whatever the
+/// fleet's size.
+pub const ROWS_PER_GROUP: usize = 16_384;
+
+/// The writer of one file format.
+enum FileWriter {
+    Parquet(parquet::Writer),
+    Csv(csv::Writer),
+}
+
+/// A table streamed to its file: rows are gathered [`ROWS_PER_GROUP`] at
+/// a time and written out (a Parquet row group, or CSV lines) into a
+/// temporary file that [`finish`](TableFile::finish) puts under its final
+/// name; with the CSV format, the metadata goes to `NAME.csv.meta.json`.
+pub struct TableFile {
+    chunk: Table,
+    writer: FileWriter,
+    files: Vec<PathBuf>,
+    meta_json: Option<(PathBuf, String)>,
+}
+
+impl TableFile {
+    /// Starts `path` (a table of `schema` in `format`, with `meta`).
+    pub fn create(
+        path: &Path,
+        schema: &'static TableSchema,
+        format: Format,
+        meta: &RunMetadata,
+    ) -> Result<Self> {
+        let file = crate::files::AtomicFile::create(path)?;
+        let mut files = vec![path.to_path_buf()];
+        let (writer, meta_json) = match format {
+            Format::Parquet => (
+                FileWriter::Parquet(parquet::Writer::new(file, schema, meta)?),
+                None,
+            ),
+            Format::Csv => {
+                let meta_path = path.with_file_name(format!("{}.csv.meta.json", schema.name));
+                let json: serde_json::Map<String, serde_json::Value> = meta
+                    .entries
+                    .iter()
+                    .map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone())))
+                    .collect();
+                let text =
+                    serde_json::to_string_pretty(&json).expect("a map of strings serialises");
+                files.push(meta_path.clone());
+                (
+                    FileWriter::Csv(csv::Writer::new(file, schema)?),
+                    Some((meta_path, text)),
+                )
+            }
+        };
+        Ok(Self {
+            chunk: Table::new(schema),
+            writer,
+            files,
+            meta_json,
+        })
+    }
+
+    /// Writes out the rows gathered so far.
+    fn flush_chunk(&mut self) -> Result<()> {
+        if self.chunk.is_empty() {
+            return Ok(());
+        }
+        match &mut self.writer {
+            FileWriter::Parquet(w) => w.write_group(&self.chunk)?,
+            FileWriter::Csv(w) => w.write_rows(&self.chunk)?,
+        }
+        self.chunk = Table::new(self.chunk.schema);
+        Ok(())
+    }
+
+    /// Writes the rest and puts the file (and its metadata file) under
+    /// the final names. Returns them.
+    pub fn finish(mut self) -> Result<Vec<PathBuf>> {
+        self.flush_chunk()?;
+        match self.writer {
+            FileWriter::Parquet(w) => w.finish()?,
+            FileWriter::Csv(w) => w.finish()?,
+        }
+        if let Some((path, text)) = &self.meta_json {
+            crate::files::write_atomically(path, text.as_bytes())?;
+        }
+        Ok(self.files)
+    }
+}
+
+impl RowSink for TableFile {
+    fn push_row(&mut self, row: Vec<Value>) -> Result<()> {
+        self.chunk.push(row);
+        if self.chunk.len() >= ROWS_PER_GROUP {
+            self.flush_chunk()?;
+        }
+        Ok(())
+    }
+}
+
+/// Writes `table` into `dir` as `NAME.EXT` in `format`, with `meta`,
+/// as a [`TableFile`] (so in the same row groups as a streamed table).
 /// Returns the files written.
 pub fn write_table(
     table: &Table,
@@ -334,25 +453,16 @@ pub fn write_table(
     format: Format,
     meta: &RunMetadata,
 ) -> Result<Vec<PathBuf>> {
-    let path = dir.join(format!("{}.{}", table.schema.name, format.extension()));
-    match format {
-        Format::Parquet => {
-            crate::files::write_atomically(&path, &parquet::to_bytes(table, meta)?)?;
-            Ok(vec![path])
-        }
-        Format::Csv => {
-            crate::files::write_atomically(&path, &csv::to_bytes(table)?)?;
-            let meta_path = dir.join(format!("{}.csv.meta.json", table.schema.name));
-            let json: serde_json::Map<String, serde_json::Value> = meta
-                .entries
-                .iter()
-                .map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone())))
-                .collect();
-            let text = serde_json::to_string_pretty(&json).expect("a map of strings serialises");
-            crate::files::write_atomically(&meta_path, text.as_bytes())?;
-            Ok(vec![path, meta_path])
-        }
+    let mut file = TableFile::create(
+        &table_path(dir, table.schema, format),
+        table.schema,
+        format,
+        meta,
+    )?;
+    for i in 0..table.len() {
+        file.push_row(table.row(i))?;
     }
+    file.finish()
 }
 
 /// The schema table as text, as `railwear schema` prints it and the README shows it.

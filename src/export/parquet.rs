@@ -1,11 +1,12 @@
-//! A [`Table`] as a Parquet file: one row group, a column chunk per
-//! column, snappy-compressed; text as UTF-8 `BYTE_ARRAY (STRING)`,
+//! A table as a Parquet file, written row group by row group (a column
+//! chunk per column, snappy-compressed); text as UTF-8 `BYTE_ARRAY (STRING)`,
 //! integers as `INT64`, floats as `DOUBLE`, dates as `INT32 (DATE)`;
 //! empty cells as nulls of `OPTIONAL` columns; the run's metadata as the
 //! file's key-value metadata.
 
-use super::{ColumnType, RunMetadata, Table, Values};
+use super::{ColumnType, RunMetadata, Table, TableSchema, Values};
 use crate::error::{Error, Result};
+use crate::files::AtomicFile;
 use parquet::basic::Compression;
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int32Type, Int64Type};
 use parquet::file::metadata::KeyValue;
@@ -17,14 +18,13 @@ use std::sync::Arc;
 /// Days from 0001-01-01 (chrono's day 1) to the Unix epoch, Parquet's day 0.
 const EPOCH_FROM_CE: i32 = 719_163;
 
-fn parquet_error(table: &Table, e: parquet::errors::ParquetError) -> Error {
-    Error::Simulation(format!("writing `{}` as Parquet: {e}", table.schema.name))
+fn parquet_error(schema: &TableSchema, e: parquet::errors::ParquetError) -> Error {
+    Error::Simulation(format!("writing `{}` as Parquet: {e}", schema.name))
 }
 
-/// The Parquet message type of `table`'s schema.
-pub fn message_type(table: &Table) -> String {
-    let fields: Vec<String> = table
-        .schema
+/// The Parquet message type of `schema`.
+pub fn message_type(schema: &TableSchema) -> String {
+    let fields: Vec<String> = schema
         .columns
         .iter()
         .map(|c| {
@@ -43,7 +43,7 @@ pub fn message_type(table: &Table) -> String {
             format!("{repetition} {physical} {}{logical};", c.name)
         })
         .collect();
-    format!("message {} {{ {} }}", table.schema.name, fields.join(" "))
+    format!("message {} {{ {} }}", schema.name, fields.join(" "))
 }
 
 /// The definition levels of an optional column (1 present, 0 null); none for a required one.
@@ -63,63 +63,84 @@ fn write<T: parquet::data_type::DataType>(
         .write_batch(values, levels.as_deref(), None)
 }
 
-/// The bytes of `table` as a Parquet file with `meta`.
-pub fn to_bytes(table: &Table, meta: &RunMetadata) -> Result<Vec<u8>> {
-    let err = |e| parquet_error(table, e);
-    let schema = Arc::new(parse_message_type(&message_type(table)).map_err(err)?);
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_key_value_metadata(Some(
-            meta.entries
-                .iter()
-                .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
-                .collect(),
-        ))
-        .build();
-    let mut buffer = Vec::new();
-    let mut writer =
-        SerializedFileWriter::new(&mut buffer, schema, Arc::new(props)).map_err(err)?;
-    let mut group = writer.next_row_group().map_err(err)?;
-    let mut k = 0;
-    while let Some(mut column) = group.next_column().map_err(err)? {
-        let nullable = table.schema.columns[k].nullable;
-        match &table.columns[k] {
-            Values::Text(cells) => {
-                let values: Vec<ByteArray> = cells
+/// A Parquet file of one schema being written row group by row group
+/// into an [`AtomicFile`], with the run's metadata.
+pub struct Writer {
+    schema: &'static TableSchema,
+    inner: SerializedFileWriter<AtomicFile>,
+}
+
+impl Writer {
+    /// Starts a file of `schema` with `meta`.
+    pub fn new(file: AtomicFile, schema: &'static TableSchema, meta: &RunMetadata) -> Result<Self> {
+        let err = |e| parquet_error(schema, e);
+        let types = Arc::new(parse_message_type(&message_type(schema)).map_err(err)?);
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_key_value_metadata(Some(
+                meta.entries
                     .iter()
-                    .flatten()
-                    .map(|s| ByteArray::from(s.as_str()))
-                    .collect();
-                let def = levels(cells, nullable);
-                write::<ByteArrayType>(&mut column, &values, def).map_err(err)?;
-            }
-            Values::Int(cells) => {
-                let values: Vec<i64> = cells.iter().flatten().copied().collect();
-                let def = levels(cells, nullable);
-                write::<Int64Type>(&mut column, &values, def).map_err(err)?;
-            }
-            Values::Float(cells) => {
-                let values: Vec<f64> = cells.iter().flatten().copied().collect();
-                let def = levels(cells, nullable);
-                write::<DoubleType>(&mut column, &values, def).map_err(err)?;
-            }
-            Values::Date(cells) => {
-                use chrono::Datelike;
-                let values: Vec<i32> = cells
-                    .iter()
-                    .flatten()
-                    .map(|d| d.num_days_from_ce() - EPOCH_FROM_CE)
-                    .collect();
-                let def = levels(cells, nullable);
-                write::<Int32Type>(&mut column, &values, def).map_err(err)?;
-            }
-        }
-        column.close().map_err(err)?;
-        k += 1;
+                    .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+                    .collect(),
+            ))
+            .build();
+        let inner = SerializedFileWriter::new(file, types, Arc::new(props)).map_err(err)?;
+        Ok(Self { schema, inner })
     }
-    group.close().map_err(err)?;
-    writer.close().map_err(err)?;
-    Ok(buffer)
+
+    /// Writes `table`'s rows (of this file's schema) as one row group.
+    pub fn write_group(&mut self, table: &Table) -> Result<()> {
+        let err = |e| parquet_error(self.schema, e);
+        let mut group = self.inner.next_row_group().map_err(err)?;
+        let mut k = 0;
+        while let Some(mut column) = group.next_column().map_err(err)? {
+            let nullable = table.schema.columns[k].nullable;
+            match &table.columns[k] {
+                Values::Text(cells) => {
+                    let values: Vec<ByteArray> = cells
+                        .iter()
+                        .flatten()
+                        .map(|s| ByteArray::from(s.as_str()))
+                        .collect();
+                    let def = levels(cells, nullable);
+                    write::<ByteArrayType>(&mut column, &values, def).map_err(err)?;
+                }
+                Values::Int(cells) => {
+                    let values: Vec<i64> = cells.iter().flatten().copied().collect();
+                    let def = levels(cells, nullable);
+                    write::<Int64Type>(&mut column, &values, def).map_err(err)?;
+                }
+                Values::Float(cells) => {
+                    let values: Vec<f64> = cells.iter().flatten().copied().collect();
+                    let def = levels(cells, nullable);
+                    write::<DoubleType>(&mut column, &values, def).map_err(err)?;
+                }
+                Values::Date(cells) => {
+                    use chrono::Datelike;
+                    let values: Vec<i32> = cells
+                        .iter()
+                        .flatten()
+                        .map(|d| d.num_days_from_ce() - EPOCH_FROM_CE)
+                        .collect();
+                    let def = levels(cells, nullable);
+                    write::<Int32Type>(&mut column, &values, def).map_err(err)?;
+                }
+            }
+            column.close().map_err(err)?;
+            k += 1;
+        }
+        group.close().map_err(err)?;
+        Ok(())
+    }
+
+    /// Writes the footer and puts the file under its final name.
+    pub fn finish(self) -> Result<()> {
+        let schema = self.schema;
+        self.inner
+            .into_inner()
+            .map_err(|e| parquet_error(schema, e))?
+            .commit()
+    }
 }
 
 /// A Parquet date (days since the Unix epoch) as a calendar date.

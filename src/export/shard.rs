@@ -10,11 +10,14 @@
 //! bit the same sums).
 
 use super::forecast::{
-    EVOLUTION, PLAN, PROFILES, RAIL_SHARES, WHEELSETS, rail_profiles_table, rails_table,
+    EVOLUTION, PLAN, PROFILES, RAIL_PROFILES, RAIL_SHARES, RAILS, WHEELSETS, rail_profile_rows,
+    rail_rows,
 };
-use super::{RunMetadata, Table, TableSchema, Values};
+use super::{Format, RunMetadata, Table, TableSchema, Values};
 use crate::error::{Error, Result};
-use crate::fleet::forecast::{ForecastParameters, RailShare, rails_from_shares, trajectory_ids};
+use crate::fleet::forecast::{
+    FleetForecast, ForecastParameters, RailShare, rails_from_shares, trajectory_ids,
+};
 use crate::fleet::inputs::Fleet;
 use crate::fleet::shard::Shard;
 use crate::wear::distribute::{LateralGrid, ProfileWear};
@@ -35,28 +38,27 @@ pub fn partition_path(dir: &Path, name: &str, shard: Shard) -> PathBuf {
         .join("part.parquet")
 }
 
-/// Writes a shard's `tables` (in [`SHARD_TABLES`] order) under `dir`,
-/// each atomically, with `meta` and the shard's `k/n`. Returns the files.
+/// Streams shard `shard`'s tables of forecast `f` (in [`SHARD_TABLES`]
+/// order) under `dir`, each atomically, with `meta` and the shard's `k/n`.
+/// Returns the files.
 pub fn write(
-    tables: &[Table],
+    fleet: &Fleet,
+    f: &FleetForecast,
     dir: &Path,
     shard: Shard,
     meta: &RunMetadata,
 ) -> Result<Vec<PathBuf>> {
     let mut meta = meta.clone();
     meta.entries.push((SHARD_KEY.into(), shard.to_string()));
-    let mut out = Vec::new();
-    for t in tables {
-        let path = partition_path(dir, t.schema.name, shard);
+    super::forecast::stream(fleet, f, true, Format::Parquet, &meta, |schema| {
+        let path = partition_path(dir, schema.name, shard);
         let parent = path.parent().expect("a partition folder");
         std::fs::create_dir_all(parent).map_err(|source| Error::Io {
             path: parent.to_path_buf(),
             source,
         })?;
-        crate::files::write_atomically(&path, &super::parquet::to_bytes(t, &meta)?)?;
-        out.push(path);
-    }
-    Ok(out)
+        Ok(path)
+    })
 }
 
 /// The merged tables, and what the shards' metadata says about them.
@@ -220,8 +222,10 @@ pub fn merge(fleet: &Fleet, dirs: &[PathBuf]) -> Result<Merged> {
     }
     let shares = shares_of(fleet, &parts[4])?;
     let rails = rails_from_shares(fleet, &ForecastParameters::default(), &shares)?;
-    tables.push(rails_table(fleet, &rails));
-    tables.push(rail_profiles_table(fleet, &rails));
+    let (mut rail_table, mut rail_profiles) = (Table::new(&RAILS), Table::new(&RAIL_PROFILES));
+    rail_rows(fleet, &rails, &mut rail_table)?;
+    rail_profile_rows(fleet, &rails, &mut rail_profiles)?;
+    tables.extend([rail_table, rail_profiles]);
     Ok(Merged {
         tables,
         backend: backends.join(" + "),
