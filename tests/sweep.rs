@@ -17,6 +17,8 @@ use railwear::track::{Direction, FraClass, Layout};
 use railwear::vehicle::{LoadState, Vehicle};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The demo fleet's measured worn wheel profiles (mm CSV).
 const WORN: [(&str, &str); 4] = [
@@ -152,8 +154,33 @@ fn cases(n: usize, seed: u64, arc_scale: f64) -> Vec<Case> {
         .collect()
 }
 
-/// Runs `n` random passes from `seed`, one by one on the CPU or, with
-/// `backend`, as one batch on it; returns (passed, typed errors, derailment flags).
+/// The pass set up for case `k`: its wheels (new or worn) and alignment.
+fn setup<'a>(
+    k: usize,
+    c: &'a Case,
+    track: &'a Track,
+    worn: &[railwear::profile::Profile],
+) -> railwear::Result<PassSetup<'a>> {
+    let setup = match c.worn {
+        Some(w) => {
+            let ws = Wheelset::symmetric(
+                worn[w].clone(),
+                c.vehicle.flange_back_spacing,
+                c.vehicle.wheel_radius,
+            );
+            PassSetup::with_wheelset(&c.vehicle, &c.layout, track, &ws)?
+        }
+        None => PassSetup::new(&c.vehicle, &c.layout, track)?,
+    };
+    match c.irregularities {
+        Some(class) => setup.with_irregularities(FraClass::from_name(class).unwrap(), k as u64),
+        None => Ok(setup),
+    }
+}
+
+/// Runs `n` random passes from `seed`, each on its own on the CPU (in
+/// parallel, a contact model per thread in memory) or, with `backend`, as
+/// one batch on it; returns (passed, typed errors, derailment flags).
 fn sweep(
     n: usize,
     seed: u64,
@@ -171,78 +198,62 @@ fn sweep(
         })
         .collect();
     let cases = cases(n, seed, arc_scale);
-    let (mut ok, mut errors, mut flags) = (0, 0, 0);
-    let mut ready = Vec::new();
-    for (k, c) in cases.iter().enumerate() {
-        let setup = match c.worn {
-            Some(w) => {
-                let ws = Wheelset::symmetric(
-                    worn[w].clone(),
-                    c.vehicle.flange_back_spacing,
-                    c.vehicle.wheel_radius,
-                );
-                PassSetup::with_wheelset(&c.vehicle, &c.layout, &track, &ws)
-            }
-            None => PassSetup::new(&c.vehicle, &c.layout, &track),
-        };
-        let setup = match setup {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("{}: no contact model ({e})", c.label);
-                errors += 1;
-                continue;
-            }
-        };
-        let setup = match c.irregularities {
-            Some(class) => setup
-                .with_irregularities(FraClass::from_name(class).unwrap(), k as u64)
-                .unwrap(),
-            None => setup,
-        };
-        match backend {
-            // One by one on the CPU: a contact model at a time in memory.
-            None => {
-                let r = setup.run(&c.params);
-                tally(c, r, &mut ok, &mut errors, &mut flags);
-            }
-            Some(_) => ready.push((c, setup)),
+    let outcomes: Vec<Option<bool>> = match backend {
+        // Each pass reduced to its outcome as it finishes: a contact model
+        // and a pass's histories per thread in memory.
+        None => {
+            let done = AtomicUsize::new(0);
+            cases
+                .par_iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    let r = setup(k, c, &track, &worn).and_then(|s| s.run(&c.params));
+                    let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    if d.is_multiple_of(500) {
+                        eprintln!("{d} of {n} passes run");
+                    }
+                    outcome(c, r)
+                })
+                .collect()
         }
-    }
-    if let Some(b) = backend {
-        let batch = railwear::backend::PassBatch {
-            passes: ready.iter().map(|(c, s)| (s, c.params)).collect(),
-        };
-        for ((c, _), r) in ready.iter().zip(b.passes(&batch).unwrap()) {
-            tally(c, Ok(r), &mut ok, &mut errors, &mut flags);
+        Some(b) => {
+            let mut outcomes = Vec::new();
+            let mut ready = Vec::new();
+            for (k, c) in cases.iter().enumerate() {
+                match setup(k, c, &track, &worn) {
+                    Ok(s) => ready.push((c, s)),
+                    Err(e) => outcomes.push(outcome(c, Err(e))),
+                }
+            }
+            let batch = railwear::backend::PassBatch {
+                passes: ready.iter().map(|(c, s)| (s, c.params)).collect(),
+            };
+            for ((c, _), r) in ready.iter().zip(b.passes(&batch).unwrap()) {
+                outcomes.push(outcome(c, Ok(r)));
+            }
+            outcomes
         }
-    }
-    (ok, errors, flags)
+    };
+    let ok = outcomes.iter().flatten().count();
+    let flags = outcomes.iter().flatten().filter(|&&d| d).count();
+    (ok, outcomes.len() - ok, flags)
 }
 
-/// Counts one pass's outcome: a result must report only finite numbers.
-fn tally(
-    c: &Case,
-    r: railwear::Result<railwear::pass::results::PassResult>,
-    ok: &mut usize,
-    errors: &mut usize,
-    flags: &mut usize,
-) {
-    {
-        match r {
-            Ok(r) => {
-                let s = r.summary();
-                if let Err(e) = finite_summary(&s) {
-                    panic!("{}: {e}", c.label);
-                }
-                if s.derailment {
-                    *flags += 1;
-                }
-                *ok += 1;
+/// One pass's outcome: `Some(derailment flag)` for a result, which must
+/// report only finite numbers (else it panics naming the pass), `None`
+/// for a typed error (printed).
+fn outcome(c: &Case, r: railwear::Result<railwear::pass::results::PassResult>) -> Option<bool> {
+    match r {
+        Ok(r) => {
+            let s = r.summary();
+            if let Err(e) = finite_summary(&s) {
+                panic!("{}: {e}", c.label);
             }
-            Err(e) => {
-                eprintln!("{}: {e}", c.label);
-                *errors += 1;
-            }
+            Some(s.derailment)
+        }
+        Err(e) => {
+            eprintln!("{}: {e}", c.label);
+            None
         }
     }
 }
