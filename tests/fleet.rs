@@ -260,7 +260,7 @@ fn parquet_reads_back() {
         "railwear forecast --test",
         &[("fleet.toml".into(), "abc".into())],
     );
-    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast, false).unwrap();
+    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast).unwrap();
     // Streamed as `railwear forecast` writes them.
     for format in [Format::Parquet, Format::Csv] {
         railwear::export::forecast::stream(&r.fleet, &r.forecast, false, format, &meta, |s| {
@@ -341,7 +341,7 @@ fn pyarrow_reads_the_exports() {
     let r = run();
     let dir = scratch("pyarrow");
     let meta = RunMetadata::new("cpu (test)", "test", &[]);
-    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast, false).unwrap();
+    let tables = railwear::export::forecast::tables(&r.fleet, &r.forecast).unwrap();
     for t in &tables {
         write_table(t, &dir, Format::Parquet, &meta).unwrap();
     }
@@ -729,7 +729,7 @@ route = "metro"
         "{}",
         first.criterion
     );
-    let tables = railwear::export::forecast::tables(&fleet, &f, false).unwrap();
+    let tables = railwear::export::forecast::tables(&fleet, &f).unwrap();
     let plan = tables.iter().find(|t| t.schema.name == "plan").unwrap();
     let codes = plan.columns.iter().find_map(|c| match c {
         Values::Text(v) if v.iter().flatten().any(|s| s == "critical_speed") => Some(()),
@@ -769,7 +769,7 @@ fn forecast_is_bit_identical_on_1_2_and_8_threads() {
             .install(|| forecast(&fleet, &ForecastParameters::default(), &CpuBackend, |_| {}))
             .unwrap();
         let mut h = Sha256::new();
-        for t in railwear::export::forecast::tables(&fleet, &f, false).unwrap() {
+        for t in railwear::export::forecast::tables(&fleet, &f).unwrap() {
             h.update(t.schema.name.as_bytes());
             h.update(railwear::export::csv::to_bytes(&t).unwrap());
         }

@@ -188,7 +188,7 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
             )?;
             if args.plots {
                 // The plots take the tables whole (see the README's Plots).
-                let tables = railwear::export::forecast::tables(&fleet, &result, false)?;
+                let tables = railwear::export::forecast::tables(&fleet, &result)?;
                 written.extend(super::plot::standard(
                     &fleet,
                     &tables,

@@ -520,14 +520,13 @@ pub fn fill<S: RowSink>(
     }
 }
 
-/// The forecast's tables in memory, in the order of [`ALL`] (or, with
-/// `sharded`, of a shard's).
-pub fn tables(fleet: &Fleet, f: &FleetForecast, sharded: bool) -> Result<Vec<Table>> {
+/// The forecast's tables in memory, in the order of [`ALL`].
+pub fn tables(fleet: &Fleet, f: &FleetForecast) -> Result<Vec<Table>> {
     let mut out = Vec::new();
     fill(
         fleet,
         f,
-        sharded,
+        false,
         |schema| Ok(Table::new(schema)),
         |t| {
             out.push(t);
