@@ -20,21 +20,21 @@ fn fastsim(c: &mut Criterion) {
         let batch = FastsimBatch::typical(n, 1).expect("a valid batch");
         g.throughput(Throughput::Elements(n as u64));
         g.bench_function(format!("cpu_fastsim_20x20_{n}"), |b| {
-            b.iter(|| CpuBackend.fastsim(&batch).expect("solves"))
+            b.iter(|| CpuBackend.fastsim_strips(&batch).expect("solves"))
         });
         let creep = CreepBatch {
             problems: batch.problems.iter().map(|p| (p.input, p.kalker)).collect(),
             method: CreepMethod::ShenHedrickElkins,
         };
         g.bench_function(format!("cpu_she_{n}"), |b| {
-            b.iter(|| CpuBackend.creep(&creep).expect("solves"))
+            b.iter(|| CpuBackend.creep_forces(&creep).expect("solves"))
         });
         if let Some(gpu) = &gpu {
             g.bench_function(format!("gpu_fastsim_20x20_{n}"), |b| {
-                b.iter(|| gpu.fastsim(&batch).expect("solves"))
+                b.iter(|| gpu.fastsim_strips(&batch).expect("solves"))
             });
             g.bench_function(format!("gpu_she_{n}"), |b| {
-                b.iter(|| gpu.creep(&creep).expect("solves"))
+                b.iter(|| gpu.creep_forces(&creep).expect("solves"))
             });
         }
     }

@@ -2,7 +2,8 @@
 //! shifts, FASTSIM at 20 × 20 and 50 × 50, and the saturated laws.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use railwear::contact::creep::{CreepInput, PolachParameters, polach, shen_hedrick_elkins};
+use railwear::contact::CreepInput;
+use railwear::contact::creep::{PolachParameters, polach, shen_hedrick_elkins};
 use railwear::contact::fastsim::{FastsimParameters, TractionBound, fastsim};
 use railwear::contact::geometry::{SearchParameters, Track, Wheelset};
 use railwear::contact::table::ContactTable;

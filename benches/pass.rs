@@ -44,7 +44,7 @@ fn standard_pass(c: &mut Criterion) {
             .collect();
         let run = |backend: &dyn Backend| {
             for batch in &batches {
-                drop(backend.passes(batch).unwrap());
+                drop(backend.integrate_pass(batch).unwrap());
             }
         };
         g.throughput(Throughput::Elements(n as u64));

@@ -2,7 +2,7 @@
 // patch: the same algorithm as `contact::fastsim::fastsim_visit` (see its
 // doc for the theory), in f32, strip by strip from y = −b, element by
 // element from the leading edge. Its CPU twin is `kernels::fastsim_strips::cpu::fastsim_strips`
-// (each patch by `wear::strips::fastsim_strips`).
+// (each patch by `wear::strips::strip_wear`).
 // Writes the patch's forces, frictional power and slip share to `totals`
 // and each strip's frictional power [W] to `strip_power` (ny per patch).
 // The sums run in two levels, each strip's elements, then the strips (those
@@ -16,8 +16,8 @@
 @group(0) @binding(3) var<storage, read_write> strip_power: array<f32>;
 @group(0) @binding(4) var<storage, read_write> strip_mass: array<f32>;
 
-// PI, STEEL_DENSITY and the codes come from the generated prelude
-// (railwear::kernels::prelude).
+// The records, PI, STEEL_DENSITY, the wear laws' regimes (wear::law::regimes)
+// and the codes come from the generated prelude (railwear::kernels::prelude).
 
 // Mass worn per metre rolled by one element [kg/m] by a local law (USFD or
 // Archard; 0 for BRR, which acts on the patch): `power_density` [W/m²],
@@ -25,22 +25,22 @@
 fn element_mass_rate(power_density: f32, pressure: f32, slip_speed: f32, area: f32, speed: f32) -> f32 {
     if params.law == LAW_USFD {
         // USFD: K [µg/m/mm²] on Tγ/A [N/mm²], the plateau kept until the line overtakes it.
-        let x = power_density / speed * 1e-6;
-        var k = 55.0;
-        if x < 10.4 {
-            k = 5.3 * x;
-        } else if x >= 77.2 {
-            k = max(61.9 * x - 4778.7, 55.0);
+        let x = power_density / speed * N_MM2_PER_PA;
+        var k = USFD_SEVERE;
+        if x < USFD_MILD_END {
+            k = USFD_MILD_SLOPE * x;
+        } else if x >= USFD_CATASTROPHIC_FROM {
+            k = max(USFD_CATASTROPHIC_SLOPE * x - USFD_CATASTROPHIC_OFFSET, USFD_SEVERE);
         }
-        return k * 1e-3 * area;
+        return k * UG_PER_M_MM2 * area;
     }
     if params.law == LAW_ARCHARD {
         var k = params.k_high;
-        if pressure > 0.8 * params.hardness {
+        if pressure > ARCHARD_SEIZURE_PRESSURE * params.hardness {
             k = params.k_seizure;
-        } else if slip_speed < 0.2 {
+        } else if slip_speed < ARCHARD_SLIDING_LOW {
             k = params.k_low;
-        } else if slip_speed < 0.7 {
+        } else if slip_speed < ARCHARD_SLIDING_HIGH {
             k = params.k_mid;
         }
         return STEEL_DENSITY * k * pressure * slip_speed * area / (params.hardness * speed);
@@ -51,13 +51,13 @@ fn element_mass_rate(power_density: f32, pressure: f32, slip_speed: f32, area: f
 // BRR: mass worn per metre rolled by a patch of T-gamma `t` [N] [kg/m].
 fn patch_mass_rate(t_gamma: f32) -> f32 {
     let t = max(t_gamma, 0.0);
-    var ug_per_m = 1.19 * t - 154.0;
-    if t < 100.0 {
-        ug_per_m = 0.25 * t;
-    } else if t < 200.0 {
-        ug_per_m = 25.0;
+    var ug_per_m = BRR_CATASTROPHIC_SLOPE * t - BRR_CATASTROPHIC_OFFSET;
+    if t < BRR_MILD_END {
+        ug_per_m = BRR_MILD_SLOPE * t;
+    } else if t < BRR_CATASTROPHIC_FROM {
+        ug_per_m = BRR_SEVERE;
     }
-    return ug_per_m * 1e-9;
+    return ug_per_m * KG_PER_UG;
 }
 
 // The flexibilities of one solve: the reciprocal flexibilities [Pa/m] of

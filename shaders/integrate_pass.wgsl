@@ -20,8 +20,9 @@
 @group(0) @binding(6) var<storage, read_write> wear: array<WearRecord>;
 @group(0) @binding(7) var<storage, read_write> window: array<f32>;
 
-// The constants (GRAVITY, TABLE_RANGE, …, MAX_BODIES, STATE: y, ψ of each
-// body, then ẏ, ψ̇) and the codes come from the generated prelude
+// The records, the constants (GRAVITY, TABLE_RANGE, …, the array sizes
+// STATE: y, ψ of each body, then ẏ, ψ̇; DOF: a force and a moment per body;
+// WHEELS) and the codes come from the generated prelude
 // (railwear::kernels::prelude).
 
 // The pass of this invocation.
@@ -52,7 +53,7 @@ struct WheelState {
 }
 
 // The wheels at the first RK4 stage of the step, wheelset-major, left then right.
-var<private> wheels: array<WheelState, 8>;
+var<private> wheels: array<WheelState, WHEELS>;
 
 // Two-level summation: `value` joins this dispatch's partial sum (y),
 // which joins the total (x) at the dispatch's end (`fold_sums`). Each
@@ -429,12 +430,12 @@ fn friction_at(tp: TrackPoint, high: bool, angle: f32, wheelset_shift: f32) -> f
     return tread + w * (flange - tread);
 }
 
-// Model::derivative: d = dq/dt at time t; with `record`, the wheels' states kept in `wheels`.
-fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32, 32>>, record: bool) {
+// Model::suspension_forces (src/pass/model.rs), stage 1: the lateral force
+// and yaw moment [N, N m] of every suspension stage on the bodies it joins,
+// added to `force` (zero-initialised by the caller).
+fn suspension_forces(s_v: f32, q: ptr<private, array<f32, STATE>>, force: ptr<function, array<f32, DOF>>) {
     let n = job.n_bodies;
     let speed = job.speed;
-    let s_v = job.s0 + speed * t;
-    var force: array<f32, 16>;
     for (var c = 0u; c < job.n_connections; c++) {
         let con = job.connections[c];
         let p = con.parent;
@@ -451,84 +452,120 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
         let f = -(con.ky * dy + con.cy * dy_rate) - con.lateral_friction * tanh(dy_rate / FRICTION_VELOCITY);
         let m = -(con.k_yaw * dpsi + con.c_yaw * dpsi_rate)
             - con.yaw_friction * tanh(con.semi_spacing * dpsi_rate / FRICTION_VELOCITY);
-        force[2u * ch] += f;
-        force[2u * ch + 1u] += m;
-        force[2u * p] -= f;
-        force[2u * p + 1u] -= m + dx * f;
+        (*force)[2u * ch] += f;
+        (*force)[2u * ch + 1u] += m;
+        (*force)[2u * p] -= f;
+        (*force)[2u * p + 1u] -= m + dx * f;
     }
-    for (var i = 0u; i < n; i++) {
-        let w = job.bodies[i].wheelset;
-        if w < 0 {
-            continue;
-        }
-        let s = s_v + job.bodies[i].x;
-        let tp = track_at(s);
-        let a_nc = speed * speed * tp.curvature - GRAVITY * tp.cant_angle;
-        let transfer = job.sprung_share * a_nc * job.cg_height / LOAD_TRANSFER_BASE;
-        let rail = rail_lateral(s, tp.gauge_widening);
-        var dip_load = vec2<f32>(0.0, 0.0);
-        if job.joints == 1u {
-            let x = past_joint(s);
-            let half = 0.5 * job.bodies[i].mass;
-            let zl = dip(x.x, job.joint_vertical_depth, job.joint_vertical_length);
-            let zr = dip(x.y, job.joint_vertical_depth, job.joint_vertical_length);
-            // JointDips::vertical: the rail deviates downwards, −η and −η''.
-            dip_load = vec2<f32>(
-                job.primary_kz * (-zl.x) + half * speed * speed * (-zl.z),
-                job.primary_kz * (-zr.x) + half * speed * speed * (-zr.z),
-            );
-        }
-        let pos_y = (*q)[2u * i];
-        let wheelset_shift = pos_y - 0.5 * (rail.x + rail.y);
-        for (var k = 0u; k < 2u; k++) {
-            let sigma = sign_of(k);
-            let shift = pos_y - rail[k];
-            let load = max(job.static_load - sigma * transfer + dip_load[k], 0.0);
-            let motion = WheelsetMotion(
-                speed,
-                (*q)[2u * n + 2u * i] - rail[2u + k],
-                (*q)[2u * i + 1u],
-                (*q)[2u * n + 2u * i + 1u],
-                tp.curvature,
-                job.nominal_radius,
-                shift,
-            );
-            // The high rail (outer) is the right one in a left curve.
-            let high = (tp.curvature > 0.0 && k == 1u) || (tp.curvature < 0.0 && k == 0u);
-            let geometry = wheel_geometry(shift, k);
-            let loads = share_load(geometry, load);
-            var ws: WheelState;
-            ws.shift = shift;
-            ws.load = load;
-            for (var j = 0u; j < 2u; j++) {
-                ws.has_patch[j] = false;
-                var g = geometry.primary;
-                if j == 1u {
-                    if !geometry.has_secondary {
-                        continue;
-                    }
-                    g = geometry.secondary;
-                }
-                if loads[j] <= 0.0 {
+}
+
+// What the track gives a wheelset at its position, whatever its own motion
+// (Model's WheelsetTrack): the track point, the rails' positions (xy) and
+// rates (zw), and each wheel's vertical load.
+struct WheelsetTrack {
+    point: TrackPoint,
+    rail: vec4<f32>,
+    load: vec2<f32>,
+}
+
+// Model::wheelset_track: the track under wheelset body i at position s:
+// its rails, and the wheel loads with the cant-deficiency transfer and
+// the vertical joint dips (the body stays level above a dip, so the
+// primary spring unloads the wheel, and the wheelset's half-mass follows
+// the rail).
+fn wheelset_track(s: f32, i: u32) -> WheelsetTrack {
+    let speed = job.speed;
+    let tp = track_at(s);
+    let a_nc = speed * speed * tp.curvature - GRAVITY * tp.cant_angle;
+    let transfer = job.sprung_share * a_nc * job.cg_height / LOAD_TRANSFER_BASE;
+    let rail = rail_lateral(s, tp.gauge_widening);
+    var dip_load = vec2<f32>(0.0, 0.0);
+    if job.joints == 1u {
+        let x = past_joint(s);
+        let half = 0.5 * job.bodies[i].mass;
+        let zl = dip(x.x, job.joint_vertical_depth, job.joint_vertical_length);
+        let zr = dip(x.y, job.joint_vertical_depth, job.joint_vertical_length);
+        // JointDips::vertical: the rail deviates downwards, −η and −η''.
+        dip_load = vec2<f32>(
+            job.primary_kz * (-zl.x) + half * speed * speed * (-zl.z),
+            job.primary_kz * (-zr.x) + half * speed * speed * (-zr.z),
+        );
+    }
+    var load: vec2<f32>;
+    for (var k = 0u; k < 2u; k++) {
+        load[k] = max(job.static_load - sign_of(k) * transfer + dip_load[k], 0.0);
+    }
+    return WheelsetTrack(tp, rail, load);
+}
+
+// Model::contact_forces, stage 2: the contact forces of wheelset body i on
+// `track`, its lateral force and yaw moment [N, N m] added to `total`;
+// with `record`, each wheel's state kept in `wheels`.
+fn contact_forces(track: WheelsetTrack, i: u32, q: ptr<private, array<f32, STATE>>, total: vec2<f32>, record: bool) -> vec2<f32> {
+    let n = job.n_bodies;
+    let speed = job.speed;
+    let tp = track.point;
+    let rail = track.rail;
+    var sum = total;
+    let pos_y = (*q)[2u * i];
+    let wheelset_shift = pos_y - 0.5 * (rail.x + rail.y);
+    for (var k = 0u; k < 2u; k++) {
+        let sigma = sign_of(k);
+        let shift = pos_y - rail[k];
+        let load = track.load[k];
+        let motion = WheelsetMotion(
+            speed,
+            (*q)[2u * n + 2u * i] - rail[2u + k],
+            (*q)[2u * i + 1u],
+            (*q)[2u * n + 2u * i + 1u],
+            tp.curvature,
+            job.nominal_radius,
+            shift,
+        );
+        // The high rail (outer) is the right one in a left curve.
+        let high = (tp.curvature > 0.0 && k == 1u) || (tp.curvature < 0.0 && k == 0u);
+        let geometry = wheel_geometry(shift, k);
+        let loads = share_load(geometry, load);
+        var ws: WheelState;
+        ws.shift = shift;
+        ws.load = load;
+        for (var j = 0u; j < 2u; j++) {
+            ws.has_patch[j] = false;
+            var g = geometry.primary;
+            if j == 1u {
+                if !geometry.has_secondary {
                     continue;
                 }
-                let creep = creepages(g, k, motion);
-                outcome.evaluations += 1u;
-                let mu = friction_at(tp, high, g.contact_angle, wheelset_shift);
-                let pf = patch_forces(g, k, loads[j], creep, mu);
-                let l = sigma * (g.y_track - shift);
-                force[2u * i] += pf.lateral;
-                force[2u * i + 1u] += -sigma * l * pf.creep.fx + pf.creep.mz * cos(g.contact_angle);
-                if record {
-                    ws.patches[j] = pf;
-                    ws.has_patch[j] = true;
-                }
+                g = geometry.secondary;
             }
+            if loads[j] <= 0.0 {
+                continue;
+            }
+            let creep = creepages(g, k, motion);
+            outcome.evaluations += 1u;
+            let mu = friction_at(tp, high, g.contact_angle, wheelset_shift);
+            let pf = patch_forces(g, k, loads[j], creep, mu);
+            let l = sigma * (g.y_track - shift);
+            sum.x += pf.lateral;
+            sum.y += -sigma * l * pf.creep.fx + pf.creep.mz * cos(g.contact_angle);
             if record {
-                wheels[u32(w) * 2u + k] = ws;
+                ws.patches[j] = pf;
+                ws.has_patch[j] = true;
             }
         }
+        if record {
+            wheels[u32(job.bodies[i].wheelset) * 2u + k] = ws;
+        }
     }
+    return sum;
+}
+
+// Model::accelerations, stage 3: the time derivative `d` of every free
+// body's state from the forces on it, in the track-following frame
+// (guided bodies stay put).
+fn accelerations(s_v: f32, q: ptr<private, array<f32, STATE>>, force: ptr<function, array<f32, DOF>>, d: ptr<private, array<f32, STATE>>) {
+    let n = job.n_bodies;
+    let speed = job.speed;
     for (var i = 0u; i < STATE; i++) {
         (*d)[i] = 0.0;
     }
@@ -540,9 +577,28 @@ fn derivative(t: f32, q: ptr<private, array<f32, 32>>, d: ptr<private, array<f32
         let tp = track_at(s_v + body.x);
         (*d)[2u * i] = (*q)[2u * n + 2u * i];
         (*d)[2u * i + 1u] = (*q)[2u * n + 2u * i + 1u];
-        (*d)[2u * n + 2u * i] = force[2u * i] / body.mass - (speed * speed * tp.curvature - GRAVITY * tp.cant_angle);
-        (*d)[2u * n + 2u * i + 1u] = force[2u * i + 1u] / body.yaw_inertia - speed * speed * tp.curvature_rate;
+        (*d)[2u * n + 2u * i] = (*force)[2u * i] / body.mass - (speed * speed * tp.curvature - GRAVITY * tp.cant_angle);
+        (*d)[2u * n + 2u * i + 1u] = (*force)[2u * i + 1u] / body.yaw_inertia - speed * speed * tp.curvature_rate;
     }
+}
+
+// Model::derivative: d = dq/dt at time t; with `record`, the wheels' states
+// kept in `wheels`. The three stages: the suspension's forces, each
+// wheelset's contact forces, the bodies' accelerations.
+fn derivative(t: f32, q: ptr<private, array<f32, STATE>>, d: ptr<private, array<f32, STATE>>, record: bool) {
+    let s_v = job.s0 + job.speed * t;
+    var force: array<f32, DOF>;
+    suspension_forces(s_v, q, &force);
+    for (var i = 0u; i < job.n_bodies; i++) {
+        if job.bodies[i].wheelset < 0 {
+            continue;
+        }
+        let track = wheelset_track(s_v + job.bodies[i].x, i);
+        let f = contact_forces(track, i, q, vec2<f32>(force[2u * i], force[2u * i + 1u]), record);
+        force[2u * i] = f.x;
+        force[2u * i + 1u] = f.y;
+    }
+    accelerations(s_v, q, &force, d);
 }
 
 // The first derailment criterion exceeded is kept.
@@ -559,7 +615,7 @@ fn derailed(code: u32, wheelset: u32, side: u32, s: f32, value: f32, limit: f32)
 }
 
 // PassResult::record: one step of length ds at vehicle position s.
-fn record(q: ptr<private, array<f32, 32>>, s: f32, ds: f32) {
+fn record(q: ptr<private, array<f32, STATE>>, s: f32, ds: f32) {
     for (var i = 0u; i < job.n_bodies; i++) {
         let ws = job.bodies[i].wheelset;
         if ws < 0 {
@@ -725,14 +781,14 @@ fn sample_wear(s: f32) {
     }
 }
 
-var<private> state: array<f32, 32>;
-var<private> stage: array<f32, 32>;
-var<private> k1: array<f32, 32>;
-var<private> k2: array<f32, 32>;
-var<private> k3: array<f32, 32>;
-var<private> k4: array<f32, 32>;
+var<private> state: array<f32, STATE>;
+var<private> stage: array<f32, STATE>;
+var<private> k1: array<f32, STATE>;
+var<private> k2: array<f32, STATE>;
+var<private> k3: array<f32, STATE>;
+var<private> k4: array<f32, STATE>;
 
-fn advance(k: ptr<private, array<f32, 32>>, h: f32) {
+fn advance(k: ptr<private, array<f32, STATE>>, h: f32) {
     for (var i = 0u; i < STATE; i++) {
         stage[i] = state[i] + h * (*k)[i];
     }

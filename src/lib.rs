@@ -16,7 +16,6 @@ pub mod error;
 pub mod export;
 pub mod files;
 pub mod fleet;
-pub mod gpu;
 pub mod kernels;
 pub mod pass;
 pub mod plot;

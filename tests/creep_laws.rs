@@ -4,7 +4,8 @@
 //! monotonically without spin, never exceed μN and reach it at full slip;
 //! the slip fraction grows from 0 to 1).
 
-use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
+use railwear::contact::CreepInput;
+use railwear::contact::creep::{CreepMethod, PolachParameters};
 use railwear::contact::fastsim::FastsimParameters;
 
 fn methods() -> [(&'static str, CreepMethod); 4] {

@@ -2,10 +2,11 @@
 //! `kalker-linear` validation case), the Coulomb limit μN (large creepage), its own grid convergence, and the energy
 //! balance of steady rolling that the wear model relies on.
 
-use railwear::contact::creep::{CreepForces, CreepInput, linear, shen_hedrick_elkins};
+use railwear::contact::creep::{linear, shen_hedrick_elkins};
 use railwear::contact::fastsim::{
     FastsimParameters, Flexibility, TractionBound, fastsim, fastsim_field,
 };
+use railwear::contact::{CreepForces, CreepInput};
 
 /// A Hertzian patch of about 80 kN on wheel steel, with a/b set by `ratio`.
 fn patch(ratio: f64, cksi: f64, ceta: f64, cphi: f64) -> CreepInput {

@@ -9,23 +9,13 @@
 
 use railwear::backend::gpu::GpuBackend;
 use railwear::backend::{Backend, CpuBackend, CreepBatch, FastsimBatch, FastsimOutput};
-use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
+use railwear::contact::CreepInput;
+use railwear::contact::creep::{CreepMethod, PolachParameters};
 use railwear::contact::fastsim::{FastsimParameters, FastsimProblem, Flexibility, TractionBound};
 use railwear::contact::hertz::{Elastic, contact_modulus, hertz};
 use railwear::contact::kalker::KalkerCoefficients;
-use railwear::kernels::creep_forces::records::{CreepOutput, CreepParams};
-use railwear::kernels::distribute_wear::records::{
-    GridRecord, HeightTable, WearBatchParams, WearPlacement,
-};
-use railwear::kernels::fastsim_strips::records::{FastsimParams, FastsimTotals};
-use railwear::kernels::integrate_pass::records::{
-    AxleTotals, ContactPatchRow, PassBatchParams, PassBody, PassConnection, PassJob, PassProgress,
-    TrackSegment, WearRecord, WheelProgress,
-};
-use railwear::kernels::patch::Patch;
-use railwear::kernels::{KERNELS, kernel};
+use railwear::kernels::{KERNELS, prelude};
 use railwear::wear::law::{ArchardMap, WearLaw};
-use std::mem::offset_of;
 
 mod fleet_data;
 
@@ -68,161 +58,69 @@ fn shaders_parse_and_validate() {
     }
 }
 
-/// (name, offset) of each field of a Rust record.
-macro_rules! fields {
-    ($t:ty; $($f:ident),* $(,)?) => {
-        (std::mem::size_of::<$t>(), vec![$((stringify!($f), offset_of!($t, $f))),*])
-    };
-}
-
-/// Size and every field offset of each Pod record match its WGSL struct
-/// (naga's layout), and both sides have the same fields.
+/// Each Pod record, as the Rust compiler lays it out, has the size, field
+/// names and offsets of its WGSL struct in the generated prelude as naga
+/// lays it out (the struct is generated from the same declaration, so this
+/// checks WGSL's alignment rules against `#[repr(C)]`'s).
 #[test]
 fn records_match_their_wgsl_structs() {
-    let compiled = |name: &str| module(name, &kernel(name).expect("a kernel").wgsl());
-    let fastsim = compiled("fastsim_strips");
-    let creep = compiled("creep_forces");
-    let wear = compiled("distribute_wear");
-    let pass = compiled("integrate_pass");
-    let records = [
-        (
-            &fastsim,
-            "Patch",
-            fields!(Patch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, c33, speed, pad0, pad1, pad2),
-        ),
-        (
-            &fastsim,
-            "FastsimTotals",
-            fields!(FastsimTotals; fx, fy, mz, power, slip_fraction, pad0, pad1, pad2),
-        ),
-        (
-            &fastsim,
-            "FastsimParams",
-            fields!(FastsimParams; n_patches, nx, ny, bound, law, flexibility, pad1, pad2, hardness, k_low, k_mid, k_high, k_seizure, pad3, pad4, pad5),
-        ),
-        (
-            &creep,
-            "Patch",
-            fields!(Patch; a, b, fn_, mu, cksi, ceta, cphi, g, c11, c22, c23, c33, speed, pad0, pad1, pad2),
-        ),
-        (
-            &creep,
-            "CreepOutput",
-            fields!(CreepOutput; fx, fy, mz, slip_fraction),
-        ),
-        (
-            &creep,
-            "CreepParams",
-            fields!(CreepParams; n_patches, method, ka, ks),
-        ),
-        (
-            &pass,
-            "PassBody",
-            fields!(PassBody; mass, yaw_inertia, x, guided, wheelset, pad0, pad1, pad2),
-        ),
-        (
-            &pass,
-            "PassConnection",
-            fields!(PassConnection; parent, child, ky, cy, k_yaw, c_yaw, lateral_friction, yaw_friction, semi_spacing, pad0, pad1, pad2),
-        ),
-        (
-            &pass,
-            "PassJob",
-            fields!(PassJob; bodies, connections, n_bodies, n_connections, n_wheelsets, n_steps,
-                segment_offset, n_segments, alignment_offset, n_alignment, row_offset, n_rows,
-                wear_offset, wear_capacity, window_offset, window_steps, creep_method,
-                friction_switch, joints, joints_staggered, wear_wheelsets, pad1, speed, time_step, s0,
-                wear_interval, mu_tread, mu_flange, ka, ks, static_load, sprung_share, cg_height,
-                primary_kz, nominal_radius, shear_modulus, poisson, alignment_step, table_y0,
-                table_step, climb_left, climb_right, nadal_limit, axle_load, initial_shift, settle_from,
-                joint_spacing, joint_vertical_depth, joint_vertical_length, joint_lateral_depth,
-                joint_lateral_length, wear_from, wear_to, settle_split),
-        ),
-        (
-            &pass,
-            "TrackSegment",
-            fields!(TrackSegment; start, length, curvature0, curvature1, cant0, cant1, widening0,
-                widening1, top_of_rail_mu, gauge_face_mu, pad0, pad1),
-        ),
-        (
-            &pass,
-            "ContactPatchRow",
-            fields!(ContactPatchRow; present, y_wheel, y_rail, y_track, contact_angle,
-                rolling_radius, gap, a1, b1, approach1, c11, c22, c23, c33, pad0, pad1),
-        ),
-        (
-            &pass,
-            "WheelProgress",
-            fields!(WheelProgress; distance, q_sum, y_sum, yq_sum, cksi_sum, ceta_sum, cphi_sum,
-                t_gamma_sum, t_gamma_flange_sum, arc_distance, arc_t_gamma_sum,
-                arc_t_gamma_no_spin_sum, flange_distance, window_sum, window_count, q_max, q_min,
-                y_max, yq_max, yq_mean_max, normal_max, t_gamma_max),
-        ),
-        (
-            &pass,
-            "AxleTotals",
-            fields!(AxleTotals; sum_y_max, attack_max, lateral_max, settle_first_min, settle_first_max, settle_second_min, settle_second_max, pad0),
-        ),
-        (
-            &pass,
-            "PassProgress",
-            fields!(PassProgress; state, wheels, axles, step, samples, evaluations, wear_records,
-                derailment, derail_wheelset, derail_side, done, derail_s, derail_value,
-                derail_limit, pad0),
-        ),
-        (
-            &pass,
-            "WearRecord",
-            fields!(WearRecord; problem, s, wheelset, side, patch_index, y_wheel, y_rail,
-                contact_angle, rolling_radius, weight, second_y_wheel, second_y_rail,
-                second_contact_angle, second_rolling_radius, approach, t_gamma, pad0),
-        ),
-        (
-            &wear,
-            "WearPlacement",
-            fields!(WearPlacement; pass_index, side, strips, pad0, y_wheel, y_rail, contact_angle,
-                b, approach, rolling_radius, dx, band_y_wheel, band_y_rail, band_contact_angle,
-                pad1, pad2, pad3, pad4),
-        ),
-        (
-            &wear,
-            "HeightTable",
-            fields!(HeightTable; offset, n, y0, step),
-        ),
-        (
-            &wear,
-            "GridRecord",
-            fields!(GridRecord; offset, n, y0, step),
-        ),
-        (
-            &wear,
-            "WearBatchParams",
-            fields!(WearBatchParams; n_samples, ny, cells_per_pass, pad0, wheel_heights,
-                rail_heights, wheel_grids, rail_grids, quantum, density, gap_search,
-                virtual_penetration, band_step, band_reach, slope_step, pad1),
-        ),
-        (
-            &pass,
-            "PassBatchParams",
-            fields!(PassBatchParams; n_passes, steps_per_dispatch, pad0, pad1),
-        ),
-    ];
-    for (m, name, (size, rust)) in records {
+    let source = prelude();
+    let m = module("prelude", &source);
+    let records = railwear::kernels::records();
+    assert!(!records.is_empty());
+    for r in records {
         let ty = m
             .types
             .iter()
-            .find(|(_, t)| t.name.as_deref() == Some(name))
-            .unwrap_or_else(|| panic!("no WGSL struct {name}"))
+            .find(|(_, t)| t.name.as_deref() == Some(r.name))
+            .unwrap_or_else(|| panic!("no WGSL struct {}", r.name))
             .1;
         let naga::TypeInner::Struct { members, span } = &ty.inner else {
-            panic!("{name} is not a struct");
+            panic!("{} is not a struct", r.name);
         };
-        assert_eq!(*span as usize, size, "{name}: size");
+        assert_eq!(*span as usize, r.size, "{}: size", r.name);
         let wgsl: Vec<(&str, usize)> = members
             .iter()
             .map(|f| (f.name.as_deref().unwrap_or(""), f.offset as usize))
             .collect();
-        assert_eq!(wgsl, rust, "{name}: fields and offsets");
+        let rust: Vec<(&str, usize)> = r.fields.iter().map(|f| (f.name, f.offset)).collect();
+        assert_eq!(wgsl, rust, "{}: fields and offsets", r.name);
+    }
+}
+
+/// Each registry row names the kernel's three places: `shaders/NAME.wgsl`
+/// with its entry point `NAME`, and its CPU twin, the function `NAME` of
+/// `src/kernels/NAME/cpu.rs`.
+#[test]
+fn registry_rows_name_their_twins() {
+    let root = [env!("CARGO_MANIFEST_DIR"), "."]
+        .map(std::path::PathBuf::from)
+        .into_iter()
+        .find(|p| p.join("src/kernels").is_dir())
+        .expect("the source tree");
+    for k in &KERNELS {
+        assert_eq!(
+            k.cpu_twin,
+            format!("railwear::kernels::{0}::cpu::{0}", k.name),
+            "{}: its CPU twin",
+            k.name
+        );
+        let cpu = std::fs::read_to_string(root.join(format!("src/kernels/{}/cpu.rs", k.name)))
+            .unwrap_or_else(|e| panic!("{}: src/kernels/{0}/cpu.rs: {e}", k.name));
+        assert!(
+            cpu.contains(&format!("pub fn {}(", k.name)),
+            "src/kernels/{0}/cpu.rs has no `pub fn {0}`",
+            k.name
+        );
+        let wgsl = k.parts.last().expect("its own file");
+        assert!(
+            wgsl.contains(&format!(
+                "@compute @workgroup_size(WORKGROUP_SIZE)\nfn {}(",
+                k.name
+            )),
+            "shaders/{0}.wgsl has no entry point `{0}`",
+            k.name
+        );
     }
 }
 
@@ -316,8 +214,8 @@ fn fastsim_kernel_matches_the_cpu() {
             law,
         };
         let (c, g) = (
-            CpuBackend.fastsim(&batch).unwrap(),
-            gpu.fastsim(&batch).unwrap(),
+            CpuBackend.fastsim_strips(&batch).unwrap(),
+            gpu.fastsim_strips(&batch).unwrap(),
         );
         assert_eq!(g.forces.len(), batch.problems.len());
         for (k, p) in batch.problems.iter().enumerate() {
@@ -361,7 +259,10 @@ fn fastsim_kernel_is_deterministic() {
         grid: FastsimParameters::default(),
         law: WearLaw::Usfd,
     };
-    let (one, two) = (gpu.fastsim(&batch).unwrap(), gpu.fastsim(&batch).unwrap());
+    let (one, two) = (
+        gpu.fastsim_strips(&batch).unwrap(),
+        gpu.fastsim_strips(&batch).unwrap(),
+    );
     let bits = |o: &FastsimOutput| -> Vec<u64> {
         o.forces
             .iter()
@@ -486,8 +387,8 @@ fn creep_kernel_matches_the_cpu() {
             method,
         };
         let (c, g) = (
-            CpuBackend.creep(&batch).unwrap(),
-            gpu.creep(&batch).unwrap(),
+            CpuBackend.creep_forces(&batch).unwrap(),
+            gpu.creep_forces(&batch).unwrap(),
         );
         assert_eq!(c.len(), g.len());
         for (k, ((fc, fg), (input, _))) in c.iter().zip(&g).zip(&problems).enumerate() {
@@ -552,7 +453,7 @@ fn pass_kernel_matches_the_cpu() {
         passes: vec![(&wagon, wagon_params), (&bogie_setup, bogie_params)],
     };
     let solved = |backend: &dyn Backend| -> Vec<PassResult> {
-        let mut r = backend.passes(&batch).unwrap();
+        let mut r = backend.integrate_pass(&batch).unwrap();
         solve_wear_samples(
             backend,
             &mut r,
@@ -640,7 +541,7 @@ fn pass_kernel_matches_the_cpu() {
         "largest GPU–CPU difference: {:.1e} of its scale",
         worst.get()
     );
-    let again = gpu.passes(&batch).unwrap();
+    let again = gpu.integrate_pass(&batch).unwrap();
     let key = |r: &[PassResult]| -> Vec<String> {
         r.iter()
             .map(|p| {
@@ -654,7 +555,7 @@ fn pass_kernel_matches_the_cpu() {
             })
             .collect()
     };
-    let first = gpu.passes(&batch).unwrap();
+    let first = gpu.integrate_pass(&batch).unwrap();
     assert_eq!(key(&first), key(&again), "two GPU runs differ");
 }
 
@@ -690,8 +591,8 @@ fn wear_distribution_matches_the_cpu() {
         passes: vec![(samples.clone(), 0.1), (samples[..half].to_vec(), 0.2)],
     };
     let (cpu, on_gpu) = (
-        CpuBackend.distribute(&batch).unwrap(),
-        gpu.distribute(&batch).unwrap(),
+        CpuBackend.distribute_wear(&batch).unwrap(),
+        gpu.distribute_wear(&batch).unwrap(),
     );
     assert_eq!(cpu.len(), 2);
     let mut largest = 0.0f64;
@@ -724,7 +625,7 @@ fn wear_distribution_matches_the_cpu() {
         }
     }
     eprintln!("largest GPU–CPU difference: {largest:.1e} of the peak");
-    let again = gpu.distribute(&batch).unwrap();
+    let again = gpu.distribute_wear(&batch).unwrap();
     assert_eq!(on_gpu, again, "two GPU runs differ");
 }
 
@@ -737,7 +638,7 @@ fn wear_distribution_matches_the_cpu() {
 fn hunting_batch_on_the_gpu_matches_the_cpu() {
     use railwear::backend::PassBatch;
     use railwear::contact::geometry::{Track, Wheelset};
-    use railwear::pass::WheelsetContact;
+    use railwear::pass::PassContact;
     use railwear::profile::rail::RailHead;
     use railwear::stability::nonlinear::{Hunting, HuntingParameters, Outcome};
     use railwear::vehicle::Vehicle;
@@ -749,7 +650,7 @@ fn hunting_batch_on_the_gpu_matches_the_cpu() {
         v.flange_back_spacing,
         v.wheel_radius,
     );
-    let contact = WheelsetContact::build(&ws, &track).unwrap();
+    let contact = PassContact::build(&ws, &track).unwrap();
     let hunting = Hunting::new(HuntingParameters {
         top_speed: 50.0,
         lowest_speed: 30.0,
@@ -762,7 +663,7 @@ fn hunting_batch_on_the_gpu_matches_the_cpu() {
     let table = |backend: &dyn Backend| {
         let passes = hunting.jobs(&setups, &v).unwrap();
         hunting
-            .table(&backend.passes(&PassBatch { passes }).unwrap())
+            .table(&backend.integrate_pass(&PassBatch { passes }).unwrap())
             .unwrap()
     };
     let (cpu, on_gpu) = (table(&CpuBackend), table(&gpu));
@@ -796,23 +697,23 @@ fn lost_device_is_an_error_or_a_cpu_fallback() {
         problems,
         method: CreepMethod::ShenHedrickElkins,
     };
-    let cpu = CpuBackend.creep(&batch).unwrap();
+    let cpu = CpuBackend.creep_forces(&batch).unwrap();
     let gpu = std::sync::Arc::new(gpu);
     let auto = FallbackBackend::new(gpu.clone());
-    let before = auto.creep(&batch).unwrap();
+    let before = auto.creep_forces(&batch).unwrap();
     assert!(auto.failure().is_none());
     assert_eq!(before.len(), cpu.len());
     gpu.lose_device();
-    match gpu.creep(&batch) {
+    match gpu.creep_forces(&batch) {
         Err(railwear::Error::Gpu(e)) => assert!(e.contains("device"), "{e}"),
         other => panic!("a batch on a lost device gave {other:?}"),
     }
-    let after = auto.creep(&batch).unwrap();
+    let after = auto.creep_forces(&batch).unwrap();
     assert!(auto.failure().is_some());
     assert!(auto.name().starts_with("cpu"), "{}", auto.name());
     assert!(
         after == cpu,
         "the fallback's answer is not the CPU backend's"
     );
-    assert!(auto.creep(&batch).unwrap() == cpu);
+    assert!(auto.creep_forces(&batch).unwrap() == cpu);
 }

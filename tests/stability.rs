@@ -6,7 +6,7 @@
 
 use railwear::contact::friction::Friction;
 use railwear::contact::geometry::{Track, Wheelset};
-use railwear::pass::{PassParameters, PassSetup, WearWindow, WheelsetContact};
+use railwear::pass::{PassContact, PassParameters, PassSetup, WearWindow};
 use railwear::profile::rail::RailHead;
 use railwear::stability::{LinearContact, LinearVehicle, klingel_wavelength};
 use railwear::track::Layout;
@@ -108,7 +108,7 @@ fn quasi_linear_critical_speed_matches_the_time_domain() {
         v.flange_back_spacing,
         v.wheel_radius,
     );
-    let contact = WheelsetContact::build(&ws, &track).unwrap();
+    let contact = PassContact::build(&ws, &track).unwrap();
     let layout = Layout::straight(250.0).unwrap();
     let setup = PassSetup::with_contact(&v, &layout, &contact);
     let late_amplitude = |speed: f64| {

@@ -228,7 +228,7 @@ fn sweep(
             let batch = railwear::backend::PassBatch {
                 passes: ready.iter().map(|(c, s)| (s, c.params)).collect(),
             };
-            for ((c, _), r) in ready.iter().zip(b.passes(&batch).unwrap()) {
+            for ((c, _), r) in ready.iter().zip(b.integrate_pass(&batch).unwrap()) {
                 outcomes.push(outcome(c, Ok(r)));
             }
             outcomes

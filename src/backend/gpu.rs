@@ -2,9 +2,10 @@
 //! pipelines are compiled once from the registry [`crate::kernels::KERNELS`].
 
 use super::{Backend, CreepBatch, FastsimBatch, FastsimOutput, PassBatch};
-use crate::contact::creep::{CreepForces, CreepMethod};
+use crate::contact::CreepForces;
+use crate::contact::creep::CreepMethod;
 use crate::error::Result;
-use crate::gpu::GpuContext;
+use crate::kernels::context::GpuContext;
 use crate::kernels::distribute_wear::{PassWearGrids, WearBatch};
 use crate::kernels::{KERNELS, creep_forces, distribute_wear, fastsim_strips, integrate_pass};
 use crate::pass::PassResult;
@@ -45,22 +46,22 @@ impl Backend for GpuBackend {
         format!("gpu: {}", self.adapter())
     }
 
-    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
+    fn integrate_pass(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
         integrate_pass::gpu::run(&self.context, batch)
     }
 
-    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
+    fn distribute_wear(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
         distribute_wear::gpu::run(&self.context, batch)
     }
 
-    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
+    fn fastsim_strips(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
         fastsim_strips::gpu::run(&self.context, batch)
     }
 
-    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
+    fn creep_forces(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
         match batch.method {
             // FASTSIM's forces come from its own kernel.
-            CreepMethod::Fastsim(grid) => Ok(self.fastsim(&batch.as_fastsim(grid))?.forces),
+            CreepMethod::Fastsim(grid) => Ok(self.fastsim_strips(&batch.as_fastsim(grid))?.forces),
             _ => creep_forces::gpu::run(&self.context, batch),
         }
     }

@@ -7,7 +7,7 @@
 //! of FASTSIM patches with a wear law (the wear samples, 40–60 % of a
 //! pass's time on the CPU) or of patches for a saturated creep law. Each
 //! is a kernel of [`crate::kernels`]: the CPU backend runs their CPU twins,
-//! the GPU backend their host sides on one [`crate::gpu`] context.
+//! the GPU backend their host sides on one [`crate::kernels::context`] context.
 //!
 //! `--backend auto` takes a hardware GPU adapter when one with compute
 //! exists and otherwise the CPU, saying so in one line; `--backend gpu`
@@ -16,7 +16,7 @@
 
 pub mod gpu;
 
-use crate::contact::creep::CreepForces;
+use crate::contact::CreepForces;
 use crate::contact::fastsim::FastsimParameters;
 use crate::error::{Error, Result};
 pub use crate::kernels::creep_forces::CreepBatch;
@@ -27,19 +27,22 @@ use crate::kernels::{creep_forces, distribute_wear, fastsim_strips, integrate_pa
 use crate::pass::PassResult;
 use crate::wear::law::WearLaw;
 
-/// A place where batches are solved.
+/// A place where batches are solved: one method per kernel of
+/// [`crate::kernels`], named after it.
 pub trait Backend: Send + Sync {
     /// The backend and, for a GPU, its adapter and graphics API.
     fn name(&self) -> String;
-    /// Runs every pass of `batch`: per pass its summary statistics and its
-    /// wear samples (their strips empty where the pass defers its wear).
-    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>>;
-    /// Lays every pass's wear samples of `batch` onto its wheel and rail grids.
-    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>>;
-    /// Solves every patch of `batch`.
-    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput>;
-    /// The creep forces of every problem of `batch`.
-    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>>;
+    /// The `integrate_pass` kernel: runs every pass of `batch`, per pass its
+    /// summary statistics and its wear samples (their strips empty where
+    /// the pass defers its wear).
+    fn integrate_pass(&self, batch: &PassBatch) -> Result<Vec<PassResult>>;
+    /// The `distribute_wear` kernel: lays every pass's wear samples of
+    /// `batch` onto its wheel and rail grids.
+    fn distribute_wear(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>>;
+    /// The `fastsim_strips` kernel: solves every patch of `batch`.
+    fn fastsim_strips(&self, batch: &FastsimBatch) -> Result<FastsimOutput>;
+    /// The `creep_forces` kernel: the creep forces of every problem of `batch`.
+    fn creep_forces(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>>;
     /// Whether passes had better solve their wear samples as they run, with
     /// the same function, than gather them into a batch (the CPU: gathering
     /// made the `mountain` wear run 14 % slower).
@@ -57,19 +60,19 @@ impl Backend for CpuBackend {
         format!("cpu ({} threads)", rayon::current_num_threads())
     }
 
-    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
+    fn integrate_pass(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
         integrate_pass::cpu::integrate_pass(batch)
     }
 
-    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
+    fn distribute_wear(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
         Ok(distribute_wear::cpu::distribute_wear(batch))
     }
 
-    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
+    fn fastsim_strips(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
         Ok(fastsim_strips::cpu::fastsim_strips(batch))
     }
 
-    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
+    fn creep_forces(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
         Ok(creep_forces::cpu::creep_forces(batch))
     }
 
@@ -90,7 +93,7 @@ pub fn solve_wear_samples<'r>(
     law: WearLaw,
     reuse: Option<f64>,
 ) -> Result<()> {
-    fastsim_strips::solve_wear_samples(results, grid, law, reuse, |b| backend.fastsim(b))
+    fastsim_strips::solve_wear_samples(results, grid, law, reuse, |b| backend.fastsim_strips(b))
 }
 
 /// Which backend a command uses.
@@ -160,20 +163,20 @@ impl Backend for FallbackBackend {
         }
     }
 
-    fn passes(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
-        self.either(|b| b.passes(batch), |c| c.passes(batch))
+    fn integrate_pass(&self, batch: &PassBatch) -> Result<Vec<PassResult>> {
+        self.either(|b| b.integrate_pass(batch), |c| c.integrate_pass(batch))
     }
 
-    fn distribute(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
-        self.either(|b| b.distribute(batch), |c| c.distribute(batch))
+    fn distribute_wear(&self, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
+        self.either(|b| b.distribute_wear(batch), |c| c.distribute_wear(batch))
     }
 
-    fn fastsim(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
-        self.either(|b| b.fastsim(batch), |c| c.fastsim(batch))
+    fn fastsim_strips(&self, batch: &FastsimBatch) -> Result<FastsimOutput> {
+        self.either(|b| b.fastsim_strips(batch), |c| c.fastsim_strips(batch))
     }
 
-    fn creep(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
-        self.either(|b| b.creep(batch), |c| c.creep(batch))
+    fn creep_forces(&self, batch: &CreepBatch) -> Result<Vec<CreepForces>> {
+        self.either(|b| b.creep_forces(batch), |c| c.creep_forces(batch))
     }
 
     fn solves_inline(&self) -> bool {

@@ -78,7 +78,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
 /// The forecast on each backend asked for: wheelsets, trajectories, wear
 /// steps and passes per second, the same fleet on both.
 fn forecast(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
-    use super::forecast::{Show, load_fleet, run_forecast};
+    use super::forecast::{Show, run_forecast};
+    use super::load_fleet;
     use railwear::fleet::forecast::ForecastParameters;
     let fleet = load_fleet(args.fleet.as_ref())?;
     let mut params = ForecastParameters::default();
@@ -141,16 +142,16 @@ fn fastsim(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     if args.backend != Backend::Gpu {
         let name = format!("cpu (rayon, {} threads)", pool.current_num_threads());
         rates[0] = Some(timed(name, &|| {
-            pool.install(|| CpuBackend.fastsim(&batch).map(drop))
+            pool.install(|| CpuBackend.fastsim_strips(&batch).map(drop))
         })?);
     }
     if args.backend != Backend::Cpu {
         let gpu = GpuBackend::new()?
             .ok_or_else(|| anyhow::anyhow!("--backend gpu: no GPU adapter with compute found"))?;
         // The first dispatch compiles the pipeline's machine code on some drivers: not timed.
-        gpu.fastsim(&FastsimBatch::typical(64, 2)?)?;
+        gpu.fastsim_strips(&FastsimBatch::typical(64, 2)?)?;
         let name = format!("gpu ({}, including upload and readback)", gpu.adapter());
-        rates[1] = Some(timed(name, &|| gpu.fastsim(&batch).map(drop))?);
+        rates[1] = Some(timed(name, &|| gpu.fastsim_strips(&batch).map(drop))?);
     }
     if let [Some(cpu), Some(gpu)] = rates {
         println!("gpu_over_cpu {:.3}", gpu / cpu);
@@ -200,17 +201,19 @@ fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<(
     let mut rates = [None, None];
     if args.backend != Backend::Gpu {
         let name = format!("cpu (rayon, {} threads)", pool.current_num_threads());
-        rates[0] = Some(timed(name, &|b| pool.install(|| CpuBackend.passes(b)))?);
+        rates[0] = Some(timed(name, &|b| {
+            pool.install(|| CpuBackend.integrate_pass(b))
+        })?);
     }
     if args.backend != Backend::Cpu {
         let gpu = GpuBackend::new()?
             .ok_or_else(|| anyhow::anyhow!("--backend gpu: no GPU adapter with compute found"))?;
         // The first dispatch compiles the pipelines' machine code on some drivers: not timed.
-        gpu.passes(&PassBatch {
+        gpu.integrate_pass(&PassBatch {
             passes: vec![(&setup, standard.params)],
         })?;
         let name = format!("gpu ({}, including upload and readback)", gpu.adapter());
-        rates[1] = Some(timed(name, &|b| gpu.passes(b))?);
+        rates[1] = Some(timed(name, &|b| gpu.integrate_pass(b))?);
     }
     if let [Some(cpu), Some(gpu)] = rates {
         println!("gpu_over_cpu {:.3}", gpu / cpu);

@@ -5,8 +5,9 @@ use super::profile::{DEFAULT_SMOOTHING_MM, builtin_rail, builtin_wheel, measured
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use railwear::backend::{Backend, BackendChoice, CreepBatch, select};
+use railwear::contact::CreepInput;
 use railwear::contact::conicity::{KinematicWheelset, equivalent_conicity};
-use railwear::contact::creep::{CreepInput, CreepMethod, PolachParameters};
+use railwear::contact::creep::{CreepMethod, PolachParameters};
 use railwear::contact::fastsim::{FastsimParameters, Flexibility, TractionBound};
 use railwear::contact::geometry::{SearchParameters, Track, Wheelset};
 use railwear::contact::table::ContactTable;
@@ -266,7 +267,7 @@ fn creep(input: &PathBuf, method: CreepMethod, backend: &dyn Backend) -> anyhow:
             .with_context(|| format!("{file}:{}", row.0))?;
         problems.push((case, case.kalker()));
     }
-    let forces = backend.creep(&CreepBatch { problems, method })?;
+    let forces = backend.creep_forces(&CreepBatch { problems, method })?;
     let mut out = format!(
         "{},fx_n,fy_n,mz_nmm,slip_fraction\n",
         CREEP_COLUMNS.map(|c| c.0).join(",")

@@ -15,7 +15,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use super::grouped;
+use super::{grouped, load_fleet};
 
 /// Options of `railwear forecast`.
 #[derive(Debug, Args)]
@@ -63,14 +63,6 @@ pub struct ForecastArgs {
     /// No progress and no summary; errors only.
     #[arg(long)]
     quiet: bool,
-}
-
-/// The fleet the options name.
-pub fn load_fleet(path: Option<&PathBuf>) -> anyhow::Result<Fleet> {
-    Ok(match path {
-        Some(p) => Fleet::from_file(p)?,
-        None => Fleet::demo()?,
-    })
 }
 
 /// How progress is shown.

@@ -25,7 +25,7 @@ pub struct MergeArgs {
 }
 
 pub fn run(args: MergeArgs) -> anyhow::Result<()> {
-    let fleet = super::forecast::load_fleet(args.fleet.as_ref())?;
+    let fleet = super::load_fleet(args.fleet.as_ref())?;
     let merged = railwear::export::shard::merge(&fleet, &args.dirs)?;
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     let inputs = fleet.input_hashes();

@@ -97,6 +97,15 @@ fn emit(text: &str, path: Option<&Path>) -> anyhow::Result<()> {
     }
 }
 
+/// The fleet the options name: a fleet file, or the built-in demo.
+fn load_fleet(path: Option<&std::path::PathBuf>) -> anyhow::Result<railwear::fleet::inputs::Fleet> {
+    use railwear::fleet::inputs::Fleet;
+    Ok(match path {
+        Some(p) => Fleet::from_file(p)?,
+        None => Fleet::demo()?,
+    })
+}
+
 /// Thousands separated by a space, as maintenance reports print distances.
 pub(crate) fn grouped(x: f64) -> String {
     let digits = format!("{:.0}", x.max(0.0));

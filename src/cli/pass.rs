@@ -255,7 +255,7 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
         eprintln!("backend {}", backend.name());
     }
     let result = backend
-        .passes(&PassBatch {
+        .integrate_pass(&PassBatch {
             passes: vec![(&setup, params)],
         })?
         .pop()

@@ -60,7 +60,7 @@ pub fn standard(
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<()> {
-    let fleet = super::forecast::load_fleet(args.fleet.as_ref())?;
+    let fleet = super::load_fleet(args.fleet.as_ref())?;
     let read_all = |s| read(&args.from, s);
     let (wheelsets, plan, evolution, profiles, rails, rail_profiles) = (
         read_all(&schemas::WHEELSETS)?,

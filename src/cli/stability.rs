@@ -10,7 +10,7 @@ use anyhow::Context;
 use clap::Args;
 use railwear::backend::{BackendChoice, PassBatch, select};
 use railwear::contact::geometry::Wheelset;
-use railwear::pass::WheelsetContact;
+use railwear::pass::PassContact;
 use railwear::profile::ProfileKind;
 use railwear::stability::nonlinear::{Hunting, HuntingParameters};
 use railwear::stability::{LinearContact, LinearVehicle};
@@ -63,7 +63,7 @@ pub fn run(args: StabilityArgs) -> anyhow::Result<()> {
         None => builtin_wheel(&vehicle.wheel_profile)?,
     };
     let ws = Wheelset::symmetric(wheel, vehicle.flange_back_spacing, vehicle.wheel_radius);
-    let contact = WheelsetContact::build(&ws, &track)?;
+    let contact = PassContact::build(&ws, &track)?;
     let linear = LinearContact::from_contact(
         &contact,
         vehicle.static_wheel_load(),
@@ -120,7 +120,7 @@ pub fn run(args: StabilityArgs) -> anyhow::Result<()> {
             args.kicks_mm.len(),
             backend.name()
         );
-        let results = backend.passes(&PassBatch { passes: jobs })?;
+        let results = backend.integrate_pass(&PassBatch { passes: jobs })?;
         let table = hunting.table(&results)?;
         if let Some(path) = &args.table {
             emit(&table.csv(), Some(path))?;

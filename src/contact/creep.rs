@@ -14,75 +14,7 @@
 //! Vermeulen–Johnson fraction at the same saturation `F/μN`.
 
 use super::kalker::{KalkerCoefficients, linear_forces};
-use crate::error::{Result, check_range};
-
-/// One tangential contact problem.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CreepInput {
-    /// Semi-axis in the rolling direction [m].
-    pub a: f64,
-    /// Lateral semi-axis [m].
-    pub b: f64,
-    /// Normal force [N].
-    pub fn_: f64,
-    /// Coefficient of friction [-].
-    pub mu: f64,
-    /// Longitudinal creepage ξ [-].
-    pub cksi: f64,
-    /// Lateral creepage η [-].
-    pub ceta: f64,
-    /// Spin creepage φ [1/m].
-    pub cphi: f64,
-    /// Combined shear modulus G [Pa].
-    pub g: f64,
-    /// Combined Poisson's ratio ν [-].
-    pub nu: f64,
-}
-
-impl CreepInput {
-    /// Checks that every field is finite and physical.
-    pub fn validate(&self) -> Result<()> {
-        check_range("a [m]", self.a, 1e-6, 1.0, "a positive semi-axis below 1 m")?;
-        check_range("b [m]", self.b, 1e-6, 1.0, "a positive semi-axis below 1 m")?;
-        check_range("fn [N]", self.fn_, 1e-9, 1e8, "a positive normal force")?;
-        check_range(
-            "mu [-]",
-            self.mu,
-            1e-6,
-            5.0,
-            "a friction coefficient in (0, 5]",
-        )?;
-        check_range("cksi [-]", self.cksi, -1e3, 1e3, "a finite creepage")?;
-        check_range("ceta [-]", self.ceta, -1e3, 1e3, "a finite creepage")?;
-        check_range("cphi [1/m]", self.cphi, -1e6, 1e6, "a finite spin")?;
-        check_range("g [Pa]", self.g, 1e6, 1e13, "a shear modulus in Pa")?;
-        check_range("nu [-]", self.nu, 0.0, 0.5, "a Poisson's ratio in [0, 0.5]")?;
-        Ok(())
-    }
-
-    /// Kalker's coefficients of this patch.
-    pub fn kalker(&self) -> KalkerCoefficients {
-        KalkerCoefficients::new(self.a, self.b, self.nu)
-    }
-
-    /// The saturation bound μN [N].
-    pub fn traction_bound(&self) -> f64 {
-        self.mu * self.fn_
-    }
-}
-
-/// Resultant creep forces of one patch.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct CreepForces {
-    /// Longitudinal force on the wheel [N].
-    pub fx: f64,
-    /// Lateral force on the wheel [N].
-    pub fy: f64,
-    /// Spin moment about the contact normal [N m].
-    pub mz: f64,
-    /// Share of the patch area in slip [-].
-    pub slip_fraction: f64,
-}
+use super::{CreepForces, CreepInput};
 
 /// Kalker's linear theory (no slip, no saturation).
 pub fn linear(input: &CreepInput) -> CreepForces {

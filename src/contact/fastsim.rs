@@ -42,8 +42,8 @@
 //! theory's dissipation, while the creep-force power of our forces is 24 %
 //! below it).
 
-use super::creep::{CreepForces, CreepInput};
 use super::kalker::KalkerCoefficients;
+use super::{CreepForces, CreepInput};
 use std::f64::consts::PI;
 
 /// One patch's tangential problem as FASTSIM solves it for the wear: the

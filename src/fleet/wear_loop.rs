@@ -36,7 +36,7 @@ use crate::contact::fastsim::FastsimParameters;
 use crate::contact::geometry::{Track, Wheelset};
 use crate::error::{Error, Result};
 use crate::kernels::distribute_wear::{PassWearGrids, WearBatch, WearSurfaces};
-use crate::pass::{PassParameters, PassResult, PassSetup, WearSample, WearWindow, WheelsetContact};
+use crate::pass::{PassContact, PassParameters, PassResult, PassSetup, WearSample, WearWindow};
 use crate::profile::measure::measure;
 use crate::profile::{Profile, s1002};
 use crate::stability::{LinearContact, LinearVehicle};
@@ -543,8 +543,8 @@ impl WearLoop {
     }
 
     /// The contact model of the wheels `profiles` (left, right) on the loop's track.
-    fn contact(&self, profiles: &[Profile; 2]) -> Result<WheelsetContact> {
-        WheelsetContact::build(&self.wheelset(profiles), &self.track)
+    fn contact(&self, profiles: &[Profile; 2]) -> Result<PassContact> {
+        PassContact::build(&self.wheelset(profiles), &self.track)
     }
 
     /// Equivalent conicity of the wheels `profiles` on the loop's track at
@@ -552,7 +552,7 @@ impl WearLoop {
     /// linear critical speed on them, the least over the load states
     /// (infinite where stable up to 150 m/s) [m/s]; `None` where Δr does
     /// not centre the wheelset.
-    fn stability(&self, contact: &WheelsetContact) -> (Option<f64>, Option<f64>) {
+    fn stability(&self, contact: &PassContact) -> (Option<f64>, Option<f64>) {
         let ws = KinematicWheelset {
             r0: self.vehicles[0].0.wheel_radius,
             ..KinematicWheelset::default()
@@ -584,7 +584,7 @@ impl WearLoop {
     /// Records the conicity and critical speed of `contact` (the trajectory's
     /// current wheels) on its last step, and the forecast if the critical
     /// speed has crossed its limit (which ends the trajectory like any limit).
-    fn record_stability(&self, t: &mut Trajectory, contact: &WheelsetContact) {
+    fn record_stability(&self, t: &mut Trajectory, contact: &PassContact) {
         let (conicity, critical) = self.stability(contact);
         let last = t.steps.last_mut().expect("a start record");
         last.conicity = conicity;
@@ -605,7 +605,7 @@ impl WearLoop {
     }
 
     /// The step's pass setups on `contact`, in the order of [`Self::jobs`].
-    fn setups<'s>(&'s self, contact: &WheelsetContact) -> Vec<PassSetup<'s>> {
+    fn setups<'s>(&'s self, contact: &PassContact) -> Vec<PassSetup<'s>> {
         self.jobs()
             .par_iter()
             .map(|&(i, k)| {
@@ -633,7 +633,7 @@ impl WearLoop {
                 .map(|(&(i, _), s)| (s, self.pass_parameters(&self.route.sections[i], inline)))
                 .collect(),
         };
-        let mut passes = self.backend.passes(&batch)?;
+        let mut passes = self.backend.integrate_pass(&batch)?;
         let (grid, law, reuse) = self.wear_solve();
         solve_wear_samples(self.backend.as_ref(), &mut passes, grid, law, reuse)?;
         self.collect_wear(self.backend.as_ref(), profiles, passes)
@@ -719,7 +719,7 @@ impl WearLoop {
             surfaces: &surfaces,
             passes: samples,
         };
-        let grids = backend.distribute(&batch)?;
+        let grids = backend.distribute_wear(&batch)?;
         let n = self.followed.len() as f64;
         let results: Vec<PassWear> = batch
             .passes
@@ -1248,8 +1248,8 @@ fn shared_wear_solve(
 fn contact_models(
     items: &mut [(&WearLoop, &mut Trajectory)],
     active: &[usize],
-) -> (Vec<usize>, Vec<WheelsetContact>) {
-    let built: Vec<Result<WheelsetContact>> = active
+) -> (Vec<usize>, Vec<PassContact>) {
+    let built: Vec<Result<PassContact>> = active
         .par_iter()
         .map(|&i| items[i].0.contact(&items[i].1.profiles))
         .collect();
@@ -1294,7 +1294,7 @@ fn run_passes(
     let batch = PassBatch {
         passes: (0..ready.len()).flat_map(batch_of).collect(),
     };
-    let per_trajectory: Vec<Result<Vec<PassResult>>> = match backend.passes(&batch) {
+    let per_trajectory: Vec<Result<Vec<PassResult>>> = match backend.integrate_pass(&batch) {
         Ok(results) => {
             let mut rest = results.into_iter();
             loops
@@ -1304,7 +1304,7 @@ fn run_passes(
         }
         Err(_) => (0..ready.len())
             .map(|k| {
-                backend.passes(&PassBatch {
+                backend.integrate_pass(&PassBatch {
                     passes: batch_of(k).collect(),
                 })
             })

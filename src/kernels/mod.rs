@@ -1,30 +1,35 @@
 //! The GPU kernels, one folder each beside its `shaders/<name>.wgsl`: its
-//! records (`#[repr(C)]` Pod structs mirrored field by field in WGSL, and
-//! its batch), its CPU twin of the same name (`cpu.rs`, f64, the
-//! reference) and its host side (`gpu.rs`, over the [`crate::gpu`]
-//! context). [`KERNELS`] is the one registry of their WGSL that the GPU
-//! backend compiles and the tests validate. The layer sits below
-//! `backend` and above the physics and the GPU context; it never points
-//! back up.
+//! records (`#[repr(C)]` Pod structs declared with [`gpu_record!`](crate::gpu_record),
+//! which writes their WGSL twins, and its batch), its CPU twin of the same
+//! name (`cpu.rs`, f64, the reference) and its host side (`gpu.rs`, over
+//! the [`context`]). [`KERNELS`] is the one registry of their WGSL that
+//! the GPU backend compiles and the tests validate; [`prelude`] is the
+//! WGSL every kernel starts with, generated from the Rust records,
+//! constants and codes. The layer sits below `backend` and above the
+//! physics; it never points back up.
 
+pub mod context;
 pub mod creep_forces;
 pub mod distribute_wear;
 pub mod fastsim_strips;
 pub mod integrate_pass;
 pub mod patch;
+pub mod record;
 
-use creep_forces::records::{CREEP_LAWS_WGSL, CREEP_RECORDS_WGSL, CREEP_WGSL};
-use distribute_wear::records::{DISTRIBUTE_WGSL, WEAR_RECORDS_WGSL};
-use fastsim_strips::records::{FASTSIM_RECORDS_WGSL, FASTSIM_WGSL};
-use integrate_pass::records::{PASS_RECORDS_WGSL, PASS_WGSL};
-use patch::PATCH_WGSL;
+use record::{GpuRecord, RecordLayout};
+
+/// The creep laws the creep-force and pass kernels share.
+const CREEP_LAWS_WGSL: &str = include_str!("../../shaders/shared/creep_laws.wgsl");
 
 /// One GPU kernel.
 #[derive(Debug, Clone, Copy)]
 pub struct Kernel {
-    /// Its name: the WGSL entry point and the file `shaders/<name>.wgsl`.
+    /// Its name: the WGSL entry point, the file `shaders/<name>.wgsl` and
+    /// the folder `src/kernels/<name>/`.
     pub name: &'static str,
-    /// Its WGSL in order: the shared records and functions it needs, then its own file.
+    /// Its CPU twin, the function `src/kernels/<name>/cpu.rs` defines under the same name.
+    pub cpu_twin: &'static str,
+    /// Its WGSL after the prelude, in order: the shared functions it needs, then its own file.
     pub parts: &'static [&'static str],
 }
 
@@ -133,16 +138,65 @@ pub mod code {
     }
 }
 
+/// Every record that crosses to the GPU, in the order the prelude declares them.
+pub fn records() -> Vec<RecordLayout> {
+    use creep_forces::records::*;
+    use distribute_wear::records::*;
+    use fastsim_strips::records::*;
+    use integrate_pass::records::*;
+    vec![
+        patch::Patch::layout(),
+        FastsimTotals::layout(),
+        FastsimParams::layout(),
+        CreepOutput::layout(),
+        CreepParams::layout(),
+        PassBody::layout(),
+        PassConnection::layout(),
+        PassJob::layout(),
+        TrackSegment::layout(),
+        ContactPatchRow::layout(),
+        WheelProgress::layout(),
+        AxleTotals::layout(),
+        PassProgress::layout(),
+        WearRecord::layout(),
+        PassBatchParams::layout(),
+        WearPlacement::layout(),
+        HeightTable::layout(),
+        GridRecord::layout(),
+        WearBatchParams::layout(),
+    ]
+}
+
 /// The WGSL every kernel starts with, generated from the Rust definitions:
 /// the workgroup size (an override the GPU context sets), the physical
-/// constants the kernels share with the CPU twins, the records' size
-/// limits and the integer codes of [`code`].
+/// constants and wear-law regimes the kernels share with the CPU twins,
+/// the records' array sizes, the integer codes of [`code`] and every
+/// record of [`records`].
 pub fn prelude() -> String {
     use crate::contact::friction as fr;
+    use crate::wear::law::{self, regimes as wr};
     let float = [
         ("PI", std::f64::consts::PI),
         ("GRAVITY", crate::GRAVITY),
-        ("STEEL_DENSITY", crate::wear::law::STEEL_DENSITY),
+        ("STEEL_DENSITY", law::STEEL_DENSITY),
+        ("UG_PER_M_MM2", law::UG_PER_M_MM2),
+        ("KG_PER_UG", law::KG_PER_UG),
+        ("N_MM2_PER_PA", law::N_MM2_PER_PA),
+        ("USFD_MILD_END", wr::USFD_MILD_END),
+        ("USFD_MILD_SLOPE", wr::USFD_MILD_SLOPE),
+        ("USFD_SEVERE", wr::USFD_SEVERE),
+        ("USFD_CATASTROPHIC_FROM", wr::USFD_CATASTROPHIC_FROM),
+        ("USFD_CATASTROPHIC_SLOPE", wr::USFD_CATASTROPHIC_SLOPE),
+        ("USFD_CATASTROPHIC_OFFSET", wr::USFD_CATASTROPHIC_OFFSET),
+        ("BRR_MILD_END", wr::BRR_MILD_END),
+        ("BRR_MILD_SLOPE", wr::BRR_MILD_SLOPE),
+        ("BRR_SEVERE", wr::BRR_SEVERE),
+        ("BRR_CATASTROPHIC_FROM", wr::BRR_CATASTROPHIC_FROM),
+        ("BRR_CATASTROPHIC_SLOPE", wr::BRR_CATASTROPHIC_SLOPE),
+        ("BRR_CATASTROPHIC_OFFSET", wr::BRR_CATASTROPHIC_OFFSET),
+        ("ARCHARD_SEIZURE_PRESSURE", wr::ARCHARD_SEIZURE_PRESSURE),
+        ("ARCHARD_SLIDING_LOW", wr::ARCHARD_SLIDING_LOW),
+        ("ARCHARD_SLIDING_HIGH", wr::ARCHARD_SLIDING_HIGH),
         ("LOAD_TRANSFER_BASE", crate::pass::LOAD_TRANSFER_BASE),
         ("TABLE_RANGE", crate::pass::TABLE_RANGE),
         ("SAME_POINT", crate::pass::contact::SAME_POINT),
@@ -156,8 +210,12 @@ pub fn prelude() -> String {
         ("NO_HEIGHT", distribute_wear::records::NO_HEIGHT),
     ];
     let bodies = integrate_pass::records::MAX_BODIES as u32;
+    let wheelsets = integrate_pass::records::MAX_WHEELSETS as u32;
     let integer = [
         ("MAX_BODIES", bodies),
+        ("MAX_WHEELSETS", wheelsets),
+        ("WHEELS", 2 * wheelsets),
+        ("DOF", 2 * bodies),
         ("STATE", 4 * bodies),
         ("CREEP_LINEAR", code::CREEP_LINEAR),
         ("CREEP_SHEN_HEDRICK_ELKINS", code::CREEP_SHEN_HEDRICK_ELKINS),
@@ -185,13 +243,17 @@ pub fn prelude() -> String {
     // Invocations per workgroup: the GPU context sets it for its adapter.
     out.push_str(&format!(
         "override WORKGROUP_SIZE: u32 = {}u;\n",
-        crate::gpu::WORKGROUP
+        context::WORKGROUP
     ));
     for (name, v) in float {
         out.push_str(&format!("const {name}: f32 = {v:?};\n"));
     }
     for (name, v) in integer {
         out.push_str(&format!("const {name}: u32 = {v}u;\n"));
+    }
+    for r in records() {
+        out.push('\n');
+        out.push_str(&r.wgsl());
     }
     out
 }
@@ -200,29 +262,28 @@ pub fn prelude() -> String {
 pub const KERNELS: [Kernel; 4] = [
     Kernel {
         name: fastsim_strips::NAME,
-        parts: &[PATCH_WGSL, FASTSIM_RECORDS_WGSL, FASTSIM_WGSL],
+        cpu_twin: "railwear::kernels::fastsim_strips::cpu::fastsim_strips",
+        parts: &[include_str!("../../shaders/fastsim_strips.wgsl")],
     },
     Kernel {
         name: creep_forces::NAME,
-        parts: &[PATCH_WGSL, CREEP_RECORDS_WGSL, CREEP_LAWS_WGSL, CREEP_WGSL],
+        cpu_twin: "railwear::kernels::creep_forces::cpu::creep_forces",
+        parts: &[
+            CREEP_LAWS_WGSL,
+            include_str!("../../shaders/creep_forces.wgsl"),
+        ],
     },
     Kernel {
         name: integrate_pass::NAME,
+        cpu_twin: "railwear::kernels::integrate_pass::cpu::integrate_pass",
         parts: &[
-            PATCH_WGSL,
-            CREEP_RECORDS_WGSL,
             CREEP_LAWS_WGSL,
-            PASS_RECORDS_WGSL,
-            PASS_WGSL,
+            include_str!("../../shaders/integrate_pass.wgsl"),
         ],
     },
     Kernel {
         name: distribute_wear::NAME,
-        parts: &[WEAR_RECORDS_WGSL, DISTRIBUTE_WGSL],
+        cpu_twin: "railwear::kernels::distribute_wear::cpu::distribute_wear",
+        parts: &[include_str!("../../shaders/distribute_wear.wgsl")],
     },
 ];
-
-/// The kernel named `name`.
-pub fn kernel(name: &str) -> Option<&'static Kernel> {
-    KERNELS.iter().find(|k| k.name == name)
-}

@@ -1,52 +1,48 @@
-//! The patch record every per-patch kernel reads (`shaders/shared/patch.wgsl`).
+//! The patch record every per-patch kernel reads (its WGSL generated into the prelude).
 
 // bytemuck's derives expand to `unsafe impl Pod`: the one place the crate allows unsafe code.
 #![allow(unsafe_code)]
 
-use crate::contact::creep::CreepInput;
+use crate::contact::CreepInput;
 use crate::contact::kalker::KalkerCoefficients;
-use bytemuck::{Pod, Zeroable};
 
-/// The patch record every per-patch kernel reads.
-pub const PATCH_WGSL: &str = include_str!("../../shaders/shared/patch.wgsl");
-
-/// One Hertzian patch and its tangential problem (WGSL `Patch`), the
-/// input of every per-patch kernel.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
-pub struct Patch {
-    /// Semi-axis in the rolling direction [m].
-    pub a: f32,
-    /// Lateral semi-axis [m].
-    pub b: f32,
-    /// Normal force [N].
-    pub fn_: f32,
-    /// Coefficient of friction [-].
-    pub mu: f32,
-    /// Longitudinal creepage [-].
-    pub cksi: f32,
-    /// Lateral creepage [-].
-    pub ceta: f32,
-    /// Spin creepage [1/m].
-    pub cphi: f32,
-    /// Combined shear modulus [Pa].
-    pub g: f32,
-    /// Kalker's C11 of the patch [-].
-    pub c11: f32,
-    /// Kalker's C22 [-].
-    pub c22: f32,
-    /// Kalker's C23 [-].
-    pub c23: f32,
-    /// Kalker's C33 [-].
-    pub c33: f32,
-    /// Rolling speed [m/s].
-    pub speed: f32,
-    /// Padding to 64 bytes.
-    pub pad0: f32,
-    /// Padding.
-    pub pad1: f32,
-    /// Padding.
-    pub pad2: f32,
+crate::gpu_record! {
+    /// One Hertzian patch and its tangential problem, the
+    /// input of every per-patch kernel.
+    pub struct Patch {
+        /// Semi-axis in the rolling direction [m].
+        pub a: f32,
+        /// Lateral semi-axis [m].
+        pub b: f32,
+        /// Normal force [N].
+        pub fn_: f32,
+        /// Coefficient of friction [-].
+        pub mu: f32,
+        /// Longitudinal creepage [-].
+        pub cksi: f32,
+        /// Lateral creepage [-].
+        pub ceta: f32,
+        /// Spin creepage [1/m].
+        pub cphi: f32,
+        /// Combined shear modulus [Pa].
+        pub g: f32,
+        /// Kalker's C11 of the patch [-].
+        pub c11: f32,
+        /// Kalker's C22 [-].
+        pub c22: f32,
+        /// Kalker's C23 [-].
+        pub c23: f32,
+        /// Kalker's C33 [-].
+        pub c33: f32,
+        /// Rolling speed [m/s].
+        pub speed: f32,
+        /// Padding to 64 bytes.
+        pub pad0: f32,
+        /// Padding.
+        pub pad1: f32,
+        /// Padding.
+        pub pad2: f32,
+    }
 }
 
 impl Patch {

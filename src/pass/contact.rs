@@ -5,11 +5,12 @@
 //! creep forces of every patch from the wheelset's motion.
 
 use crate::contact::Side;
-use crate::contact::creep::{CreepForces, CreepInput, CreepMethod};
+use crate::contact::creep::CreepMethod;
 use crate::contact::geometry::ContactPoint;
 use crate::contact::hertz::{Elastic, contact_modulus, hertz};
 use crate::contact::kalker::KalkerCoefficients;
 use crate::contact::table::{ContactTable, row_position};
+use crate::contact::{CreepForces, CreepInput};
 use crate::error::Result;
 
 /// Hertz's lateral curvature sum is kept above this share of the

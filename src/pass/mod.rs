@@ -45,7 +45,7 @@ use crate::profile;
 use crate::track::{Alignment, FraClass, JointDips, Layout};
 use crate::vehicle::Vehicle;
 use crate::wear::law::WearLaw;
-use crate::wear::strips::fastsim_strips;
+use crate::wear::strips::strip_wear;
 use contact::{ContactModel, PatchForces};
 use model::{Model, Rk4};
 pub use results::{PassResult, StripReuse, TimeSample, WearSample};
@@ -176,7 +176,7 @@ pub struct PassSetup<'a> {
 /// The contact model of one wheelset on one track, built once and shared
 /// by the passes of every layout it runs on.
 #[derive(Debug, Clone)]
-pub struct WheelsetContact {
+pub struct PassContact {
     model: ContactModel,
     climb_shift: [f64; 2],
     nominal_radius: f64,
@@ -184,7 +184,7 @@ pub struct WheelsetContact {
     delta_r: Vec<(f64, f64)>,
 }
 
-impl WheelsetContact {
+impl PassContact {
     /// Builds the contact table of `wheelset` on `track` and its patches.
     pub fn build(wheelset: &Wheelset, track: &Track) -> Result<Self> {
         let ws = wheelset;
@@ -290,16 +290,12 @@ impl<'a> PassSetup<'a> {
         Ok(Self::with_contact(
             vehicle,
             layout,
-            &WheelsetContact::build(wheelset, track)?,
+            &PassContact::build(wheelset, track)?,
         ))
     }
 
     /// As `with_wheelset`, from a contact model built once for many layouts.
-    pub fn with_contact(
-        vehicle: &'a Vehicle,
-        layout: &'a Layout,
-        contact: &WheelsetContact,
-    ) -> Self {
+    pub fn with_contact(vehicle: &'a Vehicle, layout: &'a Layout, contact: &PassContact) -> Self {
         Self {
             vehicle,
             layout,
@@ -477,7 +473,7 @@ impl<'a> PassSetup<'a> {
                     .zip(power.chunks_mut(ny))
                     .zip(mass.chunks_mut(ny))
                 {
-                    fastsim_strips(&p.input, &p.kalker, &grid, &law, speed, sp, sm);
+                    strip_wear(&p.input, &p.kalker, &grid, &law, speed, sp, sm);
                 }
                 Ok((power, mass))
             })?;
@@ -589,14 +585,14 @@ mod tests {
     #[test]
     fn climb_shift_per_wheel() {
         let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
-        let new = WheelsetContact::build(&Wheelset::symmetric(s1002(), 1.36, 0.46), &track)
+        let new = PassContact::build(&Wheelset::symmetric(s1002(), 1.36, 0.46), &track)
             .unwrap()
             .climb_shift;
         let worn = Wheelset {
             right: thinned_s1002(2e-3),
             ..Wheelset::symmetric(s1002(), 1.36, 0.46)
         };
-        let worn = WheelsetContact::build(&worn, &track).unwrap().climb_shift;
+        let worn = PassContact::build(&worn, &track).unwrap().climb_shift;
         assert!((new[0] - new[1]).abs() < 1e-4, "{new:?}");
         assert!((worn[0] - new[0]).abs() < 1e-4, "{worn:?}");
         assert!(

@@ -28,7 +28,7 @@ pub mod nonlinear;
 use crate::contact::Side;
 use crate::contact::conicity::{KinematicWheelset, equivalent_conicity};
 use crate::error::{Error, Result, check_range};
-use crate::pass::WheelsetContact;
+use crate::pass::PassContact;
 use crate::vehicle::Vehicle;
 use nalgebra::DMatrix;
 
@@ -61,7 +61,7 @@ pub const EN15302_AMPLITUDE: f64 = 3e-3;
 impl LinearContact {
     /// The linearised contact of `contact` (a wheelset on its track) at static wheel load
     /// `load` [N], its conicity and contact-angle terms the secants over ± `amplitude` [m].
-    pub fn from_contact(contact: &WheelsetContact, load: f64, amplitude: f64) -> Result<Self> {
+    pub fn from_contact(contact: &PassContact, load: f64, amplitude: f64) -> Result<Self> {
         check_range("wheel load [N]", load, 1e3, 1e6, "1 kN to 1 MN")?;
         check_range("amplitude [m]", amplitude, 1e-4, 0.01, "0.1 to 10 mm")?;
         let model = contact.model();

@@ -11,7 +11,7 @@
 
 use crate::contact::friction::Friction;
 use crate::error::{Result, check_range};
-use crate::pass::{PassParameters, PassResult, PassSetup, WearWindow, WheelsetContact};
+use crate::pass::{PassContact, PassParameters, PassResult, PassSetup, WearWindow};
 use crate::track::{Alignment, Layout};
 use crate::vehicle::Vehicle;
 
@@ -204,11 +204,7 @@ impl Hunting {
     }
 
     /// One pass setup per kick: `vehicle` on the kicked track with `contact`.
-    pub fn setups<'a>(
-        &'a self,
-        vehicle: &'a Vehicle,
-        contact: &WheelsetContact,
-    ) -> Vec<PassSetup<'a>> {
+    pub fn setups<'a>(&'a self, vehicle: &'a Vehicle, contact: &PassContact) -> Vec<PassSetup<'a>> {
         self.kicks
             .iter()
             .map(|k| {

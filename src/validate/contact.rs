@@ -3,8 +3,9 @@
 //! EN 15302's Annex E conicity benchmark.
 
 use super::{Band, Context, Published, Row};
+use crate::contact::CreepInput;
 use crate::contact::conicity::{KinematicWheelset, equivalent_conicity};
-use crate::contact::creep::{CreepInput, linear};
+use crate::contact::creep::linear;
 use crate::contact::fastsim::{FastsimParameters, fastsim};
 use crate::contact::hertz::{Elastic, contact_modulus, hertz};
 use crate::error::{Error, Result};

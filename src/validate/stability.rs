@@ -6,7 +6,7 @@ use super::{Band, Context, Published, Row};
 use crate::backend::{Backend, CpuBackend, PassBatch};
 use crate::contact::geometry::{Track, Wheelset};
 use crate::error::Result;
-use crate::pass::WheelsetContact;
+use crate::pass::PassContact;
 use crate::profile::rail::RailHead;
 use crate::stability::nonlinear::{Hunting, HuntingParameters};
 use crate::stability::{EN15302_AMPLITUDE, LinearContact, LinearVehicle};
@@ -74,7 +74,7 @@ pub(super) fn seed002_klingel(_: &Context) -> Result<Vec<Row>> {
 }
 
 /// A built-in vehicle and the contact model of its new S1002 wheels on UIC60 1:40, 1435 mm.
-fn on_new_wheels(name: &str) -> Result<(Vehicle, WheelsetContact)> {
+fn on_new_wheels(name: &str) -> Result<(Vehicle, PassContact)> {
     let v = Vehicle::built_in(name)?;
     let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435);
     let ws = Wheelset::symmetric(
@@ -82,7 +82,7 @@ fn on_new_wheels(name: &str) -> Result<(Vehicle, WheelsetContact)> {
         v.flange_back_spacing,
         v.wheel_radius,
     );
-    let contact = WheelsetContact::build(&ws, &track)?;
+    let contact = PassContact::build(&ws, &track)?;
     Ok((v, contact))
 }
 
@@ -134,7 +134,7 @@ pub(super) fn seed004_nonlinear(_: &Context) -> Result<Vec<Row>> {
         let (v, contact) = on_new_wheels(name)?;
         let setups = hunting.setups(&v, &contact);
         let passes = hunting.jobs(&setups, &v)?;
-        let results = CpuBackend.passes(&PassBatch { passes })?;
+        let results = CpuBackend.integrate_pass(&PassBatch { passes })?;
         let vc = hunting.table(&results)?.critical_speed();
         rows.push(Row {
             case: "seed004-nonlinear-critical-speed",

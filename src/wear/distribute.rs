@@ -1,5 +1,5 @@
 //! The wear distribution: the strips of a patch (their worn mass from
-//! FASTSIM and a wear law, `crate::wear::strips::fastsim_strips`) laid
+//! FASTSIM and a wear law, `crate::wear::strips::strip_wear`) laid
 //! onto a fixed lateral grid of the wheel or rail profile ([`ProfileWear`]).
 //!
 //! A strip `j` of a patch with semi-axis `b` and `n` strips lies an arc

@@ -12,7 +12,48 @@ use crate::error::{Error, Result};
 pub const STEEL_DENSITY: f64 = 7850.0;
 
 /// µg per (m · mm²) in kg per (m · m²).
-const UG_PER_M_MM2: f64 = 1e-9 / 1e-6;
+pub const UG_PER_M_MM2: f64 = 1e-9 / 1e-6;
+/// µg in kg.
+pub const KG_PER_UG: f64 = 1e-9;
+/// N/m² in N/mm².
+pub const N_MM2_PER_PA: f64 = 1e-6;
+
+/// The wear laws' published breakpoints and coefficients, defined once
+/// here for the CPU and, through the generated prelude, for the
+/// `fastsim_strips` kernel (their sources: [`WearLaw`]).
+pub mod regimes {
+    /// USFD: Tγ/A where the mild regime ends [N/mm²].
+    pub const USFD_MILD_END: f64 = 10.4;
+    /// USFD: slope of the mild regime [µg/m/mm² per N/mm²].
+    pub const USFD_MILD_SLOPE: f64 = 5.3;
+    /// USFD: the severe plateau [µg/m/mm²].
+    pub const USFD_SEVERE: f64 = 55.0;
+    /// USFD: Tγ/A where the catastrophic regime starts [N/mm²].
+    pub const USFD_CATASTROPHIC_FROM: f64 = 77.2;
+    /// USFD: slope of the catastrophic line [µg/m/mm² per N/mm²].
+    pub const USFD_CATASTROPHIC_SLOPE: f64 = 61.9;
+    /// USFD: offset of the catastrophic line [µg/m/mm²].
+    pub const USFD_CATASTROPHIC_OFFSET: f64 = 4778.7;
+    /// BRR: T-gamma where the mild regime ends [N].
+    pub const BRR_MILD_END: f64 = 100.0;
+    /// BRR: slope of the mild regime [µg/m per N].
+    pub const BRR_MILD_SLOPE: f64 = 0.25;
+    /// BRR: the severe plateau [µg/m].
+    pub const BRR_SEVERE: f64 = 25.0;
+    /// BRR: T-gamma where the catastrophic regime starts [N].
+    pub const BRR_CATASTROPHIC_FROM: f64 = 200.0;
+    /// BRR: slope of the catastrophic line [µg/m per N].
+    pub const BRR_CATASTROPHIC_SLOPE: f64 = 1.19;
+    /// BRR: offset of the catastrophic line [µg/m].
+    pub const BRR_CATASTROPHIC_OFFSET: f64 = 154.0;
+    /// Archard map: pressure beyond which it seizes, as a share of the hardness [-].
+    pub const ARCHARD_SEIZURE_PRESSURE: f64 = 0.8;
+    /// Archard map: sliding speed where the low-velocity region ends [m/s].
+    pub const ARCHARD_SLIDING_LOW: f64 = 0.2;
+    /// Archard map: sliding speed where the oxidative region starts [m/s].
+    pub const ARCHARD_SLIDING_HIGH: f64 = 0.7;
+}
+use regimes::*;
 
 /// A wear law, chosen per run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,22 +162,22 @@ impl WearLaw {
         match self {
             Self::Usfd => {
                 // Tγ/A in N/mm²: W/m² ÷ m/s = N/m².
-                let x = e.power_density / speed * 1e-6;
-                let k = if x < 10.4 {
-                    5.3 * x
-                } else if x < 77.2 {
-                    55.0
+                let x = e.power_density / speed * N_MM2_PER_PA;
+                let k = if x < USFD_MILD_END {
+                    USFD_MILD_SLOPE * x
+                } else if x < USFD_CATASTROPHIC_FROM {
+                    USFD_SEVERE
                 } else {
-                    (61.9 * x - 4778.7).max(55.0)
+                    (USFD_CATASTROPHIC_SLOPE * x - USFD_CATASTROPHIC_OFFSET).max(USFD_SEVERE)
                 };
                 k * UG_PER_M_MM2 * e.area
             }
             Self::Archard(m) => {
-                let k = if e.pressure > 0.8 * m.hardness {
+                let k = if e.pressure > ARCHARD_SEIZURE_PRESSURE * m.hardness {
                     m.k_seizure
-                } else if e.slip_speed < 0.2 {
+                } else if e.slip_speed < ARCHARD_SLIDING_LOW {
                     m.k_low
-                } else if e.slip_speed < 0.7 {
+                } else if e.slip_speed < ARCHARD_SLIDING_HIGH {
                     m.k_mid
                 } else {
                     m.k_high
@@ -152,12 +193,12 @@ impl WearLaw {
     pub fn patch_mass_rate(&self, t_gamma: f64) -> f64 {
         let t = t_gamma.max(0.0);
         let ug_per_m = match self {
-            Self::Brr if t < 100.0 => 0.25 * t,
-            Self::Brr if t < 200.0 => 25.0,
-            Self::Brr => 1.19 * t - 154.0,
+            Self::Brr if t < BRR_MILD_END => BRR_MILD_SLOPE * t,
+            Self::Brr if t < BRR_CATASTROPHIC_FROM => BRR_SEVERE,
+            Self::Brr => BRR_CATASTROPHIC_SLOPE * t - BRR_CATASTROPHIC_OFFSET,
             _ => 0.0,
         };
-        ug_per_m * 1e-9
+        ug_per_m * KG_PER_UG
     }
 }
 

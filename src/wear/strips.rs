@@ -1,12 +1,13 @@
 //! FASTSIM's frictional power and worn mass across a patch, strip by
-//! strip: what a wear sample carries to the distribution. `fastsim_strips`
-//! is also the CPU twin of the `fastsim_strips` kernel
-//! (`shaders/fastsim_strips.wgsl`); it runs the reference FASTSIM
-//! (`contact::fastsim`, f64).
+//! strip: what a wear sample carries to the distribution. [`strip_wear`]
+//! solves one patch by the reference FASTSIM (`contact::fastsim`, f64);
+//! the `fastsim_strips` kernel's CPU twin
+//! (`kernels::fastsim_strips::cpu::fastsim_strips`) runs it on every patch
+//! of a batch, as `shaders/fastsim_strips.wgsl` does one patch per invocation.
 
-use crate::contact::creep::{CreepForces, CreepInput};
 use crate::contact::fastsim::{FastsimParameters, fastsim_visit};
 use crate::contact::kalker::KalkerCoefficients;
+use crate::contact::{CreepForces, CreepInput};
 use crate::wear::law::{ElementLoad, WearLaw};
 use std::f64::consts::PI;
 
@@ -16,7 +17,7 @@ use std::f64::consts::PI;
 /// rolled by `law` [kg/m] into `strip_mass`: a local law (USFD, Archard)
 /// element by element, BRR on the patch's T-gamma (power / speed) shared
 /// by the strips' power. Returns the creep forces and the patch's power [W].
-pub fn fastsim_strips(
+pub fn strip_wear(
     input: &CreepInput,
     kalker: &KalkerCoefficients,
     grid: &FastsimParameters,

@@ -2,7 +2,7 @@
 //! its law of `contact::creep`, in f64, in parallel.
 
 use super::CreepBatch;
-use crate::contact::creep::CreepForces;
+use crate::contact::CreepForces;
 use rayon::prelude::*;
 
 /// The creep forces of every problem of `batch`.

@@ -6,7 +6,8 @@ pub mod cpu;
 pub mod gpu;
 pub mod records;
 
-use crate::contact::creep::{CreepInput, CreepMethod};
+use crate::contact::CreepInput;
+use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::{FastsimParameters, FastsimProblem};
 use crate::contact::kalker::KalkerCoefficients;
 use crate::kernels::fastsim_strips::FastsimBatch;

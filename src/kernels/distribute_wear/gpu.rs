@@ -7,7 +7,7 @@ use super::records::{GridRecord, HeightTable, NO_HEIGHT, WearBatchParams, WearPl
 use super::{GAP_SEARCH, PassWearGrids, WearBatch, band_sources};
 use crate::contact::Side;
 use crate::error::{Error, Result};
-use crate::gpu::{Binding, GpuContext};
+use crate::kernels::context::{Binding, GpuContext};
 use crate::wear::distribute::{
     BAND_REACH, BAND_STEP, GRID_STEP, Heights, LateralGrid, ProfileWear, VIRTUAL_PENETRATION,
 };

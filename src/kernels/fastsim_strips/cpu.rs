@@ -15,7 +15,7 @@ pub fn fastsim_strips(batch: &FastsimBatch) -> FastsimOutput {
         .zip(strip_power.par_chunks_mut(ny))
         .zip(strip_mass.par_chunks_mut(ny))
         .map(|((p, sp), sm)| {
-            crate::wear::strips::fastsim_strips(
+            crate::wear::strips::strip_wear(
                 &p.input,
                 &p.kalker,
                 &batch.grid,

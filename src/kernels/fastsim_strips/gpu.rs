@@ -3,9 +3,9 @@
 
 use super::records::FastsimTotals;
 use super::{FastsimBatch, FastsimOutput};
-use crate::contact::creep::CreepForces;
+use crate::contact::CreepForces;
 use crate::error::Result;
-use crate::gpu::{Binding, GpuContext};
+use crate::kernels::context::{Binding, GpuContext};
 use crate::kernels::patch::Patch;
 
 /// Solves `batch` in dispatches that fit the adapter's limits.

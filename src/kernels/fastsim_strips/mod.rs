@@ -1,15 +1,15 @@
 //! The `fastsim_strips` kernel (`shaders/fastsim_strips.wgsl`): FASTSIM on
 //! a batch of patches, one invocation per patch, with per strip the
 //! frictional power and the mass worn by a wear law. CPU twin:
-//! [`cpu::fastsim_strips`] (each patch by [`crate::wear::strips::fastsim_strips`]).
+//! [`cpu::fastsim_strips`] (each patch by [`crate::wear::strips::strip_wear`]).
 
 pub mod cpu;
 pub mod gpu;
 pub mod records;
 
-use crate::contact::creep::{CreepForces, CreepInput};
 use crate::contact::fastsim::{FastsimParameters, FastsimProblem};
 use crate::contact::kalker::KalkerCoefficients;
+use crate::contact::{CreepForces, CreepInput};
 use crate::error::Result;
 use crate::pass::PassResult;
 use crate::wear::law::WearLaw;

@@ -10,12 +10,13 @@ use super::records::{
     ContactPatchRow, MAX_BODIES, MAX_CONNECTIONS, MAX_WHEELSETS, PassBatchParams, PassBody,
     PassConnection, PassJob, PassProgress, TrackSegment, WearRecord, WheelProgress,
 };
+use crate::contact::CreepInput;
 use crate::contact::Side;
-use crate::contact::creep::{CreepInput, CreepMethod};
+use crate::contact::creep::CreepMethod;
 use crate::contact::fastsim::FastsimProblem;
 use crate::contact::kalker::KalkerCoefficients;
 use crate::error::{Error, Result};
-use crate::gpu::{Binding, GpuContext};
+use crate::kernels::context::{Binding, GpuContext};
 use crate::kernels::{code, fastsim_strips};
 use crate::pass::contact::PatchGeometry;
 use crate::pass::results::{Derailment, WearSample, WheelStats, YQ_WINDOW, nadal_limit};
