@@ -188,7 +188,7 @@ fn lockstep_equals_alone() {
     let loops: Vec<WearLoop> = (0..3)
         .map(|r| WearLoop::new(v, &fleet.routes[r].route, track.clone(), params(r)).unwrap())
         .collect();
-    let alone = loops[1].run(|_, _| Ok(())).unwrap();
+    let alone = loops[1].run(&CpuBackend, |_, _| Ok(())).unwrap();
     let mut ts: Vec<_> = loops.iter().map(|l| l.trajectory().unwrap()).collect();
     while ts.iter().any(|t| !t.done) {
         let mut items: Vec<_> = loops.iter().zip(ts.iter_mut()).collect();

@@ -305,8 +305,7 @@ fn wear_loop_on_the_gpu_matches_the_cpu() {
         };
         WearLoop::new(&vehicle, &route, track.clone(), params)
             .unwrap()
-            .with_backend(backend)
-            .run(|_, _| Ok(()))
+            .run(backend.as_ref(), |_, _| Ok(()))
             .unwrap()
             .forecast
             .expect("the limit is reached")

@@ -2,10 +2,13 @@
 //! the gauges, step-size independence, friction management and curve
 //! radius (seeds 000, 001, 003), and plausibility against field figures.
 
+use railwear::backend::CpuBackend;
 use railwear::contact::geometry::Track;
 use railwear::fleet::limits::{Limit, Limits};
 use railwear::fleet::route::Route;
-use railwear::fleet::wear_loop::{Evolution, LoopParameters, WearLoop, removed_volume};
+use railwear::fleet::wear_loop::{
+    Evolution, LoopParameters, RouteWear, WearLoop, removed_volume, route_wears,
+};
 use railwear::profile::rail::RailHead;
 use railwear::vehicle::Vehicle;
 use railwear::wear::law::{STEEL_DENSITY, WearLaw};
@@ -64,8 +67,16 @@ fn run(route: &Route, params: LoopParameters) -> Evolution {
     let v = Vehicle::built_in("two-axle-wagon").unwrap();
     WearLoop::new(&v, route, track(), params)
         .unwrap()
-        .run(|_, _| Ok(()))
+        .run(&CpuBackend, |_, _| Ok(()))
         .unwrap()
+}
+
+/// The route wear of a trajectory's first step from the design wheels,
+/// as the loop's step computes it.
+fn first_step_wear(wl: &WearLoop) -> RouteWear {
+    let mut t = wl.trajectory().unwrap();
+    let mut wears = route_wears(&mut [(wl, &mut t)], &CpuBackend).unwrap();
+    wears.pop().expect("the trajectory runs").1.unwrap()
 }
 
 /// One step: the volume the profile update removes from each wheel (the
@@ -82,10 +93,10 @@ fn a_step_removes_what_the_passes_wore() {
     };
     let wl = WearLoop::new(&v, &route, track(), params.clone()).unwrap();
     let design = wl.design().clone();
-    let wear = wl.route_wear(&[design.clone(), design.clone()]).unwrap();
+    let wear = first_step_wear(&wl);
     let mut worn = Vec::new();
     let evo = wl
-        .run(|r, p| {
+        .run(&CpuBackend, |r, p| {
             if r.step == 1 {
                 worn.push(p.clone());
             }
@@ -256,8 +267,7 @@ fn fastsim_reuse_keeps_the_wear_distribution() {
                 ..LoopParameters::default()
             };
             let wl = WearLoop::new(&v, &route, track(), params).unwrap();
-            let design = wl.design().clone();
-            wl.route_wear(&[design.clone(), design]).unwrap()
+            first_step_wear(&wl)
         };
         let (exact, reused) = (wear(None), wear(Some(0.03)));
         let peak_share = |a: &[f64], b: &[f64]| {
@@ -347,7 +357,7 @@ fn critical_speed_limit_fires_before_the_gauges() {
         },
     )
     .unwrap()
-    .run(|_, _| Ok(()))
+    .run(&CpuBackend, |_, _| Ok(()))
     .unwrap();
     let f = evo.forecast.as_ref().expect("a limit is reached");
     assert_eq!(f.limit, Limit::CriticalSpeed, "{}", f.description);

@@ -167,7 +167,7 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     if args.verbose {
         println!("backend {}", backend.name());
     }
-    let wear_loop = WearLoop::new(&vehicle, &route, track, params)?.with_backend(backend);
+    let wear_loop = WearLoop::new(&vehicle, &route, track, params)?;
     let mut csv = match &args.output {
         Some(p) => {
             let mut f =
@@ -194,7 +194,7 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         "{:>4} {:>10} {:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
         "step", "km", "Mtkm", "Sd L", "Sd R", "Sh L", "Sh R", "qR L", "qR R", "D mm", "depth"
     );
-    let evolution = wear_loop.run(|r, profiles| {
+    let evolution = wear_loop.run(backend.as_ref(), |r, profiles| {
         let (l, rt) = (&r.wheels[0], &r.wheels[1]);
         println!(
             "{:>4} {:>10.0} {:>8.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>8.1} {:>6.2}",

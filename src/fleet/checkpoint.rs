@@ -16,7 +16,7 @@
 //! step of every trajectory. Files are CBOR (ciborium): floats keep their
 //! bits, infinities included.
 
-use super::forecast::ProfilePair;
+use super::wear_loop::ProfilePair;
 use super::wear_loop::TrajectoryState;
 use crate::error::{Error, Result};
 use crate::files::write_atomically;

@@ -2,6 +2,7 @@
 //! wear loops on the demo routes, minutes each). Track: UIC60 1:40, 1435 mm.
 
 use super::{Band, Context, Published, Row};
+use crate::backend::CpuBackend;
 use crate::contact::geometry::Track;
 use crate::error::Result;
 use crate::fleet::route::Route;
@@ -24,7 +25,7 @@ fn run(vehicle: &str, route: &str, max_km: f64, law: WearLaw) -> Result<Evolutio
             ..LoopParameters::default()
         },
     )?
-    .run(|_, _| Ok(()))
+    .run(&CpuBackend, |_, _| Ok(()))
 }
 
 /// The two-axle wagon on `mainline` (BRR): its reprofiling interval

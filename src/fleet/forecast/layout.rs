@@ -1,0 +1,208 @@
+//! The plan of a forecast: one trajectory per group of wheelsets that
+//! share the physics (vehicle type × route × mirrored axle position), then
+//! one per measured profile; who rides on each and how far each must run;
+//! which of them a shard advances.
+
+use super::{ForecastParameters, Start, standard_track};
+use crate::error::Result;
+use crate::fleet::inputs::{Fleet, Measured};
+use crate::fleet::shard::{Shard, assign};
+use crate::fleet::wear_loop::{LoopParameters, Trajectory, WearLoop};
+
+/// The plan of trajectories for a fleet: the groups, then the measured starts.
+pub(super) struct Plan {
+    pub(super) id: String,
+    pub(super) vehicle_type: usize,
+    pub(super) route: usize,
+    pub(super) axle_position: usize,
+    pub(super) start: Start,
+}
+
+fn mirror(p: usize, n: usize) -> usize {
+    p.min(n + 1 - p)
+}
+
+fn group_id(fleet: &Fleet, t: usize, r: usize, p: usize) -> String {
+    format!(
+        "{}/{}/axle{p}",
+        fleet.vehicle_types[t].name, fleet.routes[r].name
+    )
+}
+
+/// The trajectories of a fleet and who rides on them.
+pub(super) struct Layout {
+    /// The groups' trajectories first, then one per measured profile.
+    pub(super) plans: Vec<Plan>,
+    /// How many of `plans` are groups.
+    pub(super) groups: usize,
+    /// Each wheelset's group trajectory.
+    pub(super) group_of: Vec<usize>,
+    /// Each wheelset's own trajectory, where it is measured as a profile.
+    pub(super) own_of: Vec<Option<usize>>,
+}
+
+impl Layout {
+    /// One trajectory per (type, route, mirrored axle position) with
+    /// wheelsets, in the order of the wheelsets' first appearance, then one
+    /// per measured profile in the wheelsets' order.
+    pub(super) fn of(fleet: &Fleet) -> Self {
+        let mut plans: Vec<Plan> = Vec::new();
+        let mut group_of = vec![0usize; fleet.wheelsets.len()];
+        for (w, ws) in fleet.wheelsets.iter().enumerate() {
+            let n = fleet.vehicle_types[ws.vehicle_type].vehicle.wheelsets.len();
+            let p = mirror(ws.axle_position, n);
+            let id = group_id(fleet, ws.vehicle_type, ws.route, p);
+            group_of[w] = match plans.iter().position(|q| q.id == id) {
+                Some(k) => k,
+                None => {
+                    plans.push(Plan {
+                        id,
+                        vehicle_type: ws.vehicle_type,
+                        route: ws.route,
+                        axle_position: p,
+                        start: Start::Design,
+                    });
+                    plans.len() - 1
+                }
+            };
+        }
+        let groups = plans.len();
+        let mut own_of = vec![None; fleet.wheelsets.len()];
+        for (w, ws) in fleet.wheelsets.iter().enumerate() {
+            if let Measured::Profile { files, .. } = &ws.measured {
+                let g = &plans[group_of[w]];
+                own_of[w] = Some(plans.len());
+                plans.push(Plan {
+                    id: format!("{}/{}", g.id, ws.id),
+                    vehicle_type: g.vehicle_type,
+                    route: g.route,
+                    axle_position: g.axle_position,
+                    start: Start::Measured {
+                        wheelset: w,
+                        file: if files[0] == files[1] {
+                            files[0].clone()
+                        } else {
+                            format!("{} + {}", files[0], files[1])
+                        },
+                    },
+                });
+            }
+        }
+        Self {
+            plans,
+            groups,
+            group_of,
+            own_of,
+        }
+    }
+
+    /// The sharding unit of trajectory `k`: its group's.
+    fn unit(&self, k: usize) -> usize {
+        match &self.plans[k].start {
+            Start::Measured { wheelset, .. } => self.group_of[*wheelset],
+            Start::Design => k,
+        }
+    }
+
+    /// Each trajectory's loop (the fleet's law, limits and flange friction).
+    pub(super) fn loops(
+        &self,
+        fleet: &Fleet,
+        params: &ForecastParameters,
+    ) -> Result<Vec<WearLoop>> {
+        let track = standard_track()?;
+        self.plans
+            .iter()
+            .map(|p| {
+                let lp = LoopParameters {
+                    law: fleet.law,
+                    limits: fleet.limits.clone(),
+                    flange_mu: fleet.routes[p.route].scenario.flange_mu,
+                    axle_position: Some(p.axle_position),
+                    until_limit: true,
+                    ..params.loop_params.clone()
+                };
+                WearLoop::new(
+                    &fleet.vehicle_types[p.vehicle_type].vehicle,
+                    &fleet.routes[p.route].route,
+                    track.clone(),
+                    lp,
+                )
+            })
+            .collect()
+    }
+
+    /// The trajectories a run advances, by index into `plans`: all of
+    /// them, or a shard's: each unit's expected cost (the passes of one
+    /// wear step of each of its trajectories) balanced over the shards.
+    pub(super) fn run(&self, loops: &[WearLoop], shard: Option<Shard>) -> Vec<usize> {
+        let Some(shard) = shard else {
+            return (0..self.plans.len()).collect();
+        };
+        let mut cost = vec![0.0; self.groups];
+        for (k, wl) in loops.iter().enumerate() {
+            cost[self.unit(k)] += (wl.route().sections.len() * wl.route().loads.len()) as f64;
+        }
+        let to = assign(&cost, shard.count);
+        (0..self.plans.len())
+            .filter(|&k| to[self.unit(k)] == shard.index - 1)
+            .collect()
+    }
+
+    /// The wheelsets that ride on trajectory `k`: its group's (a group
+    /// trajectory), or the one measured wheelset it starts from.
+    fn riders(&self, k: usize) -> Vec<usize> {
+        (0..self.group_of.len())
+            .filter(|&w| {
+                if k < self.groups {
+                    self.group_of[w] == k
+                } else {
+                    self.own_of[w] == Some(k)
+                }
+            })
+            .collect()
+    }
+
+    /// Trajectory `k` from its start on `wl`, to run as far as its riders
+    /// need over the horizon (to its limit where a rider is placed by
+    /// measured gauges), its stopping limit read at the largest diameter
+    /// that rides on it (its own riders' and, for a group, the measured
+    /// wheelsets that join it after their reprofiling).
+    pub(super) fn trajectory(&self, fleet: &Fleet, wl: &WearLoop, k: usize) -> Result<Trajectory> {
+        let groups = self.groups;
+        let mut t = match &self.plans[k].start {
+            Start::Design => wl.trajectory()?,
+            Start::Measured { wheelset, .. } => match &fleet.wheelsets[*wheelset].measured {
+                Measured::Profile { profiles, .. } => wl.trajectory_from((**profiles).clone())?,
+                _ => unreachable!("a measured start has a profile"),
+            },
+        };
+        let mut reach: f64 = 0.0;
+        let mut to_limit = false;
+        let mut biggest: f64 = 0.0;
+        for w in self.riders(k) {
+            let ws = &fleet.wheelsets[w];
+            let span = ws.annual_distance * fleet.horizon_years;
+            biggest = biggest.max(ws.diameter);
+            match (&ws.measured, k < groups) {
+                (Measured::Gauges { .. }, true) => to_limit = true,
+                (Measured::Profile { .. }, true) => reach = reach.max(span),
+                (_, true) => reach = reach.max(ws.since_reprofiling + span),
+                (_, false) => reach = reach.max(span),
+            }
+        }
+        if k < groups {
+            // Every rider joins this trajectory from the design after a reprofiling.
+            for (w, ws) in fleet.wheelsets.iter().enumerate() {
+                if self.group_of[w] == k && self.own_of[w].is_some() {
+                    biggest = biggest.max(ws.diameter);
+                }
+            }
+        }
+        if !to_limit {
+            t.max_distance = t.max_distance.min(reach.max(1.0));
+        }
+        t.limit_diameter_shift = biggest.max(wl.design_diameter()) - wl.design_diameter();
+        Ok(t)
+    }
+}

@@ -1,0 +1,238 @@
+//! The lockstep run of a forecast: every trajectory of the run from its
+//! start (or a killed run's checkpoint), advanced together one wear step
+//! per backend batch ([`advance`]) until each is done, checkpointed after
+//! every step, its exported profile points kept; then each trajectory's
+//! outcome.
+
+use super::layout::Layout;
+use super::{PROFILE_EXPORT_STEP, Progress, TrajectoryOutcome};
+use crate::backend::Backend;
+use crate::error::Result;
+use crate::fleet::checkpoint::{Checkpoint, StateDir};
+use crate::fleet::inputs::Fleet;
+use crate::fleet::wear_loop::{ProfilePair, StepRecord, Trajectory, WearLoop, advance};
+
+/// The trajectories of a run as they advance.
+pub(super) struct Lockstep {
+    /// The trajectories this run advances, by index into the layout's plans.
+    pub(super) run: Vec<usize>,
+    /// Each one's wear history so far.
+    pub(super) trajectories: Vec<Trajectory>,
+    /// Each one's exported profile points, one pair per step.
+    profiles: Vec<Vec<ProfilePair>>,
+    /// Each one's gauge margins at its start (the progress shown).
+    start_margins: Vec<Vec<f64>>,
+    /// Trajectories and wear steps taken from checkpoints.
+    pub(super) restored: (usize, usize),
+    /// Lockstep steps taken (backend batches).
+    pub(super) steps: usize,
+}
+
+impl Lockstep {
+    /// The trajectories `run` of `layout`, each from its start.
+    pub(super) fn start(
+        fleet: &Fleet,
+        layout: &Layout,
+        loops: &[WearLoop],
+        run: Vec<usize>,
+    ) -> Result<Self> {
+        let trajectories: Vec<Trajectory> = run
+            .iter()
+            .map(|&k| layout.trajectory(fleet, &loops[k], k))
+            .collect::<Result<_>>()?;
+        let start_margins = trajectories
+            .iter()
+            .zip(&run)
+            .map(|(t, &k)| margins(&t.steps[0], &loops[k]))
+            .collect();
+        let profiles = trajectories
+            .iter()
+            .map(|t| vec![export_points(t)])
+            .collect();
+        Ok(Self {
+            run,
+            trajectories,
+            profiles,
+            start_margins,
+            restored: (0, 0),
+            steps: 0,
+        })
+    }
+
+    /// The checkpoint folder of `cp` for the run `description`, every
+    /// trajectory it holds carried on to its checkpointed state.
+    pub(super) fn restore(
+        &mut self,
+        cp: &Checkpoint,
+        description: &serde_json::Value,
+        layout: &Layout,
+    ) -> Result<StateDir> {
+        let mut dir = StateDir::open(cp, description, layout.plans.len())?;
+        for (i, &k) in self.run.iter().enumerate() {
+            if let Some((saved, points)) = dir.load(k, &layout.plans[k].id)? {
+                self.restored.0 += 1;
+                self.restored.1 += saved.steps.len() - 1;
+                self.trajectories[i].restore(saved)?;
+                self.profiles[i] = points;
+            }
+        }
+        Ok(dir)
+    }
+
+    /// The passes of the next lockstep batch: every running trajectory's
+    /// sections × load states.
+    fn batch_passes(&self, loops: &[WearLoop]) -> usize {
+        self.trajectories
+            .iter()
+            .zip(&self.run)
+            .filter(|(t, _)| !t.done)
+            .map(|(_, &k)| loops[k].route().sections.len() * loops[k].route().loads.len())
+            .sum()
+    }
+
+    /// Advances every trajectory, one lockstep step per batch, until all
+    /// are done; after each step the new profile points are kept, each
+    /// advanced trajectory is checkpointed into `state`, and `on_progress`
+    /// sees how far the run is.
+    pub(super) fn run_to_end(
+        &mut self,
+        loops: &[WearLoop],
+        layout: &Layout,
+        backend: &dyn Backend,
+        mut state: Option<StateDir>,
+        on_progress: &mut impl FnMut(&Progress),
+    ) -> Result<()> {
+        loop {
+            let batch_passes = self.batch_passes(loops);
+            if batch_passes == 0 {
+                return Ok(());
+            }
+            self.step(loops, layout, backend, state.as_mut())?;
+            on_progress(&self.progress(loops, batch_passes));
+        }
+    }
+
+    /// One lockstep step: every running trajectory advanced in one batch,
+    /// the new profile points kept, the advanced ones checkpointed.
+    fn step(
+        &mut self,
+        loops: &[WearLoop],
+        layout: &Layout,
+        backend: &dyn Backend,
+        mut state: Option<&mut StateDir>,
+    ) -> Result<()> {
+        let mut items: Vec<(&WearLoop, &mut Trajectory)> = self
+            .run
+            .iter()
+            .map(|&k| &loops[k])
+            .zip(self.trajectories.iter_mut())
+            .collect();
+        let before: Vec<(usize, bool)> =
+            items.iter().map(|(_, t)| (t.steps.len(), t.done)).collect();
+        advance(&mut items, backend)?;
+        for (i, (_, t)) in items.iter().enumerate() {
+            if t.steps.len() > before[i].0 {
+                self.profiles[i].push(export_points(t));
+            }
+            if let Some(dir) = state.as_deref_mut()
+                && !before[i].1
+            {
+                let k = self.run[i];
+                dir.save(k, &layout.plans[k].id, &t.state(), &self.profiles[i])?;
+            }
+        }
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// How far the run is after a step whose batch held `batch_passes`.
+    fn progress(&self, loops: &[WearLoop], batch_passes: usize) -> Progress {
+        let done: f64 = self
+            .trajectories
+            .iter()
+            .zip(&self.run)
+            .zip(&self.start_margins)
+            .map(|((t, &k), m0)| progress_of(t, &loops[k], m0))
+            .sum::<f64>()
+            / self.trajectories.len() as f64;
+        Progress {
+            step: self.steps,
+            running: self.trajectories.iter().filter(|t| !t.done).count(),
+            trajectories: self.trajectories.len(),
+            passes: self.trajectories.iter().map(|t| t.passes).sum(),
+            batch_passes,
+            done,
+        }
+    }
+
+    /// Each trajectory's outcome, in the order of the run.
+    pub(super) fn outcomes(self, layout: &Layout) -> Vec<TrajectoryOutcome> {
+        self.run
+            .iter()
+            .zip(self.trajectories)
+            .zip(self.profiles)
+            .map(|((&k, t), profiles)| {
+                let plan = &layout.plans[k];
+                TrajectoryOutcome {
+                    stopped: t.failure.as_ref().map(|e| {
+                        format!(
+                            "stopped at {:.0} km: {e}",
+                            t.steps.last().map_or(0.0, |s| s.distance) / 1e3
+                        )
+                    }),
+                    id: plan.id.clone(),
+                    vehicle_type: plan.vehicle_type,
+                    route: plan.route,
+                    axle_position: plan.axle_position,
+                    start: plan.start.clone(),
+                    steps: t.steps,
+                    profiles,
+                    forecast: t.forecast,
+                    passes: t.passes,
+                    warnings: t.warnings,
+                }
+            })
+            .collect()
+    }
+}
+
+/// The profiles of a trajectory's current step, every [`PROFILE_EXPORT_STEP`].
+fn export_points(t: &Trajectory) -> ProfilePair {
+    t.profiles().clone().map(|p| {
+        let every = (PROFILE_EXPORT_STEP / crate::wear::distribute::GRID_STEP).round() as usize;
+        p.points().iter().step_by(every.max(1)).copied().collect()
+    })
+}
+
+/// Each wheel's gauge-limit margins at a step [m], left then right (the
+/// progress shown; the critical speed's is left out: it need not fall steadily).
+fn margins(r: &StepRecord, wl: &WearLoop) -> Vec<f64> {
+    let l = &wl.params().limits;
+    r.wheels
+        .iter()
+        .flat_map(|w| {
+            l.margins(w.sd, w.sh, w.qr, w.diameter, None, r.line_speed)
+                .map(|m| m.1)
+        })
+        .filter(|m| m.is_finite())
+        .collect()
+}
+
+fn progress_of(t: &Trajectory, wl: &WearLoop, m0: &[f64]) -> f64 {
+    if t.done {
+        return 1.0;
+    }
+    let last = t.steps.last().expect("a start record");
+    let used = margins(last, wl)
+        .iter()
+        .zip(m0)
+        .filter(|(_, m0)| **m0 > 0.0)
+        .map(|(m, m0)| 1.0 - m / m0)
+        .fold(0.0, f64::max);
+    let along = if t.max_distance.is_finite() && t.max_distance < 1e9 {
+        t.distance / t.max_distance
+    } else {
+        0.0
+    };
+    used.max(along).clamp(0.0, 1.0)
+}

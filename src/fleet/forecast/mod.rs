@@ -1,0 +1,387 @@
+//! The fleet forecast: every wheelset of a [`Fleet`], when it must go to
+//! the wheel lathe and why, the maintenance plan over the horizon, and the
+//! rail wear of every curve under the fleet's traffic.
+//!
+//! - **Trajectories, shared where the physics is shared.** Wheelsets of one
+//!   vehicle type and axle position on one route share one wear trajectory
+//!   from the design profile (vehicles run their routes both ways, so axle
+//!   position p shares with its mirror n + 1 − p); each wheelset sits on it
+//!   at its distance since reprofiling. A wheelset with a measured profile
+//!   gets its own trajectory from that profile (both wheels), then joins
+//!   its group's trajectory after its reprofiling. A wheelset with measured
+//!   Sd, Sh, qR only sits at the nearest point of its group's trajectory:
+//!   the point of the trajectory's piecewise-linear path in (Sd, Sh, qR),
+//!   millimetre for millimetre, closest to the measurement, on the wheel
+//!   closer to it.
+//! - **Lockstep.** All trajectories advance together, one backend batch per
+//!   wear step holding every unfinished trajectory's passes
+//!   ([`advance`](super::wear_loop::advance)); each keeps its own step and stops at its
+//!   own limit (the loosest Sd minimum any of its wheelsets meets), or once
+//!   every wheelset on it is covered to the horizon.
+//! - **Projection** per wheelset: the limit crossed first from its position
+//!   (EN 15313's Sd minimum at its own diameter), the date from its annual
+//!   distance, the cut and the diameter after it; then again on its
+//!   group's trajectory from the design profile, cycle after cycle, until
+//!   the horizon; a cut that would take the wheel below the scrap diameter
+//!   is a replacement (a new wheelset, the design diameter). The diameter
+//!   follows the trajectory's tread wear and the cuts. Each cycle's wear is
+//!   that of the trajectory's nominal diameter (the small effect of the
+//!   diameter on wear is not modelled).
+//! - **Rails.** For every section of every route: the wear per MGT of the
+//!   fleet's traffic there, each trajectory's mean over its run weighted by
+//!   its vehicle type's share of the fleet's gross tonne-km on the route,
+//!   and the MGT and date to the rail side-wear limit at the route's
+//!   annual tonnage. Wheelsets on their own measured trajectories are left
+//!   out of the rails (their group's trajectory stands for them).
+//!
+//! [`forecast`] reads as its stages: the plan (`layout.rs`), the restore
+//! of a killed run's checkpoints and the lockstep steps (`lockstep.rs`),
+//! the rails (`rails.rs`), the trajectories' outcomes, the projection of
+//! every wheelset (`projection.rs`), and the [`FleetForecast`] the exports
+//! are written from.
+
+mod layout;
+mod lockstep;
+mod projection;
+mod rails;
+
+pub use projection::nearest_position;
+pub use rails::rails_from_shares;
+
+use super::checkpoint::Checkpoint;
+use super::inputs::Fleet;
+use super::limits::Limit;
+use super::shard::Shard;
+use super::wear_loop::{Forecast, LoopParameters, ProfilePair, RailWear, StepRecord};
+use crate::backend::Backend;
+use crate::contact::geometry::Track;
+use crate::error::Result;
+use crate::profile::rail::RailHead;
+use crate::wear::distribute::ProfileWear;
+use chrono::NaiveDate;
+use layout::Layout;
+use lockstep::Lockstep;
+
+/// Spacing of the exported profile points [m] (every other node of the 0.25 mm wear grid).
+pub const PROFILE_EXPORT_STEP: f64 = 0.5e-3;
+/// Days per year for dates.
+const DAYS_PER_YEAR: f64 = 365.25;
+
+/// How the forecast runs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ForecastParameters {
+    /// The wear loop of every trajectory (its law, limits, flange friction
+    /// and axle position are set by the fleet).
+    pub loop_params: LoopParameters,
+    /// Run only this shard's trajectories and wheelsets ([`super::shard`]);
+    /// the rails are then left as [`FleetForecast::rail_shares`] for the merge.
+    pub shard: Option<Shard>,
+    /// Checkpoint every trajectory after each wear step ([`super::checkpoint`]),
+    /// and continue a killed run's checkpoints.
+    pub checkpoint: Option<Checkpoint>,
+}
+
+/// Where a trajectory starts.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Start {
+    /// The design profile.
+    Design,
+    /// A wheelset's measured profiles.
+    Measured {
+        /// Index of the wheelset in the fleet.
+        wheelset: usize,
+        /// The profile file (or `LEFT + RIGHT` where the wheels have one each).
+        file: String,
+    },
+}
+
+/// One wear trajectory of the forecast.
+#[derive(Debug, Clone)]
+pub struct TrajectoryOutcome {
+    /// Its id: `TYPE/ROUTE/axleP` (P the lower of the mirrored positions),
+    /// with `/WHEELSET` for a measured start.
+    pub id: String,
+    /// Index of its vehicle type in the fleet.
+    pub vehicle_type: usize,
+    /// Index of its route in the fleet.
+    pub route: usize,
+    /// Its axle position (the lower of the mirrored pair) [-].
+    pub axle_position: usize,
+    /// Where it starts.
+    pub start: Start,
+    /// Every step, the start first.
+    pub steps: Vec<StepRecord>,
+    /// Each step's profiles (left, right), points (y, z) [m] every [`PROFILE_EXPORT_STEP`].
+    pub profiles: Vec<ProfilePair>,
+    /// The first limit crossed (at the trajectory's own diameter).
+    pub forecast: Option<Forecast>,
+    /// Passes run.
+    pub passes: usize,
+    /// Derailment notes of passes (they still count).
+    pub warnings: Vec<String>,
+    /// What stopped it before a limit or its distance, if something did
+    /// (a derailed or diverged pass, wheels out of contact): its steps
+    /// stand, and its wheelsets have no event beyond them.
+    pub stopped: Option<String>,
+}
+
+impl TrajectoryOutcome {
+    /// The trajectory's wheel diameter (the smaller wheel) at distance `x` [m].
+    pub fn diameter_at(&self, x: f64) -> f64 {
+        let d = |r: &StepRecord| r.wheels[0].diameter.min(r.wheels[1].diameter);
+        interpolate(&self.steps, x, d)
+    }
+
+    /// The distance it ran [m].
+    pub fn distance(&self) -> f64 {
+        self.steps.last().map_or(0.0, |s| s.distance)
+    }
+}
+
+fn interpolate(steps: &[StepRecord], x: f64, f: impl Fn(&StepRecord) -> f64) -> f64 {
+    let k = steps.partition_point(|s| s.distance <= x);
+    if k == 0 {
+        return f(&steps[0]);
+    }
+    if k == steps.len() {
+        return f(&steps[k - 1]);
+    }
+    let (a, b) = (&steps[k - 1], &steps[k]);
+    let t = (x - a.distance) / (b.distance - a.distance);
+    f(a) + t * (f(b) - f(a))
+}
+
+/// What happens to a wheelset at an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EventKind {
+    /// Reprofiled on the wheel lathe.
+    Reprofile,
+    /// Replaced: the cut would take it below the scrap diameter.
+    Replace,
+}
+
+impl EventKind {
+    /// How the plan names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Reprofile => "reprofile",
+            EventKind::Replace => "replace",
+        }
+    }
+}
+
+/// One maintenance event of a wheelset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// The date.
+    pub date: NaiveDate,
+    /// Years from the start of the forecast.
+    pub years: f64,
+    /// Distance from the start of the forecast [m].
+    pub distance_from_start: f64,
+    /// Distance since the last reprofiling (or since new) when it falls due [m].
+    pub distance_in_cycle: f64,
+    /// Reprofile or replace.
+    pub kind: EventKind,
+    /// The limit that triggers it.
+    pub limit: Limit,
+    /// The limit in words at the wheel's diameter then ("Sd < 22.0 mm").
+    pub criterion: String,
+    /// The wheel that reaches it (0 left, 1 right).
+    pub side: usize,
+    /// Radial cut that restores the design profile [m] (what a reprofiling takes).
+    pub cut: f64,
+    /// Wheel diameter when it falls due [m].
+    pub diameter_before: f64,
+    /// Wheel diameter after it [m] (a replacement: the new wheel's).
+    pub diameter_after: f64,
+    /// EN 15313's Sd minimum at the diameter before [m].
+    pub sd_limit: f64,
+}
+
+/// The forecast of one wheelset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelsetForecast {
+    /// Index of the wheelset in the fleet.
+    pub wheelset: usize,
+    /// Index of the trajectory it is on now.
+    pub trajectory: usize,
+    /// Its group's trajectory (after a reprofiling).
+    pub group_trajectory: usize,
+    /// Its position on its trajectory now [m].
+    pub position: f64,
+    /// Events within the horizon, in order.
+    pub events: Vec<Event>,
+    /// The next reprofiling or replacement, within the horizon or beyond
+    /// it where the trajectory reaches it.
+    pub next: Option<Event>,
+    /// Reprofilings the diameter allows after the next event at its cut depth.
+    pub reprofilings_left: Option<u32>,
+    /// When it is scrapped (replaced), where the projection reaches it.
+    pub scrap_date: Option<NaiveDate>,
+    /// Its position is already beyond a limit: due now.
+    pub overdue: bool,
+}
+
+/// Rail wear of one route section under the fleet's traffic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RouteRail {
+    /// Index of the route in the fleet.
+    pub route: usize,
+    /// The section's wear (per MGT of the fleet's traffic mix).
+    pub wear: RailWear,
+    /// The date the side-wear limit is reached, at the route's tonnage.
+    pub limit_date: Option<NaiveDate>,
+    /// Left and right rail: the worn area per MGT of the fleet's traffic
+    /// on each rail's wear grid [m² per MGT] (the worn rail's shape).
+    pub worn: [ProfileWear; 2],
+}
+
+/// One group trajectory's share of a route section's rail wear under the
+/// fleet's traffic: summed over a route's group trajectories in the
+/// fleet's order, the shares give the section's rail wear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailShare {
+    /// The group trajectory's id.
+    pub trajectory_id: String,
+    /// Index of the route in the fleet.
+    pub route: usize,
+    /// Index of the section in the route.
+    pub section: usize,
+    /// Left and right rail: worn area per MGT of the fleet's traffic on
+    /// the rail's wear grid [m² per MGT], weighted by the trajectory's share of the traffic.
+    pub wear: [ProfileWear; 2],
+}
+
+/// The outcome of a forecast.
+#[derive(Debug, Clone)]
+pub struct FleetForecast {
+    /// The trajectories (a shard's only, under [`ForecastParameters::shard`]).
+    pub trajectories: Vec<TrajectoryOutcome>,
+    /// One per wheelset of the fleet, in its order (a shard's only).
+    pub wheelsets: Vec<WheelsetForecast>,
+    /// Every section of every route (none for a shard: its
+    /// [`rail_shares`](Self::rail_shares) go to the merge).
+    pub rails: Vec<RouteRail>,
+    /// The group trajectories' shares of the rails' wear, route by route in the fleet's order.
+    pub rail_shares: Vec<RailShare>,
+    /// Lockstep steps taken (backend batches).
+    pub lockstep_steps: usize,
+    /// Trajectories and wear steps taken from checkpoints (a resumed run).
+    pub restored: (usize, usize),
+    /// Passes run, all trajectories.
+    pub passes: usize,
+}
+
+/// How far the lockstep run is, after each step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Lockstep steps taken.
+    pub step: usize,
+    /// Trajectories still running.
+    pub running: usize,
+    /// Trajectories in all.
+    pub trajectories: usize,
+    /// Passes run so far.
+    pub passes: usize,
+    /// Passes in the last batch.
+    pub batch_passes: usize,
+    /// Estimated share of the work done, 0…1: per trajectory the larger of
+    /// its share of its stopping distance and of the margin it has used
+    /// towards its nearest limit.
+    pub done: f64,
+}
+
+/// The track every trajectory runs on: 60E1 (UIC60) rails inclined 1:40 at 1435 mm.
+pub fn standard_track() -> Result<Track> {
+    Ok(Track::symmetric(
+        RailHead::Uic60.inclined(Some(40.0))?,
+        1.435,
+    ))
+}
+
+/// Runs the forecast of `fleet` on `backend`; `on_progress` sees every lockstep step.
+pub fn forecast(
+    fleet: &Fleet,
+    params: &ForecastParameters,
+    backend: &dyn Backend,
+    mut on_progress: impl FnMut(&Progress),
+) -> Result<FleetForecast> {
+    // The plan: the trajectories, who rides on them, which this run advances.
+    let layout = Layout::of(fleet);
+    let loops = layout.loops(fleet, params)?;
+    let run = layout.run(&loops, params.shard);
+    let mut lockstep = Lockstep::start(fleet, &layout, &loops, run)?;
+    // The restore: a killed run's checkpoints carried on.
+    let state = match &params.checkpoint {
+        Some(cp) => {
+            Some(lockstep.restore(cp, &run_description(fleet, params, backend), &layout)?)
+        }
+        None => None,
+    };
+    // The lockstep steps, until every trajectory is done.
+    lockstep.run_to_end(&loops, &layout, backend, state, &mut on_progress)?;
+    // The rails: the group trajectories' shares, mixed unless this is a shard.
+    let rail_shares = rails::rail_shares(
+        fleet,
+        &layout,
+        &loops,
+        &lockstep.run,
+        &lockstep.trajectories,
+    );
+    let rails = match params.shard {
+        None => rails::mix_rails(fleet, &layout, &loops, &rail_shares)?,
+        Some(_) => Vec::new(),
+    };
+    // The outcomes, then every wheelset projected on them.
+    let (run, restored, lockstep_steps) = (lockstep.run.clone(), lockstep.restored, lockstep.steps);
+    let outcomes = lockstep.outcomes(&layout);
+    let wheelsets = projection::project_all(fleet, &layout, &run, &outcomes)?;
+    Ok(FleetForecast {
+        passes: outcomes.iter().map(|t| t.passes).sum(),
+        trajectories: outcomes,
+        wheelsets,
+        rails,
+        rail_shares,
+        lockstep_steps,
+        restored,
+    })
+}
+
+/// What a checkpoint folder's `run.json` says of the run, so that a resume
+/// with other inputs, parameters, backend or shard is refused: the engine
+/// version, the backend's kind, every input's SHA-256, the loop's
+/// parameters and the shard.
+fn run_description(
+    fleet: &Fleet,
+    params: &ForecastParameters,
+    backend: &dyn Backend,
+) -> serde_json::Value {
+    let inputs: serde_json::Map<String, serde_json::Value> = fleet
+        .input_hashes()
+        .into_iter()
+        .map(|(name, sha256)| (name, sha256.into()))
+        .collect();
+    let name = backend.name();
+    serde_json::json!({
+        "railwear": env!("CARGO_PKG_VERSION"),
+        "backend": name.split_whitespace().next().unwrap_or_default(),
+        "inputs": inputs,
+        "parameters": format!("{:?}", params.loop_params),
+        "shard": params.shard.map(|s| s.to_string()),
+    })
+}
+
+/// The ids of `fleet`'s trajectories in the order an unsharded forecast
+/// exports them (groups, then measured starts).
+pub fn trajectory_ids(fleet: &Fleet) -> Vec<String> {
+    Layout::of(fleet).plans.into_iter().map(|p| p.id).collect()
+}
+
+/// The date `years` after `start`.
+pub fn date_after(start: NaiveDate, years: f64) -> Option<NaiveDate> {
+    if !(0.0..1000.0).contains(&years) {
+        return None;
+    }
+    start.checked_add_days(chrono::Days::new((years * DAYS_PER_YEAR).round() as u64))
+}

@@ -1,0 +1,170 @@
+//! The projection of every wheelset over the horizon: from its position on
+//! its trajectory (its km since reprofiling, or placed by its measured
+//! gauges) the limit crossed first at its own diameter, the date from its
+//! annual distance, the cut and the diameter after it; then cycle after
+//! cycle on its group's trajectory from the design profile, a cut below
+//! the scrap diameter being a replacement.
+
+use super::layout::Layout;
+use super::{Event, EventKind, TrajectoryOutcome, WheelsetForecast, date_after};
+use crate::error::{Error, Result};
+use crate::fleet::inputs::{Fleet, Measured};
+use crate::fleet::wear_loop::{StepRecord, first_crossing};
+
+/// Most events projected for one wheelset (a guard; the horizon ends it long before).
+const MAX_EVENTS: usize = 1000;
+/// How far beyond the horizon the projection looks for the scrap date [years].
+const SCRAP_SEARCH_YEARS: f64 = 100.0;
+
+/// Where on `t` a wheelset measured at (Sd, Sh, qR) sits [m]: the point of
+/// the trajectory's path in (Sd, Sh, qR) nearest the measurement, on the wheel nearer to it.
+pub fn nearest_position(t: &TrajectoryOutcome, sd: f64, sh: f64, qr: f64) -> f64 {
+    if t.steps.len() < 2 {
+        return 0.0;
+    }
+    let m = [sd, sh, qr];
+    let point = |r: &StepRecord, side: usize| {
+        let w = &r.wheels[side];
+        [w.sd, w.sh, w.qr]
+    };
+    let mut best = (f64::INFINITY, 0.0);
+    for pair in t.steps.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        for side in 0..2 {
+            let (pa, pb) = (point(a, side), point(b, side));
+            let d: [f64; 3] = std::array::from_fn(|i| pb[i] - pa[i]);
+            let dd: f64 = d.iter().map(|x| x * x).sum();
+            let u = if dd > 0.0 {
+                ((0..3).map(|i| (m[i] - pa[i]) * d[i]).sum::<f64>() / dd).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let dist: f64 = (0..3).map(|i| (pa[i] + u * d[i] - m[i]).powi(2)).sum();
+            if dist < best.0 {
+                best = (dist, a.distance + u * (b.distance - a.distance));
+            }
+        }
+    }
+    best.1
+}
+
+/// Every wheelset of `fleet` whose trajectories this run has (`run`, by
+/// index into the layout's plans; `outcomes` in its order), in the fleet's order.
+pub(super) fn project_all(
+    fleet: &Fleet,
+    layout: &Layout,
+    run: &[usize],
+    outcomes: &[TrajectoryOutcome],
+) -> Result<Vec<WheelsetForecast>> {
+    // Where each plan's outcome is, if this run has it.
+    let mut outcome_of = vec![None; layout.plans.len()];
+    for (i, &k) in run.iter().enumerate() {
+        outcome_of[k] = Some(i);
+    }
+    (0..fleet.wheelsets.len())
+        .filter_map(|w| {
+            let group = outcome_of[layout.group_of[w]]?;
+            let own = layout.own_of[w].map(|k| outcome_of[k].expect("a unit runs whole"));
+            Some(project(fleet, outcomes, w, group, own))
+        })
+        .collect()
+}
+
+/// The projection of wheelset `w` over the horizon, cycle after cycle.
+fn project(
+    fleet: &Fleet,
+    trajectories: &[TrajectoryOutcome],
+    w: usize,
+    group: usize,
+    own: Option<usize>,
+) -> Result<WheelsetForecast> {
+    let ws = &fleet.wheelsets[w];
+    let limits = &fleet.limits;
+    let vehicle = &fleet.vehicle_types[ws.vehicle_type].vehicle;
+    let nominal = 2.0 * vehicle.wheel_radius;
+    let scrap = nominal - limits.diameter_allowance;
+    let first = own.unwrap_or(group);
+    let position = match (&ws.measured, own) {
+        (_, Some(_)) => 0.0,
+        (Measured::Gauges { sd, sh, qr }, None) => {
+            nearest_position(&trajectories[group], *sd, *sh, *qr)
+        }
+        _ => ws.since_reprofiling,
+    };
+    let mut out = WheelsetForecast {
+        wheelset: w,
+        trajectory: first,
+        group_trajectory: group,
+        position,
+        events: Vec::new(),
+        next: None,
+        reprofilings_left: None,
+        scrap_date: None,
+        overdue: false,
+    };
+    let (mut k, mut x, mut diameter, mut years, mut run) = (first, position, ws.diameter, 0.0, 0.0);
+    for n in 0..MAX_EVENTS {
+        let t = &trajectories[k];
+        // The wheelset's diameter against the trajectory's, where the Sd minimum depends on it.
+        let shift = diameter - t.diameter_at(x);
+        let Some(c) = first_crossing(&t.steps, limits, x, shift) else {
+            break;
+        };
+        let to_go = c.distance - x;
+        if n == 0 && to_go <= 0.0 {
+            out.overdue = true;
+        }
+        years += to_go / ws.annual_distance;
+        run += to_go;
+        let before = diameter + t.diameter_at(c.distance) - t.diameter_at(x);
+        let after = before - 2.0 * c.cut;
+        let kind = if after < scrap {
+            EventKind::Replace
+        } else {
+            EventKind::Reprofile
+        };
+        let date = date_after(fleet.start_date, years).ok_or_else(|| {
+            Error::Simulation(format!("wheelset `{}`: a date beyond the calendar", ws.id))
+        })?;
+        let event = Event {
+            date,
+            years,
+            distance_from_start: run,
+            distance_in_cycle: c.distance,
+            kind,
+            limit: c.limit,
+            criterion: c.limit.describe(limits, before),
+            side: c.side,
+            cut: c.cut,
+            diameter_before: before,
+            diameter_after: if kind == EventKind::Replace {
+                nominal
+            } else {
+                after
+            },
+            sd_limit: limits.sd_min_at(before),
+        };
+        if n == 0 {
+            out.reprofilings_left = Some(if c.cut > 0.0 {
+                ((after - scrap).max(0.0) / (2.0 * c.cut) + 1e-9).floor() as u32
+            } else {
+                u32::MAX
+            });
+            out.next = Some(event.clone());
+        }
+        if kind == EventKind::Replace && out.scrap_date.is_none() {
+            out.scrap_date = Some(date);
+        }
+        let within = years <= fleet.horizon_years;
+        if within {
+            out.events.push(event.clone());
+        } else if kind == EventKind::Replace || years > fleet.horizon_years + SCRAP_SEARCH_YEARS {
+            break;
+        }
+        // The next cycle: the group's trajectory from the design profile.
+        k = group;
+        x = 0.0;
+        diameter = event.diameter_after;
+    }
+    Ok(out)
+}

@@ -1,0 +1,154 @@
+//! One wear history under a [`WearLoop`](super::WearLoop): the profiles
+//! and gauges of a wheelset type's wheels step by step from a start, and
+//! its state as a checkpoint holds it.
+
+use super::gauges::{Forecast, StepRecord};
+use crate::error::{Error, Result};
+use crate::profile::Profile;
+use crate::wear::distribute::ProfileWear;
+use serde::{Deserialize, Serialize};
+
+/// A wheelset's two profiles (left, right) as points (y, z) [m].
+pub type ProfilePair = [Vec<(f64, f64)>; 2];
+
+/// One wear history: the profiles and gauges of a wheelset type's wheels,
+/// step by step, from a start (the design, or a measured profile) until a
+/// limit or its stopping distance.
+#[derive(Debug)]
+pub struct Trajectory {
+    /// The profiles the wear is taken from (resampled on the wear grid).
+    pub(super) start: [Profile; 2],
+    /// Area worn from `start` so far on each wheel.
+    pub(super) worn_area: [ProfileWear; 2],
+    /// The current profiles.
+    pub(super) profiles: [Profile; 2],
+    /// Every step, the start first.
+    pub steps: Vec<StepRecord>,
+    /// The first limit crossed.
+    pub forecast: Option<Forecast>,
+    /// Passes run.
+    pub passes: usize,
+    /// Derailment notes of passes (they still count).
+    pub warnings: Vec<String>,
+    /// Rail wear of each section summed over the distance run [m² per MGT × m].
+    pub(super) rail_sum: Vec<[ProfileWear; 2]>,
+    /// Distance run [m].
+    pub distance: f64,
+    /// Distance at which this trajectory stops in any case [m].
+    pub max_distance: f64,
+    /// Added to the trajectory's own diameter where a limit depends on it
+    /// (EN 15313's Sd minimum) when deciding the crossing that stops it [m]:
+    /// a trajectory shared by wheels of several diameters stops at the
+    /// loosest limit any of them sees.
+    pub limit_diameter_shift: f64,
+    /// No further steps: a limit crossed, the distance or the step count
+    /// reached, or the trajectory stopped by an error.
+    pub done: bool,
+    /// What stopped the trajectory before its end, if something did: its
+    /// wheels no longer make contact, a pass derailed before the end of
+    /// its section or diverged. The steps before it stand.
+    pub failure: Option<Error>,
+}
+
+/// All a trajectory carries from one wear step to the next (what a
+/// checkpoint holds): its current profiles as points, the worn area, the
+/// step records, the rail wear so far, its stopping state. The start
+/// profiles come from the loop again, and no random state is carried (the
+/// passes' irregularities come from fixed seeds).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryState {
+    /// The current profiles (left, right): name and points (y, z) [m].
+    pub profiles: [(String, Vec<(f64, f64)>); 2],
+    /// Area worn from the start so far on each wheel [m² per node].
+    pub worn_area: [ProfileWear; 2],
+    /// Every step, the start first.
+    pub steps: Vec<StepRecord>,
+    /// The first limit crossed.
+    pub forecast: Option<Forecast>,
+    /// Passes run.
+    pub passes: usize,
+    /// Derailment notes of passes.
+    pub warnings: Vec<String>,
+    /// Rail wear of each section summed over the distance run [m² per MGT × m].
+    pub rail_sum: Vec<[ProfileWear; 2]>,
+    /// Distance run [m].
+    pub distance: f64,
+    /// Distance at which it stops in any case [m].
+    pub max_distance: f64,
+    /// Diameter shift of the stopping limit [m].
+    pub limit_diameter_shift: f64,
+    /// No further steps.
+    pub done: bool,
+    /// What stopped it before its end, in words.
+    pub failure: Option<String>,
+}
+
+impl Trajectory {
+    /// Its state now.
+    pub fn state(&self) -> TrajectoryState {
+        TrajectoryState {
+            profiles: self
+                .profiles
+                .clone()
+                .map(|p| (p.name().to_string(), p.points().to_vec())),
+            worn_area: self.worn_area.clone(),
+            steps: self.steps.clone(),
+            forecast: self.forecast.clone(),
+            passes: self.passes,
+            warnings: self.warnings.clone(),
+            rail_sum: self.rail_sum.clone(),
+            distance: self.distance,
+            max_distance: self.max_distance,
+            limit_diameter_shift: self.limit_diameter_shift,
+            done: self.done,
+            failure: self.failure.as_ref().map(ToString::to_string),
+        }
+    }
+
+    /// This trajectory (fresh from its start) carried on to `state`: the
+    /// same trajectory as the one `state` was taken of.
+    pub fn restore(&mut self, state: TrajectoryState) -> Result<()> {
+        let kind = self.start[0].kind();
+        let [(l, lp), (r, rp)] = state.profiles;
+        self.profiles = [Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?];
+        for (side, w) in state.worn_area.iter().enumerate() {
+            if w.grid != self.worn_area[side].grid {
+                return Err(Error::Simulation(format!(
+                    "a checkpoint's wear grid ({} nodes from {} m) is not the trajectory's ({} from {} m)",
+                    w.grid.n, w.grid.y0, self.worn_area[side].grid.n, self.worn_area[side].grid.y0
+                )));
+            }
+        }
+        self.worn_area = state.worn_area;
+        self.steps = state.steps;
+        self.forecast = state.forecast;
+        self.passes = state.passes;
+        self.warnings = state.warnings;
+        self.rail_sum = state.rail_sum;
+        self.distance = state.distance;
+        self.max_distance = state.max_distance;
+        self.limit_diameter_shift = state.limit_diameter_shift;
+        self.done = state.done;
+        self.failure = state.failure.map(Error::Restored);
+        Ok(())
+    }
+}
+
+impl Trajectory {
+    pub(super) fn stop_with(&mut self, e: Error) {
+        self.done = true;
+        self.failure = Some(e);
+    }
+
+    /// The current profiles (left, right).
+    pub fn profiles(&self) -> &[Profile; 2] {
+        &self.profiles
+    }
+
+    /// Each section's rail wear summed over the distance run, left and
+    /// right rail [m² per MGT × m]: divided by the distance, the mean rail
+    /// wear per MGT of this trajectory's traffic.
+    pub fn rail_sums(&self) -> &[[ProfileWear; 2]] {
+        &self.rail_sum
+    }
+}
