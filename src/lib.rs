@@ -17,6 +17,7 @@ pub mod export;
 pub mod files;
 pub mod fleet;
 pub mod kernels;
+pub mod parquet_rows;
 pub mod pass;
 pub mod plot;
 pub mod profile;

@@ -156,19 +156,11 @@ pub fn read(
     schema: &'static super::TableSchema,
     file: &str,
 ) -> Result<(Table, RunMetadata)> {
-    use parquet::file::reader::{FileReader, SerializedFileReader};
-    use parquet::record::Field;
+    use crate::parquet_rows::{Field, ParquetFile};
     let bad = |what: String| Error::Simulation(format!("{file}: {what}"));
-    let reader = SerializedFileReader::new(bytes::Bytes::from(bytes))
-        .map_err(|e| bad(format!("not a readable Parquet file: {e}")))?;
-    let names: Vec<String> = reader
-        .metadata()
-        .file_metadata()
-        .schema_descr()
-        .columns()
-        .iter()
-        .map(|c| c.name().to_string())
-        .collect();
+    let reader =
+        ParquetFile::open(bytes).map_err(|e| bad(format!("not a readable Parquet file: {e}")))?;
+    let names = reader.columns();
     let expected: Vec<&str> = schema.columns.iter().map(|c| c.name).collect();
     if names != expected {
         return Err(bad(format!(
@@ -177,20 +169,11 @@ pub fn read(
         )));
     }
     let meta = RunMetadata {
-        entries: reader
-            .metadata()
-            .file_metadata()
-            .key_value_metadata()
-            .map(|kv| {
-                kv.iter()
-                    .map(|e| (e.key.clone(), e.value.clone().unwrap_or_default()))
-                    .collect()
-            })
-            .unwrap_or_default(),
+        entries: reader.metadata(),
     };
     let mut table = Table::new(schema);
     let rows = reader
-        .get_row_iter(None)
+        .rows()
         .map_err(|e| bad(format!("reading rows: {e}")))?;
     for (i, row) in rows.enumerate() {
         let row = row.map_err(|e| bad(format!("row {}: {e}", i + 1)))?;
