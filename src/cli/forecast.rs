@@ -236,9 +236,10 @@ pub fn exports_line(format: Format, written: &[PathBuf]) -> String {
     )
 }
 
-/// The readable summary of a forecast.
+/// The readable summary of a forecast: the fleet and the run, the events
+/// per quarter, the ten earliest, the next events by criterion, the rail
+/// sections due, the stopped trajectories and the derailment warnings.
 pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) -> String {
-    use chrono::Datelike;
     let mut out = String::new();
     let measured = f
         .trajectories
@@ -262,7 +263,29 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
         f.lockstep_steps,
         grouped(f.passes as f64),
     );
-    // Events per quarter over the horizon.
+    out += &per_quarter(f);
+    out += &earliest(fleet, f);
+    out += &by_criterion(f);
+    out += &rails_due(fleet, f);
+    for t in f.trajectories.iter().filter(|t| t.stopped.is_some()) {
+        out += &format!(
+            "trajectory {} {}; its wheelsets have no forecast beyond it\n",
+            t.id,
+            t.stopped.as_deref().unwrap_or_default()
+        );
+    }
+    let warnings: usize = f.trajectories.iter().map(|t| t.warnings.len()).sum();
+    if warnings > 0 {
+        out += &format!(
+            "{warnings} derailment warnings in passes (see `railwear wear` for a trajectory's)\n"
+        );
+    }
+    out
+}
+
+/// Events per quarter over the horizon, four quarters a line.
+fn per_quarter(f: &FleetForecast) -> String {
+    use chrono::Datelike;
     let mut quarters: BTreeMap<(i32, u32), (usize, usize)> = BTreeMap::new();
     for w in &f.wheelsets {
         for e in &w.events {
@@ -275,7 +298,7 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
             }
         }
     }
-    out += "\nwheelsets due per quarter (reprofile / replace):\n";
+    let mut out = String::from("\nwheelsets due per quarter (reprofile / replace):\n");
     let mut line = String::new();
     for (i, ((y, q), (r, x))) in quarters.iter().enumerate() {
         line += &format!("  {y}-Q{q} {r:>4} / {x:<3}");
@@ -292,14 +315,20 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
     if quarters.is_empty() {
         out += "  none within the horizon\n";
     }
-    // The ten earliest.
+    out
+}
+
+/// The ten wheelsets due first.
+fn earliest(fleet: &Fleet, f: &FleetForecast) -> String {
     let mut next: Vec<_> = f
         .wheelsets
         .iter()
         .filter_map(|w| w.next.as_ref().map(|e| (w, e)))
         .collect();
     next.sort_by(|a, b| a.1.years.total_cmp(&b.1.years));
-    out += "\nten earliest:\n  wheelset     vehicle type     route        due         in km  criterion\n";
+    let mut out = String::from(
+        "\nten earliest:\n  wheelset     vehicle type     route        due         in km  criterion\n",
+    );
     for (w, e) in next.iter().take(10) {
         let ws = &fleet.wheelsets[w.wheelset];
         out += &format!(
@@ -314,7 +343,11 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
             if w.overdue { ", overdue" } else { "" }
         );
     }
-    // Counts by criterion of the next event within the horizon.
+    out
+}
+
+/// Counts by criterion of each wheelset's next event within the horizon.
+fn by_criterion(f: &FleetForecast) -> String {
     let mut by: BTreeMap<String, usize> = BTreeMap::new();
     for w in &f.wheelsets {
         let key = match w.events.first() {
@@ -323,13 +356,17 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
         };
         *by.entry(key).or_default() += 1;
     }
-    out += "\nnext event by criterion:";
+    let mut out = String::from("\nnext event by criterion:");
     for (k, n) in &by {
         out += &format!("  {k}: {n};");
     }
     out.pop();
     out += "\n";
-    // Rail sections due within the horizon.
+    out
+}
+
+/// The rail sections that reach their side-wear limit within the horizon.
+fn rails_due(fleet: &Fleet, f: &FleetForecast) -> String {
     let horizon_end = railwear::fleet::forecast::date_after(fleet.start_date, fleet.horizon_years);
     let due: Vec<_> = f
         .rails
@@ -340,7 +377,7 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
                 .is_some_and(|(d, end)| d <= end)
         })
         .collect();
-    out += &format!(
+    let mut out = format!(
         "\nrail sections due within the horizon (side wear 10 mm): {} of {}\n",
         due.len(),
         f.rails.len()
@@ -354,19 +391,6 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
             w.side_wear_per_mgt[0].max(w.side_wear_per_mgt[1]) * 1e3,
             w.mgt_to_limit,
             r.limit_date.map_or(String::new(), |d| d.to_string())
-        );
-    }
-    for t in f.trajectories.iter().filter(|t| t.stopped.is_some()) {
-        out += &format!(
-            "trajectory {} {}; its wheelsets have no forecast beyond it\n",
-            t.id,
-            t.stopped.as_deref().unwrap_or_default()
-        );
-    }
-    let warnings: usize = f.trajectories.iter().map(|t| t.warnings.len()).sum();
-    if warnings > 0 {
-        out += &format!(
-            "{warnings} derailment warnings in passes (see `railwear wear` for a trajectory's)\n"
         );
     }
     out

@@ -8,8 +8,8 @@ use clap::{Args, ValueEnum};
 use railwear::backend::{BackendChoice, select};
 use railwear::fleet::limits::Limits;
 use railwear::fleet::route::Route;
-use railwear::fleet::wear_loop::{LoopParameters, StepRecord, WearLoop};
-use railwear::profile::import;
+use railwear::fleet::wear_loop::{Evolution, LoopParameters, StepRecord, WearLoop};
+use railwear::profile::{Profile, import};
 use railwear::wear::law::WearLaw;
 use std::io::Write;
 use std::path::PathBuf;
@@ -130,6 +130,34 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     let vehicle = args.vehicle.load()?;
     let route = Route::load(&args.route)?;
     let track = args.rails.track()?;
+    let (params, law_name) = loop_parameters(&args)?;
+    let backend = select(args.backend)?;
+    if args.verbose {
+        println!("backend {}", backend.name());
+    }
+    let wear_loop = WearLoop::new(&vehicle, &route, track, params)?;
+    let mut out = StepWriter::open(&args)?;
+    println!(
+        "{} ({} wheels) on route `{}` ({}): {} sections × {} load states per step, {} wear law",
+        vehicle.name,
+        wear_loop.design().name(),
+        route.name,
+        route.description,
+        route.sections.len(),
+        route.loads.len(),
+        law_name
+    );
+    println!(
+        "{:>4} {:>10} {:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
+        "step", "km", "Mtkm", "Sd L", "Sd R", "Sh L", "Sh R", "qR L", "qR R", "D mm", "depth"
+    );
+    let evolution = wear_loop.run(backend.as_ref(), |r, profiles| out.step(r, profiles))?;
+    print_outcome(&evolution);
+    Ok(())
+}
+
+/// The loop's parameters from the options, and the wear law's name.
+fn loop_parameters(args: &WearArgs) -> anyhow::Result<(LoopParameters, &'static str)> {
     let mut limits = match &args.limits {
         Some(f) => Limits::from_file(f)?,
         None => Limits::default(),
@@ -163,38 +191,38 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         "--max-km must be positive (got {})",
         params.max_distance / 1e3
     );
-    let backend = select(args.backend)?;
-    if args.verbose {
-        println!("backend {}", backend.name());
-    }
-    let wear_loop = WearLoop::new(&vehicle, &route, track, params)?;
-    let mut csv = match &args.output {
-        Some(p) => {
-            let mut f =
-                std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?;
-            f.write_all(CSV_HEADER.as_bytes())?;
-            Some((f, p.clone()))
+    Ok((params, law_name))
+}
+
+/// Where each finished step goes: a line on standard output, a row of the
+/// evolution CSV (flushed: an interrupted run keeps its steps), the worn
+/// profiles.
+struct StepWriter {
+    csv: Option<(std::fs::File, PathBuf)>,
+    profiles_out: Option<PathBuf>,
+}
+
+impl StepWriter {
+    fn open(args: &WearArgs) -> anyhow::Result<Self> {
+        let csv = match &args.output {
+            Some(p) => {
+                let mut f = std::fs::File::create(p)
+                    .with_context(|| format!("creating {}", p.display()))?;
+                f.write_all(CSV_HEADER.as_bytes())?;
+                Some((f, p.clone()))
+            }
+            None => None,
+        };
+        if let Some(dir) = &args.profiles_out {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         }
-        None => None,
-    };
-    if let Some(dir) = &args.profiles_out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        Ok(Self {
+            csv,
+            profiles_out: args.profiles_out.clone(),
+        })
     }
-    println!(
-        "{} ({} wheels) on route `{}` ({}): {} sections × {} load states per step, {} wear law",
-        vehicle.name,
-        wear_loop.design().name(),
-        route.name,
-        route.description,
-        route.sections.len(),
-        route.loads.len(),
-        law_name
-    );
-    println!(
-        "{:>4} {:>10} {:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
-        "step", "km", "Mtkm", "Sd L", "Sd R", "Sh L", "Sh R", "qR L", "qR R", "D mm", "depth"
-    );
-    let evolution = wear_loop.run(backend.as_ref(), |r, profiles| {
+
+    fn step(&mut self, r: &StepRecord, profiles: &[Profile; 2]) -> railwear::Result<()> {
         let (l, rt) = (&r.wheels[0], &r.wheels[1]);
         println!(
             "{:>4} {:>10.0} {:>8.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>8.1} {:>6.2}",
@@ -210,7 +238,7 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
             l.diameter.min(rt.diameter) * 1e3,
             r.max_depth * 1e3
         );
-        if let Some((f, path)) = csv.as_mut() {
+        if let Some((f, path)) = self.csv.as_mut() {
             f.write_all(csv_row(r).as_bytes())
                 .and_then(|_| f.flush())
                 .map_err(|source| railwear::Error::Io {
@@ -218,13 +246,17 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
                     source,
                 })?;
         }
-        if let Some(dir) = &args.profiles_out {
+        if let Some(dir) = &self.profiles_out {
             for (side, p) in ["left", "right"].iter().zip(profiles) {
                 import::write_csv(p, &dir.join(format!("step_{:04}_{side}.csv", r.step)))?;
             }
         }
         Ok(())
-    })?;
+    }
+}
+
+/// The warnings, the forecast and the rail wear of a finished loop.
+fn print_outcome(evolution: &Evolution) {
     for w in &evolution.warnings {
         println!("warning: {w}");
     }
@@ -274,7 +306,6 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         );
     }
     println!("{} passes", evolution.passes);
-    Ok(())
 }
 
 /// The FASTSIM reuse tolerance of `--fastsim-reuse` (0: none).

@@ -80,100 +80,160 @@ fn entry<'a>(meta: &'a RunMetadata, key: &str) -> Option<&'a str> {
 }
 
 /// Merges the partitions found under `dirs` (every shard exactly once,
-/// all of one run of `fleet`) into the tables of one unsharded run.
+/// all of one run of `fleet`) into the tables of one unsharded run: the
+/// partitions gathered and checked, their rows put in the unsharded order,
+/// the rails mixed from the shares.
 pub fn merge(fleet: &Fleet, dirs: &[PathBuf]) -> Result<Merged> {
-    let fleet_inputs = RunMetadata::new("", "", &fleet.input_hashes());
-    let inputs = entry(&fleet_inputs, "railwear.inputs").unwrap_or_default();
-    let mut count: Option<(usize, PathBuf)> = None;
-    let mut backends: Vec<String> = Vec::new();
-    // Per table, the partitions by shard index.
-    let mut parts: Vec<BTreeMap<usize, (PathBuf, Table)>> = vec![BTreeMap::new(); 5];
-    for dir in dirs {
-        if !dir.is_dir() {
-            return Err(Error::Simulation(format!(
-                "{}: not a folder of shard outputs",
-                dir.display()
-            )));
-        }
-        for (t, schema) in SHARD_TABLES.iter().enumerate() {
-            let table_dir = dir.join(schema.name);
-            let Ok(entries) = std::fs::read_dir(&table_dir) else {
-                continue;
-            };
-            let mut found: Vec<PathBuf> = entries
-                .filter_map(|e| e.ok().map(|e| e.path().join("part.parquet")))
-                .filter(|p| p.is_file())
-                .collect();
-            found.sort();
-            for path in found {
-                let name = path.display().to_string();
-                let bytes = std::fs::read(&path).map_err(|source| Error::Io {
-                    path: path.clone(),
-                    source,
-                })?;
-                let (table, meta) = super::parquet::read(bytes, schema, &name)?;
-                let shard: Shard = entry(&meta, SHARD_KEY)
-                    .ok_or_else(|| {
-                        Error::Simulation(format!(
-                            "{name}: no `{SHARD_KEY}` in its metadata; not written by `railwear forecast --shard`"
-                        ))
-                    })?
-                    .parse()?;
-                if entry(&meta, "railwear.inputs") != Some(inputs) {
-                    return Err(Error::Simulation(format!(
-                        "{name}: made from other inputs than the fleet given to the merge (its `railwear.inputs` {}; the fleet's {inputs})",
-                        entry(&meta, "railwear.inputs").unwrap_or("missing")
-                    )));
+    let parts = Partitions::gather(fleet, dirs)?;
+    let n = parts.complete(dirs)?;
+    let mut tables = in_unsharded_order(fleet, &parts.tables)?;
+    let shares = shares_of(fleet, &parts.tables[4])?;
+    let rails = rails_from_shares(fleet, &ForecastParameters::default(), &shares)?;
+    let (mut rail_table, mut rail_profiles) = (Table::new(&RAILS), Table::new(&RAIL_PROFILES));
+    rail_rows(fleet, &rails, &mut rail_table)?;
+    rail_profile_rows(fleet, &rails, &mut rail_profiles)?;
+    tables.extend([rail_table, rail_profiles]);
+    Ok(Merged {
+        tables,
+        backend: parts.backends.join(" + "),
+        shards: n,
+    })
+}
+
+/// Every shard partition found, per table by shard index.
+struct Partitions {
+    /// Per table of [`SHARD_TABLES`], its partitions by shard index: the file and its table.
+    tables: Vec<BTreeMap<usize, (PathBuf, Table)>>,
+    /// The shard count and the first partition that gave it.
+    count: Option<(usize, PathBuf)>,
+    /// The backends the shards ran on.
+    backends: Vec<String>,
+}
+
+impl Partitions {
+    /// Reads every partition `TABLE/shard=k/part.parquet` under `dirs`,
+    /// each checked to be of `fleet`'s inputs, of one shard count, and the
+    /// only one of its shard.
+    fn gather(fleet: &Fleet, dirs: &[PathBuf]) -> Result<Self> {
+        let fleet_inputs = RunMetadata::new("", "", &fleet.input_hashes());
+        let inputs = entry(&fleet_inputs, "railwear.inputs").unwrap_or_default();
+        let mut parts = Self {
+            tables: vec![BTreeMap::new(); SHARD_TABLES.len()],
+            count: None,
+            backends: Vec::new(),
+        };
+        for dir in dirs {
+            if !dir.is_dir() {
+                return Err(Error::Simulation(format!(
+                    "{}: not a folder of shard outputs",
+                    dir.display()
+                )));
+            }
+            for (t, schema) in SHARD_TABLES.iter().enumerate() {
+                let Ok(entries) = std::fs::read_dir(dir.join(schema.name)) else {
+                    continue;
+                };
+                let mut found: Vec<PathBuf> = entries
+                    .filter_map(|e| e.ok().map(|e| e.path().join("part.parquet")))
+                    .filter(|p| p.is_file())
+                    .collect();
+                found.sort();
+                for path in found {
+                    parts.add(t, schema, path, inputs)?;
                 }
-                match &count {
-                    None => count = Some((shard.count, path.clone())),
-                    Some((n, first)) if *n != shard.count => {
-                        return Err(Error::Simulation(format!(
-                            "{name}: shard {shard}, but {} is of {n} shards",
-                            first.display()
-                        )));
-                    }
-                    Some(_) => {}
-                }
-                if let Some(b) = entry(&meta, "railwear.backend")
-                    && !backends.iter().any(|x| x == b)
-                {
-                    backends.push(b.to_string());
-                }
-                if let Some((other, _)) = parts[t].get(&shard.index) {
-                    return Err(Error::Simulation(format!(
-                        "shard {shard} of `{}` twice: {} and {name}",
-                        schema.name,
-                        other.display()
-                    )));
-                }
-                parts[t].insert(shard.index, (path, table));
             }
         }
+        Ok(parts)
     }
-    let Some((n, _)) = count else {
-        return Err(Error::Simulation(format!(
-            "no shard partitions (TABLE/shard=k/part.parquet) under {}",
-            dirs.iter()
-                .map(|d| d.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )));
-    };
-    for (t, schema) in SHARD_TABLES.iter().enumerate() {
-        let missing: Vec<String> = (1..=n)
-            .filter(|k| !parts[t].contains_key(k))
-            .map(|k| k.to_string())
-            .collect();
-        if !missing.is_empty() {
+
+    /// Reads the partition `path` of table `t` (`schema`), made from `inputs`.
+    fn add(
+        &mut self,
+        t: usize,
+        schema: &'static TableSchema,
+        path: PathBuf,
+        inputs: &str,
+    ) -> Result<()> {
+        let name = path.display().to_string();
+        let bytes = std::fs::read(&path).map_err(|source| Error::Io {
+            path: path.clone(),
+            source,
+        })?;
+        let (table, meta) = super::parquet::read(bytes, schema, &name)?;
+        let shard: Shard = entry(&meta, SHARD_KEY)
+            .ok_or_else(|| {
+                Error::Simulation(format!(
+                    "{name}: no `{SHARD_KEY}` in its metadata; not written by `railwear forecast --shard`"
+                ))
+            })?
+            .parse()?;
+        if entry(&meta, "railwear.inputs") != Some(inputs) {
             return Err(Error::Simulation(format!(
-                "`{}`: shards {} of {n} missing",
-                schema.name,
-                missing.join(", ")
+                "{name}: made from other inputs than the fleet given to the merge (its `railwear.inputs` {}; the fleet's {inputs})",
+                entry(&meta, "railwear.inputs").unwrap_or("missing")
             )));
         }
+        match &self.count {
+            None => self.count = Some((shard.count, path.clone())),
+            Some((n, first)) if *n != shard.count => {
+                return Err(Error::Simulation(format!(
+                    "{name}: shard {shard}, but {} is of {n} shards",
+                    first.display()
+                )));
+            }
+            Some(_) => {}
+        }
+        if let Some(b) = entry(&meta, "railwear.backend")
+            && !self.backends.iter().any(|x| x == b)
+        {
+            self.backends.push(b.to_string());
+        }
+        if let Some((other, _)) = self.tables[t].get(&shard.index) {
+            return Err(Error::Simulation(format!(
+                "shard {shard} of `{}` twice: {} and {name}",
+                schema.name,
+                other.display()
+            )));
+        }
+        self.tables[t].insert(shard.index, (path, table));
+        Ok(())
     }
-    // Rows in the unsharded order: wheelsets as in the fleet, trajectories as the forecast plans them.
+
+    /// The shard count, once every table has every shard.
+    fn complete(&self, dirs: &[PathBuf]) -> Result<usize> {
+        let Some((n, _)) = self.count else {
+            return Err(Error::Simulation(format!(
+                "no shard partitions (TABLE/shard=k/part.parquet) under {}",
+                dirs.iter()
+                    .map(|d| d.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        };
+        for (t, schema) in SHARD_TABLES.iter().enumerate() {
+            let missing: Vec<String> = (1..=n)
+                .filter(|k| !self.tables[t].contains_key(k))
+                .map(|k| k.to_string())
+                .collect();
+            if !missing.is_empty() {
+                return Err(Error::Simulation(format!(
+                    "`{}`: shards {} of {n} missing",
+                    schema.name,
+                    missing.join(", ")
+                )));
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// The wheelsets, plan, evolution and profiles tables of the partitions
+/// `parts`, rows in the unsharded order: wheelsets as in the fleet,
+/// trajectories as the forecast plans them.
+fn in_unsharded_order(
+    fleet: &Fleet,
+    parts: &[BTreeMap<usize, (PathBuf, Table)>],
+) -> Result<Vec<Table>> {
     let wheelset_index: HashMap<&str, usize> = fleet
         .wheelsets
         .iter()
@@ -220,17 +280,7 @@ pub fn merge(fleet: &Fleet, dirs: &[PathBuf]) -> Result<Merged> {
         }
         tables.push(merged);
     }
-    let shares = shares_of(fleet, &parts[4])?;
-    let rails = rails_from_shares(fleet, &ForecastParameters::default(), &shares)?;
-    let (mut rail_table, mut rail_profiles) = (Table::new(&RAILS), Table::new(&RAIL_PROFILES));
-    rail_rows(fleet, &rails, &mut rail_table)?;
-    rail_profile_rows(fleet, &rails, &mut rail_profiles)?;
-    tables.extend([rail_table, rail_profiles]);
-    Ok(Merged {
-        tables,
-        backend: backends.join(" + "),
-        shards: n,
-    })
+    Ok(tables)
 }
 
 /// The rail shares of the `rail_shares` partitions.

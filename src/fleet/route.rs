@@ -297,54 +297,7 @@ fn section(file: &str, i: usize, s: &SectionFile) -> Result<RouteSection> {
             specs.push(SectionSpec::Straight { length_m: length });
             length
         }
-        Some(radius) => {
-            within(file, f("radius_m"), radius, 30.0, 1e5, "m")?;
-            let direction = s.direction.ok_or_else(|| {
-                bad(
-                    file,
-                    f("direction"),
-                    "a curve needs `left` or `right`".into(),
-                )
-            })?;
-            let arc = within(file, f("arc_m"), s.arc_m.unwrap_or(0.0), 10.0, 5000.0, "m")?;
-            let transition = within(
-                file,
-                f("transition_m"),
-                s.transition_m.unwrap_or(0.0),
-                0.0,
-                1000.0,
-                "m",
-            )?;
-            within(file, f("cant_mm"), s.cant_mm, 0.0, 200.0, "mm")?;
-            within(
-                file,
-                f("gauge_widening_mm"),
-                s.gauge_widening_mm,
-                0.0,
-                30.0,
-                "mm",
-            )?;
-            if transition > 0.0 {
-                specs.push(SectionSpec::Transition {
-                    length_m: transition,
-                });
-            }
-            specs.push(SectionSpec::Arc {
-                length_m: arc,
-                radius_m: radius,
-                direction,
-                cant_mm: s.cant_mm,
-                gauge_widening_mm: s.gauge_widening_mm,
-                top_of_rail_mu: s.top_of_rail_mu,
-                gauge_face_mu: s.gauge_face_mu,
-            });
-            if transition > 0.0 {
-                specs.push(SectionSpec::Transition {
-                    length_m: transition,
-                });
-            }
-            arc + 2.0 * transition
-        }
+        Some(radius) => curve(file, i, s, radius, &mut specs)?,
     };
     specs.push(SectionSpec::Straight { length_m: LEAD_OUT });
     let layout =
@@ -361,6 +314,64 @@ fn section(file: &str, i: usize, s: &SectionFile) -> Result<RouteSection> {
         wet: s.wet,
         irregularities,
     })
+}
+
+/// The curve of section `s` (number `i` of `file`) of `radius` [m]: its
+/// transitions and arc pushed onto `specs`; returns its length [m].
+fn curve(
+    file: &str,
+    i: usize,
+    s: &SectionFile,
+    radius: f64,
+    specs: &mut Vec<SectionSpec>,
+) -> Result<f64> {
+    let f = |name: &str| format!("section[{i}].{name}");
+    within(file, f("radius_m"), radius, 30.0, 1e5, "m")?;
+    let direction = s.direction.ok_or_else(|| {
+        bad(
+            file,
+            f("direction"),
+            "a curve needs `left` or `right`".into(),
+        )
+    })?;
+    let arc = within(file, f("arc_m"), s.arc_m.unwrap_or(0.0), 10.0, 5000.0, "m")?;
+    let transition = within(
+        file,
+        f("transition_m"),
+        s.transition_m.unwrap_or(0.0),
+        0.0,
+        1000.0,
+        "m",
+    )?;
+    within(file, f("cant_mm"), s.cant_mm, 0.0, 200.0, "mm")?;
+    within(
+        file,
+        f("gauge_widening_mm"),
+        s.gauge_widening_mm,
+        0.0,
+        30.0,
+        "mm",
+    )?;
+    if transition > 0.0 {
+        specs.push(SectionSpec::Transition {
+            length_m: transition,
+        });
+    }
+    specs.push(SectionSpec::Arc {
+        length_m: arc,
+        radius_m: radius,
+        direction,
+        cant_mm: s.cant_mm,
+        gauge_widening_mm: s.gauge_widening_mm,
+        top_of_rail_mu: s.top_of_rail_mu,
+        gauge_face_mu: s.gauge_face_mu,
+    });
+    if transition > 0.0 {
+        specs.push(SectionSpec::Transition {
+            length_m: transition,
+        });
+    }
+    Ok(arc + 2.0 * transition)
 }
 
 #[cfg(test)]
