@@ -330,7 +330,7 @@ struct WheelsetMotion {
     shift: f32,
 }
 
-// creepages: Garg & Dukkipati's nonlinear expressions (seed 003 eqs. 21–28).
+// creepages: Garg & Dukkipati's nonlinear expressions (flange-thickness-curves eqs. 21–28).
 fn creepages(p: ContactPatchRow, side: u32, m: WheelsetMotion) -> vec3<f32> {
     let sigma = sign_of(side);
     let l = sigma * (p.y_track - m.shift);
@@ -424,8 +424,8 @@ fn friction_at(tp: TrackPoint, high: bool, angle: f32, wheelset_shift: f32) -> f
     if job.friction_switch == SWITCH_CONTACT_ANGLE {
         w = smoothstep(FLANGE_BLEND_START, FLANGE_BLEND_END, angle);
     } else {
-        let half = 0.5 * SEED001_SWITCH_WIDTH;
-        w = smoothstep(SEED001_SWITCH_SHIFT - half, SEED001_SWITCH_SHIFT + half, abs(wheelset_shift));
+        let half = 0.5 * COATING_SWITCH_WIDTH;
+        w = smoothstep(COATING_SWITCH_SHIFT - half, COATING_SWITCH_SHIFT + half, abs(wheelset_shift));
     }
     return tread + w * (flange - tread);
 }

@@ -1,13 +1,28 @@
 //! **railwear** — railway wheel and rail wear prediction for whole fleets.
 //!
-//! The pipeline, stage by stage (each a module):
-//! - [`profile`]: wheel and rail profiles (S1002, 60E1/54E1, measured CSV),
-//!   their splines and the workshop measurement Sd, Sh, qR;
-//! - [`contact`]: contact geometry and tables, equivalent conicity, Hertz,
-//!   Kalker, saturated creep-force laws and FASTSIM.
+//! The layers, each importing only the ones below it (never back up):
+//! - the command line (`src/cli`, the `railwear` binary);
+//! - [`export`] (Parquet and CSV tables, a shard's partitions and their
+//!   merge), [`plot`] (figures of the exports) and [`validate`] (every
+//!   model against its published number);
+//! - [`fleet`]: fleet inputs, routes, limits, the wear loop, the forecast,
+//!   shards, checkpoints, scenarios;
+//! - [`backend`]: the `Backend` trait, the CPU (rayon, f64, the reference)
+//!   and GPU (wgpu) backends, the fallback between them;
+//! - [`kernels`]: one folder per GPU kernel (its records, its CPU twin of
+//!   the same name, its host side), the registry, the generated WGSL
+//!   prelude, and the GPU context below them ([`kernels::context`]);
+//! - the physics, which imports neither `backend` nor `kernels`:
+//!   [`stability`] and [`pass`] (curving passes) on [`wear`] (wear laws,
+//!   their distribution), [`contact`] (geometry, tables, Hertz, Kalker,
+//!   creep laws, FASTSIM), [`vehicle`], [`track`] and [`profile`];
+//! - the base: [`error`], [`files`] (atomic writes), [`csv`] and
+//!   [`parquet_rows`] (the one Parquet reader).
 //!
 //! Units are SI inside the engine (m, N, s, rad, Pa); millimetres appear
-//! only in profile files and reports.
+//! only in profile files and reports. The source papers are cited by key
+//! (`melnik-2020`, `lubricants-2022`, …); `docs/references.md` has the
+//! full entries.
 
 pub mod backend;
 pub mod contact;

@@ -527,7 +527,7 @@ transition_m = 20
     assert!(e.contains("route.toml"), "{e}");
 }
 
-/// `railwear bearing` prints seed 004's torque and its parts over speed
+/// `railwear bearing` prints lubricants-2022's torque and its parts over speed
 /// (least between 15 and 20 km/h on the straight-track load, seals
 /// 0.057·152² + 50 N mm each); the pass JSON carries each axlebox's torque
 /// at the wheel's mean load and lateral force, as the library computes it.
@@ -614,13 +614,13 @@ fn validate_table_and_exports() {
     let out = ok(&[
         "validate",
         "--case",
-        "hertz,seed002-klingel",
+        "hertz,traction-forces-contact-klingel",
         "--output-dir",
         dir.to_str().unwrap(),
     ]);
     let rows: Vec<&str> = out
         .lines()
-        .filter(|l| l.starts_with("| hertz") || l.starts_with("| seed002"))
+        .filter(|l| l.starts_with("| hertz") || l.starts_with("| traction-forces-contact"))
         .collect();
     assert_eq!(rows.len(), 8, "{out}");
     assert!(rows.iter().all(|r| r.ends_with("| pass |")), "{out}");
@@ -629,7 +629,7 @@ fn validate_table_and_exports() {
     ok(&[
         "validate",
         "--case",
-        "seed002-klingel",
+        "traction-forces-contact-klingel",
         "--format",
         "csv",
         "--output-dir",
@@ -650,12 +650,12 @@ fn validate_table_and_exports() {
         ]
     );
     let first = reader.records().next().unwrap().unwrap();
-    assert_eq!(&first[0], "seed002-klingel");
+    assert_eq!(&first[0], "traction-forces-contact-klingel");
     assert_eq!(first[5].parse::<f64>().unwrap(), 87.6);
     assert!((first[6].parse::<f64>().unwrap() / 87.6 - 1.0).abs() < 0.01);
     let e = fails(&["validate", "--case", "atlantis"]);
     assert!(
-        e.contains("atlantis") && e.contains("seed004-bearing"),
+        e.contains("atlantis") && e.contains("lubricants-2022-bearing"),
         "{e}"
     );
 }

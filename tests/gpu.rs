@@ -409,7 +409,7 @@ fn creep_kernel_matches_the_cpu() {
 /// standard pass (two-axle wagon, R 300 m, welded rail with medium
 /// irregularities, SHE) and a loaded Y25 bogie wagon (7 bodies, 4
 /// wheelsets) through R 250 m on jointed track (joints 4 mm down and 2 mm
-/// out) with Polach's law and seed 001's friction switch. Per wheel the
+/// out) with Polach's law and melnik-2020's friction switch. Per wheel the
 /// wear number, largest Y/Q, its 2 m mean and the flange contact share, per
 /// wheelset the largest lateral displacement and |ΣY|, each within 1e-3 of
 /// itself, and the wear samples' worn mass (each backend solving its own
@@ -441,7 +441,7 @@ fn pass_kernel_matches_the_cpu() {
         Friction::new(0.35, 0.25).unwrap().switched_by_shift(),
     );
     bogie_params.creep = CreepMethod::Polach(PolachParameters { ka: 0.6, ks: 0.8 });
-    bogie_params.joints = Some(JointDips::seed000(4e-3, 2e-3).unwrap());
+    bogie_params.joints = Some(JointDips::jointed_track(4e-3, 2e-3).unwrap());
     bogie_params.defer_wear = true;
     // The Lenoir and side-block friction leaves the wagon's curving
     // bistable: from rest its trailing bogie settles on one of two
@@ -628,7 +628,7 @@ fn wear_distribution_matches_the_cpu() {
     assert_eq!(on_gpu, again, "two GPU runs differ");
 }
 
-/// Seed 004's hunting procedure as one batch on both backends: the loaded
+/// lubricants-2022's hunting procedure as one batch on both backends: the loaded
 /// Y25 without swing bolster, 50 to 30 m/s in 5 m/s steps, kicks of 1 and
 /// 7 mm. Every run ends the same way on both (limit cycle or decay), the
 /// limit cycles' amplitudes agree within 2 % (a cycle of ~6 mm on the

@@ -54,7 +54,7 @@ fn contact_half_distance(ws: &Wheelset) -> f64 {
 }
 
 /// A free cone wheelset released 2 mm off centre on straight track
-/// oscillates with Klingel's wavelength λ = 2π√(r0 e/γ) (seed 002,
+/// oscillates with Klingel's wavelength λ = 2π√(r0 e/γ) (traction-forces-contact,
 /// eq. 18), within 2 %.
 #[test]
 fn free_cone_wheelset_has_klingel_wavelength() {
@@ -196,7 +196,7 @@ fn wear_number_matches_fastsim_frictional_power() {
 }
 
 /// Below the critical speed a 3 mm kick dies away on straight track: the
-/// two-axle wagon at 20 km/h (its undamped lateral suspension, seed 001
+/// two-axle wagon at 20 km/h (its undamped lateral suspension, melnik-2020
 /// Table 1, lets S1002/60E1 1:40 settle into a small limit cycle from about
 /// 40 km/h) and the single wheelset in its guided frame at 120 km/h stay
 /// within 0.5 mm over the last 30 m of 150 m.
@@ -346,7 +346,7 @@ fn automatic_step_convergence() {
             None,
             70.0,
             Friction::new(0.4, 0.1).unwrap(),
-            Some(JointDips::seed000(0.004, 0.002).unwrap()),
+            Some(JointDips::jointed_track(0.004, 0.002).unwrap()),
             she,
         ),
         (

@@ -1,5 +1,5 @@
 //! Linear stability (`railwear::stability`) against theory and the time
-//! domain: Klingel's kinematic wavelength of a free wheelset (seed 002),
+//! domain: Klingel's kinematic wavelength of a free wheelset (traction-forces-contact),
 //! the critical speed falling as conicity rises,
 //! and the quasi-linear critical speed of a suspended wheelset against
 //! the limit cycles of the nonlinear pass model.
@@ -42,10 +42,10 @@ fn kinematic_wavelength(v: &Vehicle, c: LinearContact) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Seed 002, eq. 18: a free wheelset runs a sine of wavelength
+/// traction-forces-contact, eq. 18: a free wheelset runs a sine of wavelength
 /// 2π √(r0 e / γ), 27.06 m at γ 0.025 with r0 0.61 m, e 0.76 m; the
 /// linear model at 1 m/s within 1 %. (The rigid bogie of eq. 19 is the
-/// `seed002-klingel` validation case.)
+/// `traction-forces-contact-klingel` validation case.)
 #[test]
 fn klingel_wavelength_of_a_free_wheelset() {
     let free = Vehicle::from_toml(

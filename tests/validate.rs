@@ -68,14 +68,14 @@ cases! {
     hertz = "hertz";
     kalker_linear = "kalker-linear";
     fastsim_spin = "fastsim-spin";
-    seed002_klingel = "seed002-klingel";
-    seed004_linear_critical_speed = "seed004-linear-critical-speed";
-    seed004_nonlinear_critical_speed = "seed004-nonlinear-critical-speed", ignore;
-    seed004_wear = "seed004-wear";
-    seed004_bearing = "seed004-bearing";
-    seed000_friction_modifier = "seed000-friction-modifier";
-    seed000_jointless = "seed000-jointless";
-    seed001_coating = "seed001-coating";
-    seed003_radius = "seed003-radius";
+    traction_forces_contact_klingel = "traction-forces-contact-klingel";
+    lubricants_2022_linear_critical_speed = "lubricants-2022-linear-critical-speed";
+    lubricants_2022_nonlinear_critical_speed = "lubricants-2022-nonlinear-critical-speed", ignore;
+    lubricants_2022_wear = "lubricants-2022-wear";
+    lubricants_2022_bearing = "lubricants-2022-bearing";
+    friction_modifiers_mining_wear_ratio = "friction-modifiers-mining-wear-ratio";
+    friction_modifiers_mining_jointless = "friction-modifiers-mining-jointless";
+    melnik_2020_coating = "melnik-2020-coating";
+    flange_thickness_curves_radius = "flange-thickness-curves-radius";
     wear_field_bands = "wear-field-bands", ignore;
 }

@@ -220,7 +220,7 @@ fn step_size_independence() {
 /// Friction management (seeds 000 and 001): flange friction 0.05 instead
 /// of 0.4 at least doubles the flange-thickness interval (distance to
 /// Sd ≥ 32.2 mm) on a curvy route, and a sharper curve (R 200 m against
-/// R 500 m, seed 003) reaches the tight limits sooner. (Counting the tread
+/// R 500 m, flange-thickness-curves) reaches the tight limits sooner. (Counting the tread
 /// limit too, the lubricated wheel's interval is 1.75× the dry one here:
 /// the tread wears fast in this sharp curve, see the issue note.)
 #[test]

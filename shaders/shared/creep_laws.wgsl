@@ -32,7 +32,7 @@ fn shen_hedrick_elkins(p: Patch) -> CreepOutput {
     return CreepOutput(s.x, s.y, s.z, 1.0 - q * q);
 }
 
-// The root law of seed 000, eq. (1): F = F'·[(F'/μN)² + 1]^(−1/2), with the
+// The root law of friction-modifiers-mining, eq. (1): F = F'·[(F'/μN)² + 1]^(−1/2), with the
 // Vermeulen–Johnson slip share at the resulting saturation.
 fn root_law(p: Patch) -> CreepOutput {
     let lin = linear_forces(p);

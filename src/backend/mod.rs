@@ -20,7 +20,7 @@ use crate::contact::CreepForces;
 use crate::contact::fastsim::FastsimParameters;
 use crate::error::{Error, Result};
 pub use crate::kernels::creep_forces::CreepBatch;
-use crate::kernels::distribute_wear::{PassWearGrids, WearBatch};
+pub use crate::kernels::distribute_wear::{PassWearGrids, WearBatch, WearSurfaces};
 pub use crate::kernels::fastsim_strips::{FastsimBatch, FastsimOutput};
 pub use crate::kernels::integrate_pass::PassBatch;
 use crate::kernels::{creep_forces, distribute_wear, fastsim_strips, integrate_pass};

@@ -1,4 +1,4 @@
-//! `railwear bearing`: the resistive torque of an axlebox bearing over speed (seed 004 §4.6).
+//! `railwear bearing`: the resistive torque of an axlebox bearing over speed (lubricants-2022 §4.6).
 
 use super::emit;
 use anyhow::Context;
@@ -27,7 +27,7 @@ pub struct BearingArgs {
     /// Wheel diameter [mm] (with --vehicle: the vehicle's).
     #[arg(long, default_value_t = 920.0)]
     wheel_diameter_mm: f64,
-    /// Built-in vehicle whose bearing and wheels to use (default: seed 004's
+    /// Built-in vehicle whose bearing and wheels to use (default: lubricants-2022's
     /// tapered-roller unit and --wheel-diameter-mm).
     #[arg(long, conflicts_with = "vehicle_file")]
     vehicle: Option<String>,

@@ -101,7 +101,7 @@ pub enum Method {
     She,
     /// Polach.
     Polach,
-    /// F = −f·ε·[(f·ε/(μN))²+1]^(−1/2) (seed 000, eq. 1).
+    /// F = −f·ε·[(f·ε/(μN))²+1]^(−1/2) (friction-modifiers-mining, eq. 1).
     Eq1,
 }
 

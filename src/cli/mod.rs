@@ -49,7 +49,7 @@ enum Command {
     Stability(stability::StabilityArgs),
     /// Wheel profile evolution on a route until reprofiling is due; rail wear per MGT.
     Wear(wear::WearArgs),
-    /// Resistive torque of an axlebox bearing over speed (seed 004's tapered-roller model), CSV.
+    /// Resistive torque of an axlebox bearing over speed (lubricants-2022's tapered-roller model), CSV.
     Bearing(bearing::BearingArgs),
     /// Every validation case against its published value: a Markdown table, and Parquet with --output-dir.
     Validate(validate::ValidateArgs),

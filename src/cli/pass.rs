@@ -14,10 +14,10 @@ use railwear::track::{Direction, FraClass, JointDips, Layout};
 use railwear::vehicle::Vehicle;
 use std::path::PathBuf;
 
-const VEHICLES_HELP: &str = "Built-in vehicles (datasets/vehicles/*.toml): two-axle-wagon (seed 001 Table 1, laden), \
+const VEHICLES_HELP: &str = "Built-in vehicles (datasets/vehicles/*.toml): two-axle-wagon (melnik-2020 Table 1, laden), \
 single-wheelset (one wheelset in a track-guided frame), y25-swing-bolster-empty, y25-swing-bolster-loaded, \
-y25-no-swing-bolster-empty, y25-no-swing-bolster-loaded (Y25-type bogie wagon, seed 004 sec. 4.4), \
-light-rail-motor-car (seed 003, Tables 2-4). Track shorthand: straight, transition, arc, transition, straight; \
+y25-no-swing-bolster-empty, y25-no-swing-bolster-loaded (Y25-type bogie wagon, lubricants-2022 sec. 4.4), \
+light-rail-motor-car (flange-thickness-curves, Tables 2-4). Track shorthand: straight, transition, arc, transition, straight; \
 or a layout file with --track. Output keys carry their units (q_max_kn, wear_number_j_per_m, …).";
 
 /// Options of `railwear pass`.
@@ -60,13 +60,13 @@ pub struct PassArgs {
     #[arg(long)]
     flange_mu: Option<f64>,
     /// What selects the flange coefficient: each patch's contact angle, or
-    /// the wheelset's shift beyond ±6 mm for all its contacts (seed 001 eq. 11 as written).
+    /// the wheelset's shift beyond ±6 mm for all its contacts (melnik-2020 eq. 11 as written).
     #[arg(long, value_enum, default_value = "angle")]
     flange_switch: Switch,
     /// Creep law of the dynamics.
     #[arg(long, value_enum, default_value = "she")]
     creep: Law,
-    /// Rail-joint dips: vertical and lateral depth [mm], seed 000 geometry (25 m rails, 3 m / 6 m dips).
+    /// Rail-joint dips: vertical and lateral depth [mm], friction-modifiers-mining geometry (25 m rails, 3 m / 6 m dips).
     #[arg(long, value_delimiter = ',')]
     joints_mm: Option<Vec<f64>>,
     /// Random alignment irregularities: low, medium, high (FRA classes 6, 5, 4) or fra1…fra6.
@@ -155,7 +155,7 @@ enum Turn {
 enum Switch {
     /// By contact angle.
     Angle,
-    /// By wheelset shift (seed 001).
+    /// By wheelset shift (melnik-2020).
     Shift,
 }
 
@@ -177,7 +177,7 @@ enum Law {
     Fastsim,
     /// Polach (kA = kS = 1).
     Polach,
-    /// Seed 000 eq. (1).
+    /// friction-modifiers-mining eq. (1).
     Eq1,
     /// Kalker's linear theory (no saturation).
     Linear,
@@ -235,7 +235,7 @@ pub fn run(args: PassArgs) -> anyhow::Result<()> {
             "--joints-mm takes two depths, vertical and lateral, as `4,2` (got {} values)",
             j.len()
         );
-        params.joints = Some(JointDips::seed000(j[0] * 1e-3, j[1] * 1e-3)?);
+        params.joints = Some(JointDips::jointed_track(j[0] * 1e-3, j[1] * 1e-3)?);
     }
     params.record_timeseries = args.timeseries.is_some();
     params.time_step = args.time_step_ms.map(|ms| ms * 1e-3);

@@ -1,7 +1,7 @@
 //! `railwear stability`: hunting stability of a vehicle on straight track
 //! — the linearised model's modes and linear critical speed with the
 //! equivalent conicity of its wheels (new or a measured worn profile), and
-//! with `--nonlinear` seed 004's time-domain procedure as one batch on the backend.
+//! with `--nonlinear` lubricants-2022's time-domain procedure as one batch on the backend.
 
 use super::emit;
 use super::pass::{RailArgs, VehicleArgs};
@@ -35,7 +35,7 @@ pub struct StabilityArgs {
         default_value = "20,40,60,80,100,120,140,160,180,200"
     )]
     speed_kmh: Vec<f64>,
-    /// Also find the nonlinear critical speed by seed 004's procedure (a batch of speed × kick runs).
+    /// Also find the nonlinear critical speed by lubricants-2022's procedure (a batch of speed × kick runs).
     #[arg(long)]
     nonlinear: bool,
     /// Kick amplitudes of the nonlinear runs [mm], comma separated.

@@ -82,7 +82,7 @@ pub struct WearArgs {
 enum LawName {
     /// USFD wear function (Tγ/A regimes).
     Usfd,
-    /// British Rail Research T-gamma function (seed 003 Table 1).
+    /// British Rail Research T-gamma function (flange-thickness-curves Table 1).
     Brr,
     /// Archard with Jendel's wear map.
     Archard,

@@ -1,7 +1,7 @@
 //! Creep-force laws of a Hertzian patch: Kalker's linear theory and three
 //! saturated laws built on it — Shen–Hedrick–Elkins (1983), Polach (1999,
 //! with the 2005 reduction factors kA, kS), and the root law
-//! `F = −f·ε·[(f·ε/(μN))² + 1]^(−1/2)` of seed 000, eq. (1) — plus FASTSIM
+//! `F = −f·ε·[(f·ε/(μN))² + 1]^(−1/2)` of friction-modifiers-mining, eq. (1) — plus FASTSIM
 //! (module `fastsim`). All use Kalker's sign convention: forces act on the
 //! wheel and oppose the creepage, `Fx = −G a b C11 ξ` for small ξ.
 //!
@@ -74,7 +74,7 @@ fn shen_hedrick_elkins_with(input: &CreepInput, c: &KalkerCoefficients) -> Creep
     scaled(lin, f / f_lin, 1.0 - q * q)
 }
 
-/// The root law of seed 000, eq. (1): `F = F'·[(F'/μN)² + 1]^(−1/2)`,
+/// The root law of friction-modifiers-mining, eq. (1): `F = F'·[(F'/μN)² + 1]^(−1/2)`,
 /// with `F' = f·ε` the linear-theory resultant; all components scaled alike.
 pub fn root_law(input: &CreepInput) -> CreepForces {
     root_law_with(input, &input.kalker())
@@ -179,7 +179,7 @@ pub enum CreepMethod {
     ShenHedrickElkins,
     /// Polach's method.
     Polach(PolachParameters),
-    /// The root law of seed 000, eq. (1).
+    /// The root law of friction-modifiers-mining, eq. (1).
     RootLaw,
     /// FASTSIM.
     Fastsim(super::fastsim::FastsimParameters),

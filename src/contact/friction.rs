@@ -1,11 +1,11 @@
 //! Friction at a wheel–rail contact: one coefficient for tread contact
 //! and one for flange / gauge-face contact, blended smoothly by the
 //! contact angle. With `flange = tread` this is constant μ. It models a
-//! flange coating or flange lubrication (seed 001 eq. 11: μ₁ = 0.4 on the
+//! flange coating or flange lubrication (melnik-2020 eq. 11: μ₁ = 0.4 on the
 //! tread, μ₂ = 0.1 on the flange) and a friction modifier on the rail's
-//! gauge face (seed 000: μ 0.25 dry → 0.05 modified).
+//! gauge face (friction-modifiers-mining: μ 0.25 dry → 0.05 modified).
 //!
-//! Seed 001 switches at 6 mm of wheelset shift, which it takes as contact
+//! melnik-2020 switches at 6 mm of wheelset shift, which it takes as contact
 //! on the flange root; on S1002/60E1 1:40 the contact angle there is
 //! 0.34–0.42 rad (5.5–6 mm), so the blend runs from 0.35 to 0.45 rad. The
 //! angle, unlike the shift, tells the tread and flange patches of a
@@ -18,10 +18,10 @@ pub const FLANGE_BLEND_START: f64 = 0.35;
 /// Contact angle where flange friction is reached [rad].
 pub const FLANGE_BLEND_END: f64 = 0.45;
 
-/// Wheelset shift beyond which seed 001's eq. 11 applies the flange coefficient [m].
-pub const SEED001_SWITCH_SHIFT: f64 = 0.006;
+/// Wheelset shift beyond which melnik-2020's eq. 11 applies the flange coefficient [m].
+pub const COATING_SWITCH_SHIFT: f64 = 0.006;
 /// Width of the smooth step around that shift [m].
-pub const SEED001_SWITCH_WIDTH: f64 = 0.001;
+pub const COATING_SWITCH_WIDTH: f64 = 0.001;
 
 /// What decides between tread and flange friction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,7 +29,7 @@ pub enum FlangeSwitch {
     /// Each patch by its contact angle (the default): tread and flange
     /// patches of a two-point contact get their own coefficients.
     ContactAngle,
-    /// The wheelset's lateral shift relative to the rails, as seed 001
+    /// The wheelset's lateral shift relative to the rails, as melnik-2020
     /// eq. 11 writes it: beyond ±6 mm every contact of the wheelset takes
     /// the flange coefficient (smoothed over ±0.5 mm).
     WheelsetShift,
@@ -49,11 +49,11 @@ pub struct Friction {
 /// Rail surface states and the coefficient of friction each stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RailCondition {
-    /// Dry rail: μ = 0.4 (the tread value of seed 001, eq. 11).
+    /// Dry rail: μ = 0.4 (the tread value of melnik-2020, eq. 11).
     Dry,
     /// Wet rail: μ = 0.2, the middle of the 0.1–0.3 usually quoted for wet steel on steel.
     Wet,
-    /// Rail treated with a friction modifier: μ = 0.05 (seed 000).
+    /// Rail treated with a friction modifier: μ = 0.05 (friction-modifiers-mining).
     Modified,
 }
 
@@ -107,7 +107,7 @@ impl Friction {
         }
     }
 
-    /// The same coefficients switched as seed 001 eq. 11 does (by wheelset shift).
+    /// The same coefficients switched as melnik-2020 eq. 11 does (by wheelset shift).
     pub fn switched_by_shift(self) -> Self {
         Self {
             switch: FlangeSwitch::WheelsetShift,
@@ -127,11 +127,11 @@ impl Friction {
                 smoothstep(contact_angle, FLANGE_BLEND_START, FLANGE_BLEND_END)
             }
             FlangeSwitch::WheelsetShift => {
-                let half = 0.5 * SEED001_SWITCH_WIDTH;
+                let half = 0.5 * COATING_SWITCH_WIDTH;
                 smoothstep(
                     wheelset_shift.abs(),
-                    SEED001_SWITCH_SHIFT - half,
-                    SEED001_SWITCH_SHIFT + half,
+                    COATING_SWITCH_SHIFT - half,
+                    COATING_SWITCH_SHIFT + half,
                 )
             }
         };
@@ -143,7 +143,7 @@ impl Friction {
 mod tests {
     use super::*;
 
-    /// Seed 001's coating: 0.4 on the tread (1/40 contact angle), 0.1 on
+    /// melnik-2020's coating: 0.4 on the tread (1/40 contact angle), 0.1 on
     /// the 70° flank, halfway at the middle of the blend, monotone between.
     #[test]
     fn coating_blend() {
@@ -165,7 +165,7 @@ mod tests {
     fn track_limits() {
         let f = Friction::new(0.4, 0.3).unwrap();
         assert_eq!(f.limited(Some(0.05), None), Friction { tread: 0.05, ..f });
-        // Seed 001's literal switch: by wheelset shift, whatever the patch.
+        // melnik-2020's literal switch: by wheelset shift, whatever the patch.
         let s = Friction::new(0.4, 0.1).unwrap().switched_by_shift();
         assert_eq!(s.at(1.2, 0.004), 0.4);
         assert!(

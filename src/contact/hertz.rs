@@ -20,7 +20,7 @@ pub struct Elastic {
 
 impl Elastic {
     /// Wheel and rail steel: E = 210 GPa, ν = 0.3 (the values of most
-    /// railway dynamics codes; seed 002 quotes 210 GPa and ν ≈ 0.25–0.3).
+    /// railway dynamics codes; traction-forces-contact quotes 210 GPa and ν ≈ 0.25–0.3).
     pub const STEEL: Elastic = Elastic {
         youngs_modulus: 210e9,
         poisson: 0.3,

@@ -58,7 +58,7 @@ pub mod code {
     pub const CREEP_SHEN_HEDRICK_ELKINS: u32 = 1;
     /// Polach.
     pub const CREEP_POLACH: u32 = 2;
-    /// The root law of seed 000 (and FASTSIM's place in the pass kernel).
+    /// The root law of friction-modifiers-mining (and FASTSIM's place in the pass kernel).
     pub const CREEP_ROOT_LAW: u32 = 3;
     /// The USFD wear function.
     pub const LAW_USFD: u32 = 0;
@@ -78,7 +78,7 @@ pub mod code {
     pub const FLEX_WEIGHTED: u32 = 2;
     /// Flange friction switched by contact angle.
     pub const SWITCH_CONTACT_ANGLE: u32 = 0;
-    /// Flange friction switched by wheelset shift (seed 001 eq. 11).
+    /// Flange friction switched by wheelset shift (melnik-2020 eq. 11).
     pub const SWITCH_WHEELSET_SHIFT: u32 = 1;
     /// A pass ran to its end.
     pub const DERAIL_NONE: u32 = 0;
@@ -202,8 +202,8 @@ pub fn prelude() -> String {
         ("SAME_POINT", crate::pass::contact::SAME_POINT),
         ("FLANGE_BLEND_START", fr::FLANGE_BLEND_START),
         ("FLANGE_BLEND_END", fr::FLANGE_BLEND_END),
-        ("SEED001_SWITCH_SHIFT", fr::SEED001_SWITCH_SHIFT),
-        ("SEED001_SWITCH_WIDTH", fr::SEED001_SWITCH_WIDTH),
+        ("COATING_SWITCH_SHIFT", fr::COATING_SWITCH_SHIFT),
+        ("COATING_SWITCH_WIDTH", fr::COATING_SWITCH_WIDTH),
         ("UNLOADED", crate::pass::results::UNLOADED),
         ("FRICTION_VELOCITY", crate::vehicle::FRICTION_VELOCITY),
         ("MAX_TAN_ANGLE", crate::wear::distribute::MAX_TAN_ANGLE),

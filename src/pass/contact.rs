@@ -261,7 +261,7 @@ pub struct PatchForces {
     pub vertical: f64,
     /// Energy dissipated per distance rolled, −(Fx ξ + Fy η + Mz φ) [N = J/m].
     pub t_gamma: f64,
-    /// The seeds' wear number of the patch, −(Fx ξ + Fy η) without the spin term (seeds 001, 004) [N].
+    /// The wear number of the source papers, −(Fx ξ + Fy η) without the spin term (melnik-2020, lubricants-2022) [N].
     pub t_gamma_without_spin: f64,
 }
 
@@ -284,7 +284,7 @@ impl PatchForces {
 }
 
 /// Creepages of a patch on side `side` (Garg & Dukkipati's nonlinear
-/// expressions, seed 003 eqs. 21–28, in the track frame of `crate::contact`):
+/// expressions, flange-thickness-curves eqs. 21–28, in the track frame of `crate::contact`):
 /// `ξ = 1 − σ l (κ + ψ̇/V) − r/r0`, `η = (ẏ/V − ψ)/cos δ`,
 /// `φ = −σ sin δ / r0 + cos δ (κ + ψ̇/V)`, with σ = ±1 for left/right and
 /// l the contact's lateral distance from the wheelset centre.

@@ -309,7 +309,7 @@ pub struct WheelReport {
     pub y_max_kn: f64,
     /// Mean lateral force on the rail, outwards positive [kN].
     pub y_mean_kn: f64,
-    /// Mean Y/Q [-] (seed 001 compares this).
+    /// Mean Y/Q [-] (melnik-2020 compares this).
     pub y_over_q_mean: f64,
     /// Largest Y/Q [-].
     pub y_over_q_max: f64,
@@ -339,7 +339,7 @@ pub struct WheelReport {
     /// Share of the distance with a patch on the flange (contact angle above the friction blend) [-].
     pub flange_contact_share: f64,
     /// Resistive torque of the wheel's axlebox bearing at its mean load and
-    /// mean lateral force (seed 004 §4.6, [`crate::vehicle::bearing`]; the
+    /// mean lateral force (lubricants-2022 §4.6, [`crate::vehicle::bearing`]; the
     /// wheel's longitudinal creep force is left out of the radial load, which
     /// it raises by 2 % at Tx = 0.2 Q) [N m]; null where a load is outside the model's range.
     pub bearing_torque_mean_nm: Option<f64>,

@@ -260,7 +260,7 @@ impl Profile {
 
 /// A conical wheel of taper `taper` (1/20, 1/40, …) without a flange:
 /// radius falling linearly towards the field side over ±60 mm of the tread
-/// datum. The textbook wheel of Klingel's theory (and seed 003's
+/// datum. The textbook wheel of Klingel's theory (and flange-thickness-curves's
 /// validation wheel, conical 1:20); contact stays on the tread.
 pub fn conical(taper: f64) -> Result<Profile> {
     crate::error::check_range(

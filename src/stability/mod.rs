@@ -303,7 +303,7 @@ impl LinearVehicle {
 
 /// Klingel's kinematic wavelength [m] of a free wheelset, `2π √(r0 l / λ)`,
 /// or of a rigid bogie of half wheelbase `a` [m], `2π √(r0 l / λ · (1 + a²/l²))`
-/// (seed 002, eqs. 18–19).
+/// (traction-forces-contact, eqs. 18–19).
 pub fn klingel_wavelength(
     rolling_radius: f64,
     half_distance: f64,

@@ -1,4 +1,4 @@
-//! The nonlinear critical speed by seed 004's procedure (§5.1): the vehicle
+//! The nonlinear critical speed by lubricants-2022's procedure (§5.1): the vehicle
 //! runs at constant speed on straight track; after 30 m a lateral kick —
 //! one 1 m sine wave of both rails, 1 to 7 mm — disturbs it; the run is
 //! stable when the leading wheelset's oscillation dies away, unstable when
@@ -15,7 +15,7 @@ use crate::pass::{PassContact, PassParameters, PassResult, PassSetup, WearWindow
 use crate::track::{Alignment, Layout};
 use crate::vehicle::Vehicle;
 
-/// The procedure's settings; the defaults are seed 004's.
+/// The procedure's settings; the defaults are lubricants-2022's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HuntingParameters {
     /// Highest speed [m/s] (50).

@@ -1,7 +1,7 @@
-//! Rail-joint dips of jointed track (seed 000, eq. 13): at every joint the
+//! Rail-joint dips of jointed track (friction-modifiers-mining, eq. 13): at every joint the
 //! rail deviates by `η(x) = (a/2)(1 − cos 2πx/L)` over the dip length L
 //! after the joint, vertically (down) and laterally (towards the field
-//! side, widening the gauge). Seed 000 measured L_z = 3 m, L_y = 6 m and
+//! side, widening the gauge). friction-modifiers-mining measured L_z = 3 m, L_y = 6 m and
 //! depths of 1–8 mm vertically, 1–4 mm laterally on small-radius curves.
 //! Continuously welded rail has none.
 
@@ -50,8 +50,8 @@ impl RailDeviation {
 }
 
 impl JointDips {
-    /// Seed 000's jointed track: 25 m rails, square joints, dips 3 m / 6 m long.
-    pub fn seed000(vertical_depth: f64, lateral_depth: f64) -> Result<Self> {
+    /// friction-modifiers-mining's jointed track: 25 m rails, square joints, dips 3 m / 6 m long.
+    pub fn jointed_track(vertical_depth: f64, lateral_depth: f64) -> Result<Self> {
         let d = Self {
             spacing: 25.0,
             vertical_depth,
@@ -169,7 +169,7 @@ mod tests {
     /// The dip is a full cosine: zero at the joint and after L, depth a at L/2.
     #[test]
     fn cosine_dip() {
-        let d = JointDips::seed000(0.004, 0.002).unwrap();
+        let d = JointDips::jointed_track(0.004, 0.002).unwrap();
         assert_eq!(d.at(0.0), RailDeviation::default());
         let mid = d.at(25.0 * 3.0 + 1.5);
         assert!(
@@ -182,7 +182,7 @@ mod tests {
                 && lat.alignment().abs() < 1e-15
         );
         assert_eq!(d.at(10.0), RailDeviation::default());
-        assert!(JointDips::seed000(0.1, 0.0).is_err());
+        assert!(JointDips::jointed_track(0.1, 0.0).is_err());
         // The vertical curvature is the second derivative of the dip.
         let (z, zz) = d.vertical(25.0 + 1.2);
         let h = 1e-4;
@@ -210,7 +210,7 @@ mod tests {
 /// and A per class (V.K. Garg & R.V. Dukkipati, *Dynamics of Railway
 /// Vehicle Systems*, 1984, Table 11.1; A in cm²·rad/m). Class 6 is the best
 /// track. Over 1–70 m the alignment's standard deviation is 2.8 mm for
-/// class 6, 4.2 mm for class 5 and 8.4 mm for class 4; seed 001's
+/// class 6, 4.2 mm for class 5 and 8.4 mm for class 4; melnik-2020's
 /// medium-quality track has 3.0 mm (its Table 3). The levels `low`,
 /// `medium` and `high` are classes 6, 5 and 4.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -313,7 +313,7 @@ impl Alignment {
 
     /// One full sine wave `amplitude · sin(2π (s − start) / wavelength)` of
     /// both rails from `start` [m], aligned track elsewhere, over `length`
-    /// [m], tabulated at a twentieth of the wavelength: seed 004's kinematic
+    /// [m], tabulated at a twentieth of the wavelength: lubricants-2022's kinematic
     /// excitation (a 1 m wave of 1–7 mm after 30 m).
     pub fn single_wave(start: f64, wavelength: f64, amplitude: f64, length: f64) -> Result<Self> {
         check_range("wave start [m]", start, 0.0, 1e5, "0 to 100 km")?;

@@ -373,12 +373,13 @@ impl Layout {
 mod tests {
     use super::*;
 
-    /// Seed 001, Table 2, scenario 1 (`datasets/tracks/seed001_scenario1.toml`).
-    const SEED001_SCENARIO1: &str = include_str!("../../datasets/tracks/seed001_scenario1.toml");
+    /// melnik-2020, Table 2, scenario 1 (`datasets/tracks/melnik-2020-scenario1.toml`).
+    const S_CURVE_SCENARIO1: &str =
+        include_str!("../../datasets/tracks/melnik-2020-scenario1.toml");
 
     #[test]
-    fn seed001_s_curve() {
-        let l = Layout::from_toml(SEED001_SCENARIO1, "s.toml").unwrap();
+    fn melnik_2020_s_curve() {
+        let l = Layout::from_toml(S_CURVE_SCENARIO1, "s.toml").unwrap();
         assert!((l.length() - 220.0).abs() < 1e-9);
         let p = l.at(60.0);
         assert!((p.curvature + 1.0 / 150.0).abs() < 1e-12);

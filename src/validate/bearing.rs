@@ -1,4 +1,4 @@
-//! Seed 004 §4.6 and §5.3 (Derbiszewski et al., Lubricants 2022): the
+//! lubricants-2022 §4.6 and §5.3 (Friction Issues over the Railway Wheels-Axis Assembly Motion, Lubricants 2022): the
 //! tapered-roller axlebox bearing of the loaded Y25 wagon (48 070 kg,
 //! wheelset 1 700 kg, wheels 0.92 m) on straight track (F_z = 0.5 Q,
 //! Y/Q 0.5) and in a curve (overloaded wheel 0.75 Q with Y/Q 0.5,
@@ -14,9 +14,9 @@ use crate::GRAVITY;
 use crate::error::Result;
 use crate::vehicle::bearing::{Bearing, BearingLoad};
 
-const SOURCE_FIG: &str = "seed 004, §5.3 / Fig. 10";
-const SOURCE_TABLE: &str = "seed 004, Table 3";
-/// Loaded wagon mass [kg] and wheelset mass [kg] (seed 004, §4.4).
+const SOURCE_FIG: &str = "Lubricants 2022 [lubricants-2022], §5.3 / Fig. 10";
+const SOURCE_TABLE: &str = "Lubricants 2022 [lubricants-2022], Table 3";
+/// Loaded wagon mass [kg] and wheelset mass [kg] (lubricants-2022, §4.4).
 const WAGON_MASS: f64 = 48_070.0;
 const WHEELSET_MASS: f64 = 1_700.0;
 /// Wheel radius [m].
@@ -48,7 +48,7 @@ fn minimum(bearing: &Bearing, load: &BearingLoad) -> Result<(f64, f64)> {
     Ok(best)
 }
 
-pub(super) fn seed004(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn lubricants_2022(_: &Context) -> Result<Vec<Row>> {
     let weight = WAGON_MASS * GRAVITY;
     let axle = 0.25 * weight;
     let static_axlebox = 0.5 * (axle - WHEELSET_MASS * GRAVITY);
@@ -88,7 +88,7 @@ pub(super) fn seed004(_: &Context) -> Result<Vec<Row>> {
         let (m_min, at) = minimum(&bearing, &load)?;
         minima.push(m_min);
         rows.push(Row {
-            case: "seed004-bearing",
+            case: "lubricants-2022-bearing",
             source: SOURCE_FIG,
             quantity: format!("speed of least bearing torque, {}", l.name),
             unit: "km/h",
@@ -100,7 +100,7 @@ pub(super) fn seed004(_: &Context) -> Result<Vec<Row>> {
             ),
         });
         rows.push(Row {
-            case: "seed004-bearing",
+            case: "lubricants-2022-bearing",
             source: SOURCE_TABLE,
             quantity: format!("indicator I = M_min/(0.5 d_m √(F_z²+F_y²)), {}", l.name),
             unit: "-",
@@ -114,7 +114,7 @@ pub(super) fn seed004(_: &Context) -> Result<Vec<Row>> {
     }
     for (k, published) in [(1, 1.5), (2, 0.5)] {
         rows.push(Row {
-            case: "seed004-bearing",
+            case: "lubricants-2022-bearing",
             source: SOURCE_FIG,
             quantity: format!("least torque, {} over straight", loadings[k].name),
             unit: "-",

@@ -1,4 +1,4 @@
-//! Curving passes against the seed papers' published results. The vehicles
+//! Curving passes against the source papers' published results. The vehicles
 //! are the built-in files; where a file assumes a value the paper does not
 //! give, it says so. S1002 wheels on UIC60 rails at 1:40, standard gauge.
 
@@ -42,10 +42,10 @@ fn pass(vehicle: &str, layout: &Layout, speed_kmh: f64, friction: Friction) -> R
     )
 }
 
-/// Seed 004, Table 2: the Y25 wagons at R 150 m (150 mm cant, 50 m
+/// lubricants-2022, Table 2: the Y25 wagons at R 150 m (150 mm cant, 50 m
 /// transitions), 15 m/s, μ 0.4: the outer leading wheel's wear number
 /// Tx γx + Ty γy (no spin) over the arc.
-pub(super) fn seed004_wear(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn lubricants_2022_wear(_: &Context) -> Result<Vec<Row>> {
     let layout = Layout::curve(150.0, 0.15, 100.0, 50.0, 50.0, Direction::Right)?;
     let mu = Friction::constant(0.4)?;
     let wn = |v: &str| -> Result<f64> {
@@ -63,8 +63,8 @@ pub(super) fn seed004_wear(_: &Context) -> Result<Vec<Row>> {
         wn("y25-no-swing-bolster-empty")?,
     );
     let row = |quantity: &str, published, ours, band| Row {
-        case: "seed004-wear",
-        source: "seed 004, Table 2",
+        case: "lubricants-2022-wear",
+        source: "Lubricants 2022 [lubricants-2022], Table 2",
         quantity: quantity.into(),
         unit: "J/m",
         published,
@@ -118,10 +118,10 @@ pub(super) fn seed004_wear(_: &Context) -> Result<Vec<Row>> {
     ])
 }
 
-/// Seed 000: a friction modifier on the flange / gauge face, μ 0.25 → 0.05,
+/// friction-modifiers-mining: a friction modifier on the flange / gauge face, μ 0.25 → 0.05,
 /// cuts the flange wheel's wear number in a small-radius curve 3.5–4.5×
 /// (band 2.5–6×): the loaded Y25 in R 150 m, 100 mm cant, 30 km/h.
-pub(super) fn seed000_friction_modifier(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn friction_modifiers_mining_wear_ratio(_: &Context) -> Result<Vec<Row>> {
     let layout = Layout::curve(150.0, 0.1, 100.0, 30.0, 20.0, Direction::Right)?;
     let wn = |f: Friction| -> Result<f64> {
         let s = pass("y25-swing-bolster-loaded", &layout, 30.0, f)?;
@@ -131,8 +131,8 @@ pub(super) fn seed000_friction_modifier(_: &Context) -> Result<Vec<Row>> {
     };
     let ratio = wn(Friction::constant(0.25)?)? / wn(Friction::new(0.25, 0.05)?)?;
     Ok(vec![Row {
-        case: "seed000-friction-modifier",
-        source: "seed 000, §3",
+        case: "friction-modifiers-mining-wear-ratio",
+        source: "Friction modifiers in mining [friction-modifiers-mining], §3",
         quantity: "outer leading wheel's wear number, dry over flange-modified (μ 0.25 / 0.05)"
             .into(),
         unit: "-",
@@ -143,19 +143,19 @@ pub(super) fn seed000_friction_modifier(_: &Context) -> Result<Vec<Row>> {
     }])
 }
 
-/// Seed 000: continuously welded instead of jointed track (dips 8 mm over
+/// friction-modifiers-mining: continuously welded instead of jointed track (dips 8 mm over
 /// 3 m vertically, 4 mm over 6 m laterally, eq. 13) cuts the lateral loads
 /// in a small-radius curve by 15–56 %: the loaded Y25 in R 250 m, 80 mm
 /// cant, 60 km/h, the outer leading wheel's largest lateral force.
-pub(super) fn seed000_jointless(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn friction_modifiers_mining_jointless(_: &Context) -> Result<Vec<Row>> {
     let layout = Layout::curve(250.0, 0.08, 150.0, 30.0, 20.0, Direction::Right)?;
     let mut p = PassParameters::new(60.0 / 3.6, Friction::constant(0.4)?);
     let welded = run("y25-swing-bolster-loaded", &layout, &p)?.wheels[0].y_max_kn;
-    p.joints = Some(JointDips::seed000(0.008, 0.004)?);
+    p.joints = Some(JointDips::jointed_track(0.008, 0.004)?);
     let jointed = run("y25-swing-bolster-loaded", &layout, &p)?.wheels[0].y_max_kn;
     Ok(vec![Row {
-        case: "seed000-jointless",
-        source: "seed 000, §3",
+        case: "friction-modifiers-mining-jointless",
+        source: "Friction modifiers in mining [friction-modifiers-mining], §3",
         quantity: "cut of the outer leading wheel's largest lateral force, welded against jointed"
             .into(),
         unit: "%",
@@ -168,9 +168,9 @@ pub(super) fn seed000_jointless(_: &Context) -> Result<Vec<Row>> {
     }])
 }
 
-/// Seed 003: the smaller the radius, the more flange wear — R 50 m over
+/// flange-thickness-curves: the smaller the radius, the more flange wear — R 50 m over
 /// R 100 m over R 200 m (the loaded Y25 at 20 km/h, no cant).
-pub(super) fn seed003_radius(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn flange_thickness_curves_radius(_: &Context) -> Result<Vec<Row>> {
     let wear = |r: f64| -> Result<f64> {
         let layout = Layout::curve(r, 0.0, 60.0, 20.0, 20.0, Direction::Right)?;
         let s = pass(
@@ -183,8 +183,8 @@ pub(super) fn seed003_radius(_: &Context) -> Result<Vec<Row>> {
     };
     let (w50, w100, w200) = (wear(50.0)?, wear(100.0)?, wear(200.0)?);
     let row = |quantity: &str, ours: f64| Row {
-        case: "seed003-radius",
-        source: "seed 003, §4",
+        case: "flange-thickness-curves-radius",
+        source: "Flange thickness on curved track [flange-thickness-curves], §4",
         quantity: quantity.into(),
         unit: "-",
         published: Published::AtLeast(1.0),
@@ -198,11 +198,11 @@ pub(super) fn seed003_radius(_: &Context) -> Result<Vec<Row>> {
     ])
 }
 
-/// Seed 001 (self-lubricating flange coating, μ 0.4 tread / 0.1 flange,
+/// melnik-2020 (self-lubricating flange coating, μ 0.4 tread / 0.1 flange,
 /// eq. 11) on its S-curves (Table 2) with the laden two-axle wagon
 /// (Table 1): scenario 1, R 150 m at 30 km/h, the leading wheelset's flange
 /// wear and total wear numbers; scenario 2, R 1 200 m at 80 km/h, the total.
-pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn melnik_2020_coating(_: &Context) -> Result<Vec<Row>> {
     let run_file = |text: &str, file: &str, kmh: f64, friction: Friction| -> Result<PassSummary> {
         let layout = Layout::from_toml(text, file)?;
         pass("two-axle-wagon", &layout, kmh, friction)
@@ -211,21 +211,26 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
     let leading = |s: &PassSummary, f: fn(&WheelReport) -> f64| -> f64 {
         s.wheels.iter().filter(|w| w.wheelset == 1).map(f).sum()
     };
-    let s1 = include_str!("../../datasets/tracks/seed001_scenario1.toml");
-    let s2 = include_str!("../../datasets/tracks/seed001_scenario2.toml");
+    let s1 = include_str!("../../datasets/tracks/melnik-2020-scenario1.toml");
+    let s2 = include_str!("../../datasets/tracks/melnik-2020-scenario2.toml");
     let (a, b) = (
-        run_file(s1, "seed001_scenario1.toml", 30.0, dry)?,
-        run_file(s1, "seed001_scenario1.toml", 30.0, coated)?,
+        run_file(s1, "melnik-2020-scenario1.toml", 30.0, dry)?,
+        run_file(s1, "melnik-2020-scenario1.toml", 30.0, coated)?,
     );
     let flange = leading(&a, |w| w.flange_wear_number_j_per_m)
         / leading(&b, |w| w.flange_wear_number_j_per_m);
     let total = leading(&a, |w| w.wear_number_j_per_m) / leading(&b, |w| w.wear_number_j_per_m);
     // The paper's eq. 11 as written: μ2 on every contact of a wheelset shifted beyond ±6 mm.
     let (e, g) = (
-        run_file(s1, "seed001_scenario1.toml", 30.0, dry.switched_by_shift())?,
         run_file(
             s1,
-            "seed001_scenario1.toml",
+            "melnik-2020-scenario1.toml",
+            30.0,
+            dry.switched_by_shift(),
+        )?,
+        run_file(
+            s1,
+            "melnik-2020-scenario1.toml",
             30.0,
             coated.switched_by_shift(),
         )?,
@@ -235,13 +240,13 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
         leading(&e, |w| w.wear_number_j_per_m) / leading(&g, |w| w.wear_number_j_per_m);
     let wagon_eq11 = whole(&e) / whole(&g);
     let (c, d) = (
-        run_file(s2, "seed001_scenario2.toml", 80.0, dry)?,
-        run_file(s2, "seed001_scenario2.toml", 80.0, coated)?,
+        run_file(s2, "melnik-2020-scenario2.toml", 80.0, dry)?,
+        run_file(s2, "melnik-2020-scenario2.toml", 80.0, coated)?,
     );
     let total2 = leading(&c, |w| w.wear_number_j_per_m) / leading(&d, |w| w.wear_number_j_per_m);
     let row = |quantity: &str, published, ours, band, known_miss| Row {
-        case: "seed001-coating",
-        source: "seed 001, §4",
+        case: "melnik-2020-coating",
+        source: "Melnik et al. 2020 [melnik-2020], §4",
         quantity: quantity.into(),
         unit: "-",
         published,
@@ -262,21 +267,21 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
             Published::AtLeast(2.0),
             total,
             Band::AtLeast(2.0),
-            Some(SEED001_MISS),
+            Some(COATING_MISS),
         ),
         row(
             "scenario 1, leading wheelset's wear number, dry over coated, eq. 11's switch by shift",
             Published::AtLeast(2.0),
             total_eq11,
             Band::AtLeast(2.0),
-            Some(SEED001_MISS),
+            Some(COATING_MISS),
         ),
         row(
             "scenario 1, the wagon's wear number, dry over coated, eq. 11's switch by shift",
             Published::AtLeast(2.0),
             wagon_eq11,
             Band::AtLeast(2.0),
-            Some(SEED001_MISS),
+            Some(COATING_MISS),
         ),
         row(
             "scenario 2, leading wheelset's wear number, dry over coated",
@@ -288,4 +293,4 @@ pub(super) fn seed001_coating(_: &Context) -> Result<Vec<Row>> {
     ])
 }
 
-const SEED001_MISS: &str = "half the leading wheelset's dry wear number is its treads' saturated lateral creep at 27 mrad attack; the coating leaves the tread at μ 0.4 (switch by angle) or lowers it only while the shift passes 6 mm (eq. 11: tread 1.67×) (README, limits)";
+const COATING_MISS: &str = "half the leading wheelset's dry wear number is its treads' saturated lateral creep at 27 mrad attack; the coating leaves the tread at μ 0.4 (switch by angle) or lowers it only while the shift passes 6 mm (eq. 11: tread 1.67×) (README, limits)";

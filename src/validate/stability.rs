@@ -1,6 +1,6 @@
 //! Hunting stability against seeds 002 and 004: Klingel's wavelength of a
 //! rigid bogie from the linear model, and the Y25 wagons' linear critical
-//! speeds (seed 004, Table 1).
+//! speeds (lubricants-2022, Table 1).
 
 use super::{Band, Context, Published, Row};
 use crate::backend::{Backend, CpuBackend, PassBatch};
@@ -12,10 +12,10 @@ use crate::stability::nonlinear::{Hunting, HuntingParameters};
 use crate::stability::{EN15302_AMPLITUDE, LinearContact, LinearVehicle};
 use crate::vehicle::Vehicle;
 
-/// Seed 002's bogie (TEP70: r0 0.61 m, e 0.76 m, half wheelbase 2.34 m) as
+/// traction-forces-contact's bogie (TEP70: r0 0.61 m, e 0.76 m, half wheelbase 2.34 m) as
 /// a rigid frame: two wheelsets on axleboxes of 10 GN/m.
 const RIGID_BOGIE: &str = r#"name = "rigid bogie"
-description = "two wheelsets in a rigid frame (seed 002's TEP70 geometry)"
+description = "two wheelsets in a rigid frame (traction-forces-contact's TEP70 geometry)"
 [wheels]
 profile = "s1002"
 radius_m = 0.61
@@ -34,11 +34,11 @@ ky_n_per_m = 1e10
 semi_spacing_m = 1.0
 "#;
 
-/// Seed 002, eq. 19: the rigid bogie's kinematic wavelength at conicity
+/// traction-forces-contact, eq. 19: the rigid bogie's kinematic wavelength at conicity
 /// 0.025, 0.05 and 0.1 (87.6, 61.9, 43.8 m), from the slowest mode of the
 /// linear model at 1 m/s (creep forces dwarf inertia; equal f11 and f22,
 /// no gravitational or spin terms, as Klingel assumes).
-pub(super) fn seed002_klingel(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn traction_forces_contact_klingel(_: &Context) -> Result<Vec<Row>> {
     let bogie = Vehicle::from_toml(RIGID_BOGIE, "<rigid bogie>")?;
     let mut rows = Vec::new();
     for (conicity, published) in [(0.025, 87.6), (0.05, 61.9), (0.1, 43.8)] {
@@ -60,8 +60,8 @@ pub(super) fn seed002_klingel(_: &Context) -> Result<Vec<Row>> {
             .map(|m| m.wavelength)
             .fold(0.0, f64::max);
         rows.push(Row {
-            case: "seed002-klingel",
-            source: "seed 002, eq. 19",
+            case: "traction-forces-contact-klingel",
+            source: "Traction forces in wheel/rail contact [traction-forces-contact], eq. 19",
             quantity: format!("kinematic wavelength of a rigid bogie, conicity {conicity}"),
             unit: "m",
             published: Published::Value(published),
@@ -86,10 +86,10 @@ fn on_new_wheels(name: &str) -> Result<(Vehicle, PassContact)> {
     Ok((v, contact))
 }
 
-/// Seed 004, Table 1, linear critical speeds [m/s] of the four Y25 wagons
+/// lubricants-2022, Table 1, linear critical speeds [m/s] of the four Y25 wagons
 /// on new S1002 / UIC60 1:40, conicity and contact angles at EN 15302's
 /// 3 mm; band ±15 %.
-pub(super) fn seed004_linear(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn lubricants_2022_linear(_: &Context) -> Result<Vec<Row>> {
     let mut rows = Vec::new();
     for (name, published, known_miss) in [
         ("y25-no-swing-bolster-empty", 33.0, Some(NO_SWING_MISS)),
@@ -102,8 +102,8 @@ pub(super) fn seed004_linear(_: &Context) -> Result<Vec<Row>> {
             LinearContact::from_contact(&contact, v.static_wheel_load(), EN15302_AMPLITUDE)?;
         let vc = LinearVehicle::new(&v, linear)?.critical_speed(1.0, 100.0, 1.0)?;
         rows.push(Row {
-            case: "seed004-linear-critical-speed",
-            source: "seed 004, Table 1",
+            case: "lubricants-2022-linear-critical-speed",
+            source: "Lubricants 2022 [lubricants-2022], Table 1",
             quantity: format!("linear critical speed, {name}"),
             unit: "m/s",
             published: Published::Value(published),
@@ -115,10 +115,10 @@ pub(super) fn seed004_linear(_: &Context) -> Result<Vec<Row>> {
     Ok(rows)
 }
 
-/// Seed 004, Table 1, nonlinear critical speeds [m/s] by the paper's
+/// lubricants-2022, Table 1, nonlinear critical speeds [m/s] by the paper's
 /// procedure (50 m/s down in 1 m/s steps, kicks of 1–7 mm on a 1 m wave
 /// after 30 m), all runs of a wagon one batch on the CPU backend; band ±15 %.
-pub(super) fn seed004_nonlinear(_: &Context) -> Result<Vec<Row>> {
+pub(super) fn lubricants_2022_nonlinear(_: &Context) -> Result<Vec<Row>> {
     let hunting = Hunting::new(HuntingParameters::default())?;
     let mut rows = Vec::new();
     for (name, published, known_miss) in [
@@ -137,8 +137,8 @@ pub(super) fn seed004_nonlinear(_: &Context) -> Result<Vec<Row>> {
         let results = CpuBackend.integrate_pass(&PassBatch { passes })?;
         let vc = hunting.table(&results)?.critical_speed();
         rows.push(Row {
-            case: "seed004-nonlinear-critical-speed",
-            source: "seed 004, Table 1",
+            case: "lubricants-2022-nonlinear-critical-speed",
+            source: "Lubricants 2022 [lubricants-2022], Table 1",
             quantity: format!("nonlinear critical speed, {name}"),
             unit: "m/s",
             published: Published::Value(published),

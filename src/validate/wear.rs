@@ -1,4 +1,4 @@
-//! Wear rates against field ranges and seed 000's rail measurements (heavy:
+//! Wear rates against field ranges and friction-modifiers-mining's rail measurements (heavy:
 //! wear loops on the demo routes, minutes each). Track: UIC60 1:40, 1435 mm.
 
 use super::{Band, Context, Published, Row};
@@ -32,9 +32,9 @@ fn run(vehicle: &str, route: &str, max_km: f64, law: WearLaw) -> Result<Evolutio
 /// against the field range of goods wagons on mixed routes (50 000 to
 /// 500 000 km), and its flange loss in the first 10 000 km (0.1–1 mm); rail
 /// side wear by USFD (published for R8T on UIC60 900A) on the high rails of
-/// the mainline's curves of R 270–460 m against seed 000's 0.189–0.308
+/// the mainline's curves of R 270–460 m against friction-modifiers-mining's 0.189–0.308
 /// mm/MGT on R 268–460 m (band 0.05–1), and in the sharpest curve of
-/// `mining` under the Y25 against seed 000's 4–10 mm/MGT in mining curves (band 1–15).
+/// `mining` under the Y25 against friction-modifiers-mining's 4–10 mm/MGT in mining curves (band 1–15).
 pub(super) fn field_bands(_: &Context) -> Result<Vec<Row>> {
     let mut rows = Vec::new();
     let row = |source, quantity: &str, unit, published, ours, band| Row {
@@ -87,7 +87,7 @@ pub(super) fn field_bands(_: &Context) -> Result<Vec<Row>> {
         ("most", side.iter().copied().fold(0.0, f64::max)),
     ] {
         rows.push(row(
-            "seed 000, §3 (R 268–460 m)",
+            "Friction modifiers in mining [friction-modifiers-mining], §3 (R 268–460 m)",
             &format!("high-rail side wear, mainline curves R ≤ 460 m, the {name} worn (USFD)"),
             "mm/MGT",
             Published::Range(0.189, 0.308),
@@ -102,7 +102,7 @@ pub(super) fn field_bands(_: &Context) -> Result<Vec<Row>> {
         .filter_map(|r| r.high_rail.map(|h| r.side_wear_per_mgt[h as usize]))
         .fold(0.0, f64::max);
     rows.push(row(
-        "seed 000, §3 (mining curves R 80–400 m)",
+        "Friction modifiers in mining [friction-modifiers-mining], §3 (mining curves R 80–400 m)",
         "high-rail side wear, sharpest mining curve, Y25 (USFD)",
         "mm/MGT",
         Published::Range(4.0, 10.0),

@@ -1,5 +1,5 @@
 //! Resistive torque of an axlebox's tapered-roller bearing unit, by the
-//! model of seed 004 (Derbiszewski et al., Lubricants 2022, §4.6, after
+//! model of lubricants-2022 (Friction Issues over the Railway Wheels-Axis Assembly Motion, Lubricants 2022, §4.6, after
 //! SKF's friction model as given there, Eqs. 10–28):
 //! `M = M_rr + M_sl + M_seal + M_drag`, the rolling torque
 //! `M_rr = Φ_ish Φ_rs G_rr (ν n)^0.6` (inlet shear heating and
@@ -17,7 +17,7 @@
 use crate::error::{Result, check_range};
 use serde::Deserialize;
 
-/// Replenishment/starvation constant for grease lubrication (seed 004, Eq. 21).
+/// Replenishment/starvation constant for grease lubrication (lubricants-2022, Eq. 21).
 const K_RS: f64 = 6e-8;
 /// Geometric constant of tapered roller bearings in the starvation factor (Eq. 21).
 const K_Z: f64 = 6.0;
@@ -48,20 +48,20 @@ const H_FACTOR: f64 = 0.1;
 /// An axlebox bearing unit: geometry and grease.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bearing {
-    /// Bore (shaft) diameter d = D_a [m]; seed 004: 130 mm.
+    /// Bore (shaft) diameter d = D_a [m]; lubricants-2022: 130 mm.
     pub bore: f64,
-    /// Outer diameter D [m]; seed 004: 230 mm.
+    /// Outer diameter D [m]; lubricants-2022: 230 mm.
     pub outer: f64,
-    /// Seal counterface diameter d_s [m]; seed 004: 152 mm.
+    /// Seal counterface diameter d_s [m]; lubricants-2022: 152 mm.
     pub seal_diameter: f64,
-    /// Distance between the unit's two load centres l [m]; seed 004: 150 mm.
+    /// Distance between the unit's two load centres l [m]; lubricants-2022: 150 mm.
     pub load_centre_distance: f64,
-    /// Kinematic viscosity of the grease's base oil ν [m²/s]; seed 004: 130 mm²/s (20 °C).
+    /// Kinematic viscosity of the grease's base oil ν [m²/s]; lubricants-2022: 130 mm²/s (20 °C).
     pub viscosity: f64,
 }
 
 impl Default for Bearing {
-    /// The tapered-roller unit of seed 004's Y25 wagon.
+    /// The tapered-roller unit of lubricants-2022's Y25 wagon.
     fn default() -> Self {
         Self {
             bore: 0.130,
@@ -111,7 +111,7 @@ impl BearingTorque {
     }
 }
 
-/// The optional `[bearing]` table of a vehicle file (seed 004's unit by default).
+/// The optional `[bearing]` table of a vehicle file (lubricants-2022's unit by default).
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct BearingSpec {

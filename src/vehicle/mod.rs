@@ -213,7 +213,7 @@ pub struct Vehicle {
     pub primary_kz: f64,
     /// The car body when empty, where the file gives it (`body.empty_mass_kg`).
     pub empty_body: Option<EmptyBody>,
-    /// The axlebox bearing unit (`[bearing]`; seed 004's tapered-roller unit by default).
+    /// The axlebox bearing unit (`[bearing]`; lubricants-2022's tapered-roller unit by default).
     pub bearing: Bearing,
 }
 
@@ -512,7 +512,7 @@ impl Vehicle {
     }
 
     /// Static load of one axlebox [N]: a wheel's static load less half its wheelset's weight
-    /// (seed 004, Eq. 12, `G = (G00 − Gr)/2`).
+    /// (lubricants-2022, Eq. 12, `G = (G00 − Gr)/2`).
     pub fn static_axlebox_load(&self) -> f64 {
         let ws = self.wheelsets.first().map_or(0.0, |&i| self.bodies[i].mass);
         self.static_wheel_load() - 0.5 * ws * crate::GRAVITY
@@ -523,10 +523,10 @@ impl Vehicle {
 mod tests {
     use super::*;
 
-    /// The built-ins load; the two-axle wagon carries seed 001's Table 1:
+    /// The built-ins load; the two-axle wagon carries melnik-2020's Table 1:
     /// 40 770 kg body, two 1 925 kg wheelsets 5.2 m apart, so a 22.3 t axle load.
     #[test]
-    fn two_axle_wagon_from_seed001() {
+    fn two_axle_wagon_from_melnik_2020() {
         let v = Vehicle::built_in("two-axle-wagon").unwrap();
         assert_eq!(v.wheelsets.len(), 2);
         assert!(

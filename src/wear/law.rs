@@ -73,7 +73,7 @@ pub enum WearLaw {
     /// (K = max(55, 61.9·Tγ/A − 4778.7), i.e. from Tγ/A = 78.1), so the
     /// function is continuous and never falls with more dissipation.
     Usfd,
-    /// The British Rail Research function as seed 003 Table 1 gives it
+    /// The British Rail Research function as flange-thickness-curves Table 1 gives it
     /// (after Pearce & Sherratt, Wear 1991), on the patch's T-gamma Tγ [N]:
     /// mild Tγ < 100: 0.25·Tγ; severe 100 ≤ Tγ < 200: 25; catastrophic
     /// Tγ ≥ 200: 1.19·Tγ − 154. We read the values as Pearce & Sherratt's
@@ -232,7 +232,7 @@ mod tests {
         }
     }
 
-    /// BRR at Table 1 of seed 003, continuous at Tγ = 100 N.
+    /// BRR at Table 1 of flange-thickness-curves, continuous at Tγ = 100 N.
     #[test]
     fn brr_regimes() {
         let w = |t: f64| WearLaw::Brr.patch_mass_rate(t) * 1e9;

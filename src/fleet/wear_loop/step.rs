@@ -7,10 +7,11 @@
 
 use super::WearLoop;
 use super::trajectory::Trajectory;
-use crate::backend::{Backend, PassBatch, solve_wear_samples};
+use crate::backend::{
+    Backend, PassBatch, PassWearGrids, WearBatch, WearSurfaces, solve_wear_samples,
+};
 use crate::contact::fastsim::FastsimParameters;
 use crate::error::{Error, Result};
-use crate::kernels::distribute_wear::{PassWearGrids, WearBatch, WearSurfaces};
 use crate::pass::{PassContact, PassResult, PassSetup, WearSample};
 use crate::profile::Profile;
 use crate::wear::distribute::{GRID_STEP, Heights, LateralGrid, ProfileWear, worn};
