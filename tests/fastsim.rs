@@ -166,7 +166,7 @@ fn agrees_with_shen_hedrick_elkins() {
 /// (as published) and 33 % on the power. Mz stays 16 % short (target
 /// 6 %, missed): FASTSIM's moment from lateral creepage is 22 % below
 /// Kalker's C23 term even in the linear limit, whatever the flexibilities
-/// (the README's limits).
+/// (docs/models/limits.md).
 #[test]
 fn published_spin_case() {
     let inp = published_spin_case_input();

@@ -669,17 +669,42 @@ fn bad_inputs_are_refused() {
     assert!(!dir.join("out-pq").exists());
 }
 
-/// The README's schema tables are `railwear schema`'s: every column row of every file.
+/// `docs/guide/schema.md` is what `railwear schema` prints (`railwear
+/// schema > docs/guide/schema.md` writes it), and names every column of
+/// every table.
 #[test]
-fn readme_has_the_schema() {
+fn schema_page_is_railwear_schema() {
+    let page =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/guide/schema.md"))
+            .unwrap();
+    assert!(
+        page == railwear::export::schema_page(),
+        "docs/guide/schema.md is out of date: run `railwear schema > docs/guide/schema.md`"
+    );
+    use railwear::export::forecast::{ALL, RAIL_SHARES};
+    for schema in ALL.iter().copied().chain([&RAIL_SHARES]) {
+        for c in schema.columns {
+            assert!(page.contains(&format!("| `{}` |", c.name)), "{}", c.name);
+        }
+    }
+}
+
+/// The README's "own fleet in ten lines" is a fleet the engine takes: its
+/// fleet file (ten lines) and wheelset list load, every row checked.
+#[test]
+fn readme_example_fleet_loads() {
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    use railwear::export::forecast::{ALL, RAIL_SHARES};
-    let schema = railwear::export::schema_markdown(&ALL)
-        + &railwear::export::schema_markdown(&[&RAIL_SHARES]);
-    for line in schema.lines().filter(|l| l.starts_with("| `")) {
-        assert!(readme.contains(line), "README lacks: {line}");
-    }
+    let block = |lang: &str| {
+        let tour = &readme[readme.find("Your own fleet").expect("the example")..];
+        let start = tour.find(&format!("```{lang}\n")).expect("its block") + lang.len() + 4;
+        tour[start..start + tour[start..].find("```").unwrap()].to_string()
+    };
+    let (fleet_file, list) = (block("toml"), block("csv"));
+    assert!(fleet_file.lines().count() <= 10, "{fleet_file}");
+    let files = [("wheelsets.csv".to_string(), list.into_bytes())].into();
+    let fleet = Fleet::from_memory(&fleet_file, "my-fleet.toml", files).unwrap();
+    assert_eq!((fleet.wheelsets.len(), fleet.routes.len()), (3, 2));
 }
 
 /// The forecast with the critical-speed criterion (`critical_speed_factor`

@@ -307,8 +307,8 @@ fn time_step_is_converged() {
 /// joints, creep laws): every wheel's wear number and flange wear number
 /// within 1 % of the largest wheel's value at the automatic step; the
 /// largest Y/Q and lateral displacement only at half of it (in hard flange
-/// contact the automatic step moves them by up to 5 % and 8 %: the
-/// README's limits), and with FASTSIM as the creep law, whose peaks pass
+/// contact the automatic step moves them by up to 5 % and 8 %: see
+/// docs/models/limits.md), and with FASTSIM as the creep law, whose peaks pass
 /// Nadal's limit, Y/Q only within 5 % there (measured 4.2 %; 14 % at the
 /// automatic step). Heavy (40 s): `cargo test --release --test pass --
 /// --ignored --nocapture automatic_step`, which prints the table.

@@ -179,7 +179,7 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
                 |schema| Ok(table_path(&args.output_dir, schema, args.format)),
             )?;
             if args.plots {
-                // The plots take the tables whole (see the README's Plots).
+                // The plots take the tables whole (docs/guide/plots.md).
                 let tables = railwear::export::forecast::tables(&fleet, &result)?;
                 written.extend(super::plot::standard(
                     &fleet,

@@ -64,10 +64,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Merge(args) => merge::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Schema => {
-            use railwear::export::{forecast, schema_markdown};
-            print!("{}", schema_markdown(&forecast::ALL));
-            println!("A shard (`forecast --shard k/n`) writes `rail_shares` instead of `rails`:\n");
-            print!("{}", schema_markdown(&[&forecast::RAIL_SHARES]));
+            print!("{}", railwear::export::schema_page());
             Ok(())
         }
         Command::Profile(cmd) => profile::run(cmd),
@@ -117,4 +114,160 @@ pub(crate) fn grouped(x: f64) -> String {
         out.push(c);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    //! Every `railwear …` command line the README and `docs/` show is one
+    //! the CLI takes, so that a renamed flag or command fails the suite.
+
+    use super::Cli;
+    use clap::Parser;
+    use std::path::{Path, PathBuf};
+
+    /// The Markdown files a user reads: the README and everything under `docs/`.
+    fn pages() -> Vec<PathBuf> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut out = vec![root.join("README.md")];
+        let mut dirs = vec![root.join("docs")];
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).expect("docs/ is readable") {
+                let path = entry.expect("a folder entry").path();
+                if path.is_dir() {
+                    dirs.push(path);
+                } else if path.extension().is_some_and(|e| e == "md") {
+                    out.push(path);
+                }
+            }
+        }
+        out.sort();
+        out
+    }
+
+    /// A shell line split into words (single and double quotes kept
+    /// together), up to a comment, a pipe, a redirection or a second command.
+    fn words(line: &str) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut word = String::new();
+        let mut quote: Option<char> = None;
+        let mut any = false;
+        for c in line.chars() {
+            match (quote, c) {
+                (Some(q), c) if c == q => quote = None,
+                (Some(_), c) => word.push(c),
+                (None, '\'' | '"') => {
+                    quote = Some(c);
+                    any = true;
+                }
+                (None, '#' | '|' | '>' | '<' | ';' | '&') => break,
+                (None, c) if c.is_whitespace() => {
+                    if any || !word.is_empty() {
+                        out.push(std::mem::take(&mut word));
+                        any = false;
+                    }
+                }
+                (None, c) => word.push(c),
+            }
+        }
+        if any || !word.is_empty() {
+            out.push(word);
+        }
+        out
+    }
+
+    /// The command lines of one page: lines of its code blocks that run
+    /// `railwear` (or `cargo run --release --`), continuations joined, and
+    /// its inline code that starts with `railwear `.
+    fn command_lines(text: &str) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut in_block = false;
+        let mut pending = String::new();
+        for line in text.lines() {
+            if line.trim_start().starts_with("```") {
+                in_block = !in_block;
+                continue;
+            }
+            if in_block {
+                pending.push_str(line.trim());
+                if pending.ends_with('\\') {
+                    pending.pop();
+                    pending.push(' ');
+                    continue;
+                }
+                let l = std::mem::take(&mut pending);
+                let l = l.strip_prefix("$ ").unwrap_or(&l);
+                if let Some(rest) = l.strip_prefix("cargo run --release --") {
+                    out.push(format!("railwear {rest}"));
+                } else if l.starts_with("railwear ") || l == "railwear" {
+                    out.push(l.to_string());
+                }
+            }
+        }
+        // Inline code, outside the blocks, may wrap across lines.
+        let mut prose = String::new();
+        let mut in_block = false;
+        for line in text.lines() {
+            if line.trim_start().starts_with("```") {
+                in_block = !in_block;
+            } else if !in_block {
+                prose.push_str(line);
+                prose.push('\n');
+            }
+        }
+        for (i, span) in prose.split('`').enumerate() {
+            let span = span.split_whitespace().collect::<Vec<_>>().join(" ");
+            if i % 2 == 1 && span.starts_with("railwear ") {
+                out.push(span);
+            }
+        }
+        out
+    }
+
+    /// Whether `words` (`railwear` and subcommands, no arguments) name a command.
+    fn names_a_command(words: &[String]) -> bool {
+        use clap::CommandFactory;
+        let mut cmd = Cli::command();
+        for w in &words[1..] {
+            match cmd.find_subcommand(w) {
+                Some(sub) => cmd = sub.clone(),
+                None => return false,
+            }
+        }
+        true
+    }
+
+    #[test]
+    fn every_documented_command_line_parses() {
+        let mut checked = 0;
+        let mut wrong = Vec::new();
+        for page in pages() {
+            let text = std::fs::read_to_string(&page).expect("a page");
+            for line in command_lines(&text) {
+                checked += 1;
+                let w = words(&line);
+                // A command named in prose (`railwear merge`): it must exist.
+                if w.iter().all(|w| !w.starts_with('-')) && !names_a_command(&w) {
+                    if let Err(e) = Cli::try_parse_from(&w) {
+                        wrong.push(format!("{}: `{line}`: {}", page.display(), e.kind()));
+                    }
+                    continue;
+                }
+                if w.iter().all(|w| !w.starts_with('-')) {
+                    continue;
+                }
+                if let Err(e) = Cli::try_parse_from(&w) {
+                    use clap::error::ErrorKind;
+                    if !matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                        wrong.push(format!("{}: `{line}`: {}", page.display(), e.kind()));
+                    }
+                }
+            }
+        }
+        println!("{checked} documented command lines parsed");
+        assert!(
+            checked > 50,
+            "only {checked} command lines found in the README and docs/"
+        );
+        assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    }
 }

@@ -1,10 +1,11 @@
 //! `railwear validate`: every validation case, one row per quantity, as a
-//! Markdown table on standard output and as Parquet (or CSV).
+//! Markdown page on standard output (`docs/validation.md` is its output)
+//! and as Parquet (or CSV).
 
 use anyhow::Context;
 use clap::Args;
 use railwear::export::{Format, RunMetadata, write_table};
-use railwear::validate::{CASES, Row, case, markdown, table};
+use railwear::validate::{CASES, Row, case, page, table};
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
@@ -71,7 +72,7 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
         eprintln!("validate: {}", c.name);
         rows.extend((c.run)(&ctx).with_context(|| format!("case {}", c.name))?);
     }
-    print!("{}", markdown(&rows));
+    print!("{}", page(&rows));
     let misses = rows.iter().filter(|r| !r.pass()).count();
     eprintln!(
         "validate: {} rows, {} pass, {misses} miss",

@@ -22,7 +22,7 @@
 //! creep-damping rate 2f22/(mV), inside RK4's stability limit (2.8/λ),
 //! and at most 2 ms (halving it changes wear numbers by less than 1 %, and
 //! Y/Q on the standard wagon, a test; the largest Y/Q in hard flange
-//! contact can move by 5–17 %, see the README's limits); every step is
+//! contact can move by 5–17 %, see docs/models/limits.md); every step is
 //! deterministic.
 
 pub mod contact;

@@ -293,4 +293,4 @@ pub(super) fn melnik_2020_coating(_: &Context) -> Result<Vec<Row>> {
     ])
 }
 
-const COATING_MISS: &str = "half the leading wheelset's dry wear number is its treads' saturated lateral creep at 27 mrad attack; the coating leaves the tread at μ 0.4 (switch by angle) or lowers it only while the shift passes 6 mm (eq. 11: tread 1.67×) (README, limits)";
+const COATING_MISS: &str = "half the leading wheelset's dry wear number is its treads' saturated lateral creep at 27 mrad attack; the coating leaves the tread at μ 0.4 (switch by angle) or lowers it only while the shift passes 6 mm (eq. 11: tread 1.67×); see docs/models/limits.md";
