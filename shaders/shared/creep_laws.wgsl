@@ -1,7 +1,7 @@
 // The saturated creep laws of `contact::creep` (see their docs for the
 // sources) in f32, on one Patch: shared by the creep-force and the
-// pass-integration kernels (with shared/patch.wgsl and
-// shared/creep_records.wgsl before it; PI from the generated prelude).
+// pass-integration kernels (the records Patch and CreepOutput and PI from the
+// generated prelude, railwear::kernels::prelude).
 
 // Kalker's linear theory: (Fx, Fy, Mz).
 fn linear_forces(p: Patch) -> vec3<f32> {

@@ -236,6 +236,27 @@ mod tests {
         true
     }
 
+    /// Every relative link of the README and `docs/` names a file that exists.
+    #[test]
+    fn every_relative_link_exists() {
+        let mut wrong = Vec::new();
+        for page in pages() {
+            let text = std::fs::read_to_string(&page).expect("a page");
+            for part in text.split("](").skip(1) {
+                let target = part.split(')').next().unwrap_or_default();
+                let file = target.split('#').next().unwrap_or_default();
+                if file.is_empty() || file.contains("://") {
+                    continue;
+                }
+                let dir = page.parent().expect("a page's folder");
+                if !dir.join(file).exists() {
+                    wrong.push(format!("{}: {target}", page.display()));
+                }
+            }
+        }
+        assert!(wrong.is_empty(), "links to nothing:\n{}", wrong.join("\n"));
+    }
+
     #[test]
     fn every_documented_command_line_parses() {
         let mut checked = 0;
