@@ -54,12 +54,20 @@ fn check(name: &str) {
         .filter(|(case, _)| case == name)
         .map(|(_, l)| l.as_str())
         .collect();
-    assert_eq!(
-        committed,
-        ours,
+    let stale = format!(
         "docs/validation.md is out of date for `{name}`: run `{}`",
         railwear::validate::PAGE_COMMAND
     );
+    if ctx.reference_dir.is_some() {
+        assert_eq!(committed, ours, "{stale}");
+    } else {
+        // Without the reference data a case gives fewer rows (the page was
+        // written with it): ours must still stand in the page, in order.
+        let mut rest = committed.iter();
+        for row in &ours {
+            assert!(rest.any(|c| c == row), "{stale}: `{row}`");
+        }
+    }
 }
 
 macro_rules! cases {
