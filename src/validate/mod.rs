@@ -299,7 +299,7 @@ pub fn page(rows: &[Row]) -> String {
 }
 
 /// The counts of a set of rows: `N rows: P pass, M miss`.
-pub fn summary(rows: &[Row]) -> String {
+fn summary(rows: &[Row]) -> String {
     let misses = rows.iter().filter(|r| !r.pass()).count();
     format!(
         "**{} rows: {} pass, {misses} miss.**",
