@@ -775,7 +775,7 @@ route = "metro"
 /// committed value of this version. A change of the physics or of the
 /// exports changes it (update it with the value the failure prints, and
 /// say why in the commit).
-const FORECAST_SHA256: &str = "7cf4cd80be0d82e1c316b475cfecf0abc08581ef219a86153eb8a53ba96d8107";
+const FORECAST_SHA256: &str = "393ac7d6e2369b24439343f7cf6ab0c517472f5fb3ba588568c44da784d97819";
 
 /// Determinism as a contract: the test fleet's forecast on the CPU gives
 /// byte-identical exports on 1, 2 and 8 threads, and their hash is the

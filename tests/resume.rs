@@ -3,7 +3,8 @@
 //! step, then resumed with `--resume`, writes the tables of an
 //! uninterrupted run, value for value; while it runs, every checkpoint
 //! file under a final name decodes whole; a run of other parameters, or a
-//! fresh run into a used folder, is refused.
+//! fresh run into a used folder, is refused. Every run has two members
+//! per trajectory (`--members 2`), so the members' checkpoints are tested too.
 
 use railwear::export::forecast::ALL;
 use railwear::fleet::checkpoint::verify;
@@ -27,7 +28,7 @@ fn scratch(name: &str) -> PathBuf {
 
 fn forecast(fleet: &Path, out: &Path, extra: &[&str]) -> Command {
     let mut c = Command::new(BIN);
-    c.args(["forecast", "--backend", "cpu", "--fleet"])
+    c.args(["forecast", "--backend", "cpu", "--members", "2", "--fleet"])
         .arg(fleet)
         .arg("--output-dir")
         .arg(out)

@@ -10,6 +10,7 @@ use railwear::export::{Format, RunMetadata, table_path};
 use railwear::fleet::checkpoint::Checkpoint;
 use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Progress, forecast};
 use railwear::fleet::inputs::Fleet;
+use railwear::fleet::wear_loop::{Members, Spread};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -40,6 +41,17 @@ pub struct ForecastArgs {
     /// (the default) solves every sample.
     #[arg(long, default_value_t = 0.0)]
     fastsim_reuse: f64,
+    /// Run N members of every trajectory in the same lockstep batches:
+    /// member 0 as without members, member i with the largest step scaled
+    /// by 1 + 0.001·i, the sign alternating (the loop's numerical spread);
+    /// the summary and the `evolution` and `wheelsets` exports give their
+    /// spread (min / median / max, P10 / P50 / P90 from 10 members).
+    #[arg(long, default_value_t = 1)]
+    members: usize,
+    /// Members 1… also run on their own realisation of every section's
+    /// random irregularities (the spread of a route known by its track class).
+    #[arg(long)]
+    member_seeds: bool,
     /// Reprofile, too, when a wheelset's linear critical speed falls below
     /// its route's line speed times this factor (e.g. 1.1); overrides the fleet's limits file [-].
     #[arg(long)]
@@ -149,6 +161,7 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
             dir,
             resume: args.resume,
         }),
+        members: Members::checked(args.members, args.member_seeds)?,
         ..ForecastParameters::default()
     };
     params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
@@ -267,6 +280,7 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
     out += &earliest(fleet, f);
     out += &by_criterion(f);
     out += &rails_due(fleet, f);
+    out += &member_spreads(f);
     for t in f.trajectories.iter().filter(|t| t.stopped.is_some()) {
         out += &format!(
             "trajectory {} {}; its wheelsets have no forecast beyond it\n",
@@ -362,6 +376,49 @@ fn by_criterion(f: &FleetForecast) -> String {
     }
     out.pop();
     out += "\n";
+    out
+}
+
+/// Each trajectory's members: their first limits' spread and criteria
+/// (nothing without members).
+fn member_spreads(f: &FleetForecast) -> String {
+    let Some(n) = f.trajectories.first().map(|t| t.members.len() + 1) else {
+        return String::new();
+    };
+    if n < 2 {
+        return String::new();
+    }
+    let names = Spread::of(&vec![None; n]).names();
+    let mut out = format!(
+        "
+first limit of each trajectory's {n} members ({} / {} / {} km; criteria):
+",
+        names[0], names[1], names[2]
+    );
+    for t in &f.trajectories {
+        let forecasts: Vec<_> = (0..n).map(|m| t.member(m).forecast).collect();
+        let km: Vec<Option<f64>> = forecasts
+            .iter()
+            .map(|f| f.as_ref().map(|f| f.distance / 1e3))
+            .collect();
+        let mut criteria: BTreeMap<&str, usize> = BTreeMap::new();
+        for f in &forecasts {
+            *criteria
+                .entry(f.as_ref().map_or("none", |f| f.description.as_str()))
+                .or_default() += 1;
+        }
+        let stat = |v: Option<f64>| v.map_or("beyond".to_string(), grouped);
+        let [a, b, c] = Spread::of(&km).values.map(stat);
+        out += &format!(
+            "  {:<34} {a} / {b} / {c}; {}\n",
+            t.id,
+            criteria
+                .iter()
+                .map(|(c, k)| format!("{c} ({k})"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     out
 }
 

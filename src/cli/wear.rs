@@ -8,7 +8,9 @@ use clap::{Args, ValueEnum};
 use railwear::backend::{BackendChoice, select};
 use railwear::fleet::limits::Limits;
 use railwear::fleet::route::Route;
-use railwear::fleet::wear_loop::{Evolution, LoopParameters, StepRecord, WearLoop};
+use railwear::fleet::wear_loop::{
+    Evolution, LoopParameters, Members, Spread, StepRecord, run_members, step_factor,
+};
 use railwear::profile::{Profile, import};
 use railwear::wear::law::WearLaw;
 use std::io::Write;
@@ -70,6 +72,16 @@ pub struct WearArgs {
     /// trajectories do; default: the mean over all wheelsets.
     #[arg(long)]
     axle_position: Option<usize>,
+    /// Run N members in one lockstep batch: member 0 as without members,
+    /// member i with the largest step scaled by 1 + 0.001·i, the sign
+    /// alternating (the loop's numerical spread); the summary gives their
+    /// first limits' min / median / max km (P10 / P50 / P90 from 10 members).
+    #[arg(long, default_value_t = 1)]
+    members: usize,
+    /// Members 1… also run on their own realisation of every section's
+    /// random irregularities (the spread of a route known by its track class).
+    #[arg(long)]
+    member_seeds: bool,
     /// Where the passes and their wear samples' FASTSIM run.
     #[arg(long, value_enum, default_value = "auto")]
     backend: BackendChoice,
@@ -135,8 +147,10 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     if args.verbose {
         println!("backend {}", backend.name());
     }
-    let wear_loop = WearLoop::new(&vehicle, &route, track, params)?;
-    let mut out = StepWriter::open(&args)?;
+    let members = Members::checked(args.members, args.member_seeds)?;
+    let loops = members.loops(&vehicle, &route, &track, &params)?;
+    let wear_loop = &loops[0];
+    let mut out = StepWriter::open(&args, members.count)?;
     println!(
         "{} ({} wheels) on route `{}` ({}): {} sections × {} load states per step, {} wear law",
         vehicle.name,
@@ -151,9 +165,82 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         "{:>4} {:>10} {:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
         "step", "km", "Mtkm", "Sd L", "Sd R", "Sh L", "Sh R", "qR L", "qR R", "D mm", "depth"
     );
-    let evolution = wear_loop.run(backend.as_ref(), |r, profiles| out.step(r, profiles))?;
-    print_outcome(&evolution);
+    let evolutions = run_members(&loops, backend.as_ref(), |m, r, profiles| {
+        out.step(m, r, profiles)
+    })?;
+    print_outcome(&evolutions[0]);
+    if members.count > 1 {
+        print_members(&members, &evolutions);
+    }
     Ok(())
+}
+
+/// The members' first limits, one line each, and their spread.
+fn print_members(members: &Members, evolutions: &[Evolution]) {
+    println!(
+        "{} members (largest step × 1 + 0.001·i, the sign alternating{}):",
+        members.count,
+        if members.seeds {
+            "; each its own irregularities"
+        } else {
+            ""
+        }
+    );
+    let mut criteria: Vec<(String, usize)> = Vec::new();
+    for (m, e) in evolutions.iter().enumerate() {
+        let outcome = match (&e.forecast, &e.stopped) {
+            (Some(f), _) => {
+                match criteria.iter_mut().find(|(c, _)| *c == f.description) {
+                    Some((_, n)) => *n += 1,
+                    None => criteria.push((f.description.clone(), 1)),
+                }
+                format!(
+                    "{} km ({}, {} wheel)",
+                    grouped(f.distance / 1e3),
+                    f.description,
+                    side_name(f.side)
+                )
+            }
+            (None, Some(why)) => format!("stopped: {why}"),
+            (None, None) => format!(
+                "no limit by {} km",
+                grouped(e.steps.last().map_or(0.0, |s| s.distance) / 1e3)
+            ),
+        };
+        println!(
+            "  member {m:>2} (step × {:.3}): {} steps, {outcome}",
+            step_factor(m),
+            e.steps.len() - 1
+        );
+    }
+    let km: Vec<Option<f64>> = evolutions
+        .iter()
+        .map(|e| e.forecast.as_ref().map(|f| f.distance / 1e3))
+        .collect();
+    let spread = Spread::of(&km);
+    let stat = |v: Option<f64>| v.map_or("beyond".to_string(), |v| format!("{} km", grouped(v)));
+    let [a, b, c] = spread.names();
+    if criteria.is_empty() {
+        criteria.push(("none reached".into(), members.count));
+    }
+    println!(
+        "first limit: {a} {}, {b} {}, {c} {}; criteria: {}",
+        stat(spread.values[0]),
+        stat(spread.values[1]),
+        stat(spread.values[2]),
+        criteria
+            .iter()
+            .map(|(c, n)| format!("{c} ({n})"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+}
+
+fn side_name(side: railwear::contact::Side) -> &'static str {
+    match side {
+        railwear::contact::Side::Left => "left",
+        railwear::contact::Side::Right => "right",
+    }
 }
 
 /// The loop's parameters from the options, and the wear law's name.
@@ -194,20 +281,26 @@ fn loop_parameters(args: &WearArgs) -> anyhow::Result<(LoopParameters, &'static 
     Ok((params, law_name))
 }
 
-/// Where each finished step goes: a line on standard output, a row of the
-/// evolution CSV (flushed: an interrupted run keeps its steps), the worn
-/// profiles.
+/// Where each finished step goes: member 0's as a line on standard
+/// output and its worn profiles, every member's as a row of the evolution
+/// CSV (flushed: an interrupted run keeps its steps; with members, a
+/// leading `member` column).
 struct StepWriter {
     csv: Option<(std::fs::File, PathBuf)>,
     profiles_out: Option<PathBuf>,
+    members: bool,
 }
 
 impl StepWriter {
-    fn open(args: &WearArgs) -> anyhow::Result<Self> {
+    fn open(args: &WearArgs, members: usize) -> anyhow::Result<Self> {
+        let members = members > 1;
         let csv = match &args.output {
             Some(p) => {
                 let mut f = std::fs::File::create(p)
                     .with_context(|| format!("creating {}", p.display()))?;
+                if members {
+                    f.write_all(b"member,")?;
+                }
                 f.write_all(CSV_HEADER.as_bytes())?;
                 Some((f, p.clone()))
             }
@@ -219,10 +312,27 @@ impl StepWriter {
         Ok(Self {
             csv,
             profiles_out: args.profiles_out.clone(),
+            members,
         })
     }
 
-    fn step(&mut self, r: &StepRecord, profiles: &[Profile; 2]) -> railwear::Result<()> {
+    fn step(&mut self, m: usize, r: &StepRecord, profiles: &[Profile; 2]) -> railwear::Result<()> {
+        if let Some((f, path)) = self.csv.as_mut() {
+            let member = if self.members {
+                format!("{m},")
+            } else {
+                String::new()
+            };
+            f.write_all((member + &csv_row(r)).as_bytes())
+                .and_then(|_| f.flush())
+                .map_err(|source| railwear::Error::Io {
+                    path: path.clone(),
+                    source,
+                })?;
+        }
+        if m > 0 {
+            return Ok(());
+        }
         let (l, rt) = (&r.wheels[0], &r.wheels[1]);
         println!(
             "{:>4} {:>10.0} {:>8.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>8.1} {:>6.2}",
@@ -238,14 +348,6 @@ impl StepWriter {
             l.diameter.min(rt.diameter) * 1e3,
             r.max_depth * 1e3
         );
-        if let Some((f, path)) = self.csv.as_mut() {
-            f.write_all(csv_row(r).as_bytes())
-                .and_then(|_| f.flush())
-                .map_err(|source| railwear::Error::Io {
-                    path: path.clone(),
-                    source,
-                })?;
-        }
         if let Some(dir) = &self.profiles_out {
             for (side, p) in ["left", "right"].iter().zip(profiles) {
                 import::write_csv(p, &dir.join(format!("step_{:04}_{side}.csv", r.step)))?;
@@ -266,10 +368,7 @@ fn print_outcome(evolution: &Evolution) {
                 "reprofiling due at {} km (limit: {}, {} wheel), {:.1} million gross t·km, {:.1} years{}",
                 grouped(f.distance / 1e3),
                 f.description,
-                match f.side {
-                    railwear::contact::Side::Left => "left",
-                    railwear::contact::Side::Right => "right",
-                },
+                side_name(f.side),
                 f.gross_mtkm,
                 f.years,
                 f.date

@@ -5,9 +5,12 @@
 
 use super::{ColumnType, Format, RowSink, RunMetadata, Table, TableFile, TableSchema, Value, col};
 use crate::error::Result;
-use crate::fleet::forecast::{FleetForecast, RailShare, RouteRail, Start};
+use crate::fleet::forecast::{
+    FleetForecast, RailShare, RouteRail, Start, TrajectoryOutcome, WheelsetForecast, date_after,
+};
 use crate::fleet::inputs::Fleet;
 use crate::fleet::limits::Limit;
+use crate::fleet::wear_loop::Spread;
 use std::path::PathBuf;
 
 use ColumnType::{Date, Float, Int, Text};
@@ -119,6 +122,48 @@ pub static WHEELSETS: TableSchema = TableSchema {
             true,
             "why the forecast stops short, where it does (its trajectory stopped: a derailed pass, wheels out of contact)",
         ),
+        col(
+            "members",
+            Int,
+            false,
+            "members of its trajectories the next three pairs of columns are over (`--members`; 1: none, the three equal `next_reprofiling_in_km`)",
+        ),
+        col(
+            "next_in_km_low",
+            Float,
+            true,
+            "distance to the next event on the members' trajectories: the least, or P10 from 10 members; empty where that share of members reaches none",
+        ),
+        col(
+            "next_in_km_median",
+            Float,
+            true,
+            "the members' median (P50)",
+        ),
+        col(
+            "next_in_km_high",
+            Float,
+            true,
+            "the members' largest, or P90 from 10 members",
+        ),
+        col(
+            "next_date_low",
+            Date,
+            true,
+            "the date of `next_in_km_low` at the wheelset's annual distance",
+        ),
+        col(
+            "next_date_median",
+            Date,
+            true,
+            "the date of `next_in_km_median`",
+        ),
+        col(
+            "next_date_high",
+            Date,
+            true,
+            "the date of `next_in_km_high`",
+        ),
     ],
 };
 
@@ -195,9 +240,15 @@ pub static PLAN: TableSchema = TableSchema {
 /// One row per (trajectory, step).
 pub static EVOLUTION: TableSchema = TableSchema {
     name: "evolution",
-    doc: "(trajectory, wear step): the gauges as the wheels wear",
+    doc: "(trajectory, member, wear step): the gauges as the wheels wear",
     columns: &[
         col("trajectory_id", Text, false, "the trajectory"),
+        col(
+            "member",
+            Int,
+            false,
+            "0: the trajectory; 1…: its members (`--members`: the largest step × 1 + 0.001·member, the sign alternating; with `--member-seeds` their own irregularities)",
+        ),
         col("vehicle_type", Text, false, "its vehicle type"),
         col("route", Text, false, "its route"),
         col(
@@ -296,6 +347,18 @@ pub static EVOLUTION: TableSchema = TableSchema {
             Float,
             false,
             "radial cut that would restore the design profile (the larger wheel's)",
+        ),
+        col(
+            "first_limit_code",
+            Text,
+            true,
+            "the first limit this member crosses (`sd_min`, `sd_max`, `sh_max`, `qr_min`, `critical_speed`), the same on each of its rows; empty if none",
+        ),
+        col(
+            "first_limit_km",
+            Float,
+            true,
+            "where it crosses it, at the trajectory's own diameter (interpolated between steps)",
         ),
     ],
 };
@@ -575,7 +638,7 @@ fn wheelset_rows(
             &fleet.routes[ws.route].name,
         );
         let next = wf.next.as_ref();
-        wheelsets.push_row(vec![
+        let mut row: Vec<Value> = vec![
             ws.id.as_str().into(),
             ws.vehicle_id.as_str().into(),
             ty.as_str().into(),
@@ -602,7 +665,10 @@ fn wheelset_rows(
                 .clone()
                 .or_else(|| f.trajectories[wf.group_trajectory].stopped.clone())
                 .into(),
-        ])?;
+            wf.members_next.len().into(),
+        ];
+        row.extend(member_spread(fleet, wf));
+        wheelsets.push_row(row)?;
         for (i, e) in wf.events.iter().enumerate() {
             plan.push_row(vec![
                 ws.id.as_str().into(),
@@ -628,6 +694,21 @@ fn wheelset_rows(
     Ok(())
 }
 
+/// The members' next-event distances [km] and dates: low, median, high.
+fn member_spread(fleet: &Fleet, wf: &WheelsetForecast) -> Vec<Value> {
+    let km: Vec<Option<f64>> = wf
+        .members_next
+        .iter()
+        .map(|n| n.map(|(d, _)| d / 1e3))
+        .collect();
+    let spread = Spread::of(&km).values;
+    let annual = fleet.wheelsets[wf.wheelset].annual_distance;
+    let dates = spread.map(|v| v.and_then(|km| date_after(fleet.start_date, km * 1e3 / annual)));
+    let mut out: Vec<Value> = spread.into_iter().map(Value::from).collect();
+    out.extend(dates.into_iter().map(Value::from));
+    out
+}
+
 /// The rows of `evolution` and `profiles`.
 fn trajectory_rows(
     fleet: &Fleet,
@@ -636,37 +717,9 @@ fn trajectory_rows(
     profiles: &mut impl RowSink,
 ) -> Result<()> {
     for t in &f.trajectories {
-        let start = match &t.start {
-            Start::Design => "design".to_string(),
-            Start::Measured { file, .. } => file.clone(),
-        };
-        for r in &t.steps {
-            let mut row: Vec<Value> = vec![
-                t.id.as_str().into(),
-                fleet.vehicle_types[t.vehicle_type].name.as_str().into(),
-                fleet.routes[t.route].name.as_str().into(),
-                t.axle_position.into(),
-                start.as_str().into(),
-                t.stopped.clone().into(),
-                r.step.into(),
-                (r.distance / 1e3).into(),
-                r.gross_mtkm.into(),
-                r.passes.into(),
-            ];
-            for w in &r.wheels {
-                row.extend([
-                    (w.sd * 1e3).into(),
-                    (w.sh * 1e3).into(),
-                    (w.qr * 1e3).into(),
-                    (w.diameter * 1e3).into(),
-                    (w.hollow_depth * 1e3).into(),
-                    (w.flange_depth * 1e3).into(),
-                ]);
-            }
-            row.push(r.conicity.into());
-            row.push(r.critical_speed.map(|v| v * 3.6).into());
-            row.push((r.cut[0].max(r.cut[1]) * 1e3).into());
-            evolution.push_row(row)?;
+        for m in 0..=t.members.len() {
+            let member = if m == 0 { None } else { Some(t.member(m)) };
+            evolution_rows(fleet, member.as_ref().unwrap_or(t), m, evolution)?;
         }
         for (step, sides) in t.profiles.iter().enumerate() {
             for (side, points) in sides.iter().enumerate() {
@@ -681,6 +734,52 @@ fn trajectory_rows(
                 }
             }
         }
+    }
+    Ok(())
+}
+
+/// The `evolution` rows of trajectory `t`, member `m` of its trajectory.
+fn evolution_rows(
+    fleet: &Fleet,
+    t: &TrajectoryOutcome,
+    m: usize,
+    evolution: &mut impl RowSink,
+) -> Result<()> {
+    let start = match &t.start {
+        Start::Design => "design".to_string(),
+        Start::Measured { file, .. } => file.clone(),
+    };
+    let first = t.forecast.as_ref();
+    for r in &t.steps {
+        let mut row: Vec<Value> = vec![
+            t.id.as_str().into(),
+            m.into(),
+            fleet.vehicle_types[t.vehicle_type].name.as_str().into(),
+            fleet.routes[t.route].name.as_str().into(),
+            t.axle_position.into(),
+            start.as_str().into(),
+            t.stopped.clone().into(),
+            r.step.into(),
+            (r.distance / 1e3).into(),
+            r.gross_mtkm.into(),
+            r.passes.into(),
+        ];
+        for w in &r.wheels {
+            row.extend([
+                (w.sd * 1e3).into(),
+                (w.sh * 1e3).into(),
+                (w.qr * 1e3).into(),
+                (w.diameter * 1e3).into(),
+                (w.hollow_depth * 1e3).into(),
+                (w.flange_depth * 1e3).into(),
+            ]);
+        }
+        row.push(r.conicity.into());
+        row.push(r.critical_speed.map(|v| v * 3.6).into());
+        row.push((r.cut[0].max(r.cut[1]) * 1e3).into());
+        row.push(first.map(|f| limit_code(f.limit)).into());
+        row.push(first.map(|f| f.distance / 1e3).into());
+        evolution.push_row(row)?;
     }
     Ok(())
 }

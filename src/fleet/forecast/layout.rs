@@ -29,6 +29,19 @@ fn group_id(fleet: &Fleet, t: usize, r: usize, p: usize) -> String {
     )
 }
 
+/// The loop parameters of plan `p`: the run's, with the fleet's law,
+/// limits, the route's flange friction and the plan's axle position.
+fn plan_parameters(fleet: &Fleet, params: &ForecastParameters, p: &Plan) -> LoopParameters {
+    LoopParameters {
+        law: fleet.law,
+        limits: fleet.limits.clone(),
+        flange_mu: fleet.routes[p.route].scenario.flange_mu,
+        axle_position: Some(p.axle_position),
+        until_limit: true,
+        ..params.loop_params.clone()
+    }
+}
+
 /// The trajectories of a fleet and who rides on them.
 pub(super) struct Layout {
     /// The groups' trajectories first, then one per measured profile.
@@ -114,20 +127,41 @@ impl Layout {
         self.plans
             .iter()
             .map(|p| {
-                let lp = LoopParameters {
-                    law: fleet.law,
-                    limits: fleet.limits.clone(),
-                    flange_mu: fleet.routes[p.route].scenario.flange_mu,
-                    axle_position: Some(p.axle_position),
-                    until_limit: true,
-                    ..params.loop_params.clone()
-                };
                 WearLoop::new(
                     &fleet.vehicle_types[p.vehicle_type].vehicle,
                     &fleet.routes[p.route].route,
                     track.clone(),
-                    lp,
+                    plan_parameters(fleet, params, p),
                 )
+            })
+            .collect()
+    }
+
+    /// The loops of the members 1… of each trajectory of `run` (by index
+    /// into `plans`), in its order; none without members.
+    pub(super) fn member_loops(
+        &self,
+        fleet: &Fleet,
+        params: &ForecastParameters,
+        run: &[usize],
+    ) -> Result<Vec<Vec<WearLoop>>> {
+        let track = standard_track()?;
+        let members = params.members;
+        run.iter()
+            .map(|&k| {
+                let p = &self.plans[k];
+                let lp = plan_parameters(fleet, params, p);
+                let route = &fleet.routes[p.route].route;
+                (1..members.count)
+                    .map(|m| {
+                        WearLoop::new(
+                            &fleet.vehicle_types[p.vehicle_type].vehicle,
+                            &members.route(route, m),
+                            track.clone(),
+                            members.params(&lp, m),
+                        )
+                    })
+                    .collect()
             })
             .collect()
     }

@@ -1,11 +1,11 @@
-//! The lockstep run of a forecast: every trajectory of the run from its
-//! start (or a killed run's checkpoint), advanced together one wear step
-//! per backend batch ([`advance`]) until each is done, checkpointed after
-//! every step, its exported profile points kept; then each trajectory's
-//! outcome.
+//! The lockstep run of a forecast: every trajectory of the run and its
+//! members from their start (or a killed run's checkpoint), advanced
+//! together one wear step per backend batch ([`advance`]) until each is
+//! done, checkpointed after every step, the exported profile points of
+//! member 0 kept; then each trajectory's outcome.
 
 use super::layout::Layout;
-use super::{PROFILE_EXPORT_STEP, Progress, TrajectoryOutcome};
+use super::{MemberOutcome, PROFILE_EXPORT_STEP, Progress, TrajectoryOutcome};
 use crate::backend::Backend;
 use crate::error::Result;
 use crate::fleet::checkpoint::{Checkpoint, StateDir};
@@ -18,6 +18,8 @@ pub(super) struct Lockstep {
     pub(super) run: Vec<usize>,
     /// Each one's wear history so far.
     pub(super) trajectories: Vec<Trajectory>,
+    /// Each one's members 1… (none without members) and their loops.
+    members: Vec<Vec<(WearLoop, Trajectory)>>,
     /// Each one's exported profile points, one pair per step.
     profiles: Vec<Vec<ProfilePair>>,
     /// Each one's gauge margins at its start (the progress shown).
@@ -29,16 +31,30 @@ pub(super) struct Lockstep {
 }
 
 impl Lockstep {
-    /// The trajectories `run` of `layout`, each from its start.
+    /// The trajectories `run` of `layout`, each from its start, with
+    /// their members on `member_loops` (in the order of `run`).
     pub(super) fn start(
         fleet: &Fleet,
         layout: &Layout,
         loops: &[WearLoop],
+        member_loops: Vec<Vec<WearLoop>>,
         run: Vec<usize>,
     ) -> Result<Self> {
         let trajectories: Vec<Trajectory> = run
             .iter()
             .map(|&k| layout.trajectory(fleet, &loops[k], k))
+            .collect::<Result<_>>()?;
+        let members = member_loops
+            .into_iter()
+            .zip(&run)
+            .map(|(wls, &k)| {
+                wls.into_iter()
+                    .map(|wl| {
+                        let t = layout.trajectory(fleet, &wl, k)?;
+                        Ok((wl, t))
+                    })
+                    .collect::<Result<Vec<_>>>()
+            })
             .collect::<Result<_>>()?;
         let start_margins = trajectories
             .iter()
@@ -52,6 +68,7 @@ impl Lockstep {
         Ok(Self {
             run,
             trajectories,
+            members,
             profiles,
             start_margins,
             restored: (0, 0),
@@ -59,21 +76,34 @@ impl Lockstep {
         })
     }
 
+    /// Members per trajectory (1: none).
+    fn member_count(&self) -> usize {
+        self.members.first().map_or(1, |m| m.len() + 1)
+    }
+
     /// The checkpoint folder of `cp` for the run `description`, every
-    /// trajectory it holds carried on to its checkpointed state.
+    /// trajectory and member it holds carried on to its checkpointed state.
     pub(super) fn restore(
         &mut self,
         cp: &Checkpoint,
         description: &serde_json::Value,
         layout: &Layout,
     ) -> Result<StateDir> {
-        let mut dir = StateDir::open(cp, description, layout.plans.len())?;
+        let slots = layout.plans.len() * self.member_count();
+        let mut dir = StateDir::open(cp, description, slots)?;
         for (i, &k) in self.run.iter().enumerate() {
             if let Some((saved, points)) = dir.load(k, &layout.plans[k].id)? {
                 self.restored.0 += 1;
                 self.restored.1 += saved.steps.len() - 1;
                 self.trajectories[i].restore(saved)?;
                 self.profiles[i] = points;
+            }
+            for (j, (_, t)) in self.members[i].iter_mut().enumerate() {
+                let (slot, id) = member_slot(layout, k, j + 1);
+                if let Some((saved, _)) = dir.load(slot, &id)? {
+                    self.restored.1 += saved.steps.len() - 1;
+                    t.restore(saved)?;
+                }
             }
         }
         Ok(dir)
@@ -82,12 +112,22 @@ impl Lockstep {
     /// The passes of the next lockstep batch: every running trajectory's
     /// sections × load states.
     fn batch_passes(&self, loops: &[WearLoop]) -> usize {
-        self.trajectories
+        let passes = |wl: &WearLoop| wl.route().sections.len() * wl.route().loads.len();
+        let own: usize = self
+            .trajectories
             .iter()
             .zip(&self.run)
             .filter(|(t, _)| !t.done)
-            .map(|(_, &k)| loops[k].route().sections.len() * loops[k].route().loads.len())
-            .sum()
+            .map(|(_, &k)| passes(&loops[k]))
+            .sum();
+        let members: usize = self
+            .members
+            .iter()
+            .flatten()
+            .filter(|(_, t)| !t.done)
+            .map(|(wl, _)| passes(wl))
+            .sum();
+        own + members
     }
 
     /// Advances every trajectory, one lockstep step per batch, until all
@@ -112,8 +152,8 @@ impl Lockstep {
         }
     }
 
-    /// One lockstep step: every running trajectory advanced in one batch,
-    /// the new profile points kept, the advanced ones checkpointed.
+    /// One lockstep step: every running trajectory and member advanced in
+    /// one batch, member 0's new profile points kept, the advanced ones checkpointed.
     fn step(
         &mut self,
         loops: &[WearLoop],
@@ -121,16 +161,18 @@ impl Lockstep {
         backend: &dyn Backend,
         mut state: Option<&mut StateDir>,
     ) -> Result<()> {
+        let (n, per) = (self.run.len(), self.member_count() - 1);
         let mut items: Vec<(&WearLoop, &mut Trajectory)> = self
             .run
             .iter()
             .map(|&k| &loops[k])
             .zip(self.trajectories.iter_mut())
             .collect();
+        items.extend(self.members.iter_mut().flatten().map(|(wl, t)| (&*wl, t)));
         let before: Vec<(usize, bool)> =
             items.iter().map(|(_, t)| (t.steps.len(), t.done)).collect();
         advance(&mut items, backend)?;
-        for (i, (_, t)) in items.iter().enumerate() {
+        for (i, (_, t)) in items.iter().enumerate().take(n) {
             if t.steps.len() > before[i].0 {
                 self.profiles[i].push(export_points(t));
             }
@@ -141,25 +183,43 @@ impl Lockstep {
                 dir.save(k, &layout.plans[k].id, &t.state(), &self.profiles[i])?;
             }
         }
+        if let Some(dir) = state {
+            for (j, (_, t)) in items.iter().enumerate().skip(n) {
+                if !before[j].1 {
+                    let (i, m) = ((j - n) / per, (j - n) % per + 1);
+                    let (slot, id) = member_slot(layout, self.run[i], m);
+                    dir.save(slot, &id, &t.state(), &[])?;
+                }
+            }
+        }
         self.steps += 1;
         Ok(())
     }
 
     /// How far the run is after a step whose batch held `batch_passes`.
     fn progress(&self, loops: &[WearLoop], batch_passes: usize) -> Progress {
-        let done: f64 = self
+        // Every member against its trajectory's start margins.
+        let all: Vec<(&Trajectory, &WearLoop, &[f64])> = self
             .trajectories
             .iter()
             .zip(&self.run)
             .zip(&self.start_margins)
-            .map(|((t, &k), m0)| progress_of(t, &loops[k], m0))
+            .zip(&self.members)
+            .flat_map(|(((t, &k), m0), members)| {
+                std::iter::once((t, &loops[k], m0.as_slice()))
+                    .chain(members.iter().map(move |(wl, t)| (t, wl, m0.as_slice())))
+            })
+            .collect();
+        let done = all
+            .iter()
+            .map(|(t, wl, m0)| progress_of(t, wl, m0))
             .sum::<f64>()
-            / self.trajectories.len() as f64;
+            / all.len() as f64;
         Progress {
             step: self.steps,
-            running: self.trajectories.iter().filter(|t| !t.done).count(),
-            trajectories: self.trajectories.len(),
-            passes: self.trajectories.iter().map(|t| t.passes).sum(),
+            running: all.iter().filter(|(t, _, _)| !t.done).count(),
+            trajectories: all.len(),
+            passes: all.iter().map(|(t, _, _)| t.passes).sum(),
             batch_passes,
             done,
         }
@@ -171,15 +231,20 @@ impl Lockstep {
             .iter()
             .zip(self.trajectories)
             .zip(self.profiles)
-            .map(|((&k, t), profiles)| {
+            .zip(self.members)
+            .map(|(((&k, t), profiles), members)| {
                 let plan = &layout.plans[k];
                 TrajectoryOutcome {
-                    stopped: t.failure.as_ref().map(|e| {
-                        format!(
-                            "stopped at {:.0} km: {e}",
-                            t.steps.last().map_or(0.0, |s| s.distance) / 1e3
-                        )
-                    }),
+                    stopped: stopped(&t),
+                    members: members
+                        .into_iter()
+                        .map(|(_, t)| MemberOutcome {
+                            stopped: stopped(&t),
+                            steps: t.steps,
+                            forecast: t.forecast,
+                            passes: t.passes,
+                        })
+                        .collect(),
                     id: plan.id.clone(),
                     vehicle_type: plan.vehicle_type,
                     route: plan.route,
@@ -194,6 +259,24 @@ impl Lockstep {
             })
             .collect()
     }
+}
+
+/// What stopped `t` short of a limit, in words, if something did.
+fn stopped(t: &Trajectory) -> Option<String> {
+    t.failure.as_ref().map(|e| {
+        format!(
+            "stopped at {:.0} km: {e}",
+            t.steps.last().map_or(0.0, |s| s.distance) / 1e3
+        )
+    })
+}
+
+/// Member `m`'s checkpoint slot and id of trajectory `k` (member 0's are the trajectory's own).
+fn member_slot(layout: &Layout, k: usize, m: usize) -> (usize, String) {
+    (
+        k + m * layout.plans.len(),
+        format!("{}#member{m}", layout.plans[k].id),
+    )
 }
 
 /// The profiles of a trajectory's current step, every [`PROFILE_EXPORT_STEP`].

@@ -52,7 +52,7 @@ use super::checkpoint::Checkpoint;
 use super::inputs::Fleet;
 use super::limits::Limit;
 use super::shard::Shard;
-use super::wear_loop::{Forecast, LoopParameters, ProfilePair, RailWear, StepRecord};
+use super::wear_loop::{Forecast, LoopParameters, Members, ProfilePair, RailWear, StepRecord};
 use crate::backend::Backend;
 use crate::contact::geometry::Track;
 use crate::error::Result;
@@ -79,6 +79,9 @@ pub struct ForecastParameters {
     /// Checkpoint every trajectory after each wear step ([`super::checkpoint`]),
     /// and continue a killed run's checkpoints.
     pub checkpoint: Option<Checkpoint>,
+    /// Members of every trajectory, run in the same lockstep batches
+    /// (member 0 is the trajectory itself; the others give the spread).
+    pub members: Members,
 }
 
 /// Where a trajectory starts.
@@ -123,6 +126,23 @@ pub struct TrajectoryOutcome {
     /// (a derailed or diverged pass, wheels out of contact): its steps
     /// stand, and its wheelsets have no event beyond them.
     pub stopped: Option<String>,
+    /// Its members 1… ([`ForecastParameters::members`]; none without members).
+    pub members: Vec<MemberOutcome>,
+}
+
+/// One member of a trajectory (members 1…): the same trajectory with its
+/// largest step scaled, and with `--member-seeds` on another realisation
+/// of the sections' irregularities. Its profiles are not kept.
+#[derive(Debug, Clone)]
+pub struct MemberOutcome {
+    /// Every step, the start first.
+    pub steps: Vec<StepRecord>,
+    /// The first limit crossed (at the trajectory's own diameter).
+    pub forecast: Option<Forecast>,
+    /// Passes run.
+    pub passes: usize,
+    /// What stopped it before a limit or its distance, if something did.
+    pub stopped: Option<String>,
 }
 
 impl TrajectoryOutcome {
@@ -135,6 +155,31 @@ impl TrajectoryOutcome {
     /// The distance it ran [m].
     pub fn distance(&self) -> f64 {
         self.steps.last().map_or(0.0, |s| s.distance)
+    }
+
+    /// Member `m` (0: itself) as a trajectory of its own, without profiles or members.
+    pub fn member(&self, m: usize) -> TrajectoryOutcome {
+        let (steps, forecast, passes, stopped) = match m {
+            0 => (&self.steps, &self.forecast, self.passes, &self.stopped),
+            _ => {
+                let o = &self.members[m - 1];
+                (&o.steps, &o.forecast, o.passes, &o.stopped)
+            }
+        };
+        TrajectoryOutcome {
+            id: self.id.clone(),
+            vehicle_type: self.vehicle_type,
+            route: self.route,
+            axle_position: self.axle_position,
+            start: self.start.clone(),
+            steps: steps.clone(),
+            profiles: Vec::new(),
+            forecast: forecast.clone(),
+            passes,
+            warnings: Vec::new(),
+            stopped: stopped.clone(),
+            members: Vec::new(),
+        }
     }
 }
 
@@ -221,6 +266,10 @@ pub struct WheelsetForecast {
     pub scrap_date: Option<NaiveDate>,
     /// Its position is already beyond a limit: due now.
     pub overdue: bool,
+    /// The next event on each member's trajectories, member 0 (this
+    /// forecast's `next`) first: its distance from the start [m] and date;
+    /// `None` where that member reaches none.
+    pub members_next: Vec<Option<(f64, NaiveDate)>>,
 }
 
 /// Rail wear of one route section under the fleet's traffic.
@@ -311,7 +360,8 @@ pub fn forecast(
     let layout = Layout::of(fleet);
     let loops = layout.loops(fleet, params)?;
     let run = layout.run(&loops, params.shard);
-    let mut lockstep = Lockstep::start(fleet, &layout, &loops, run)?;
+    let member_loops = layout.member_loops(fleet, params, &run)?;
+    let mut lockstep = Lockstep::start(fleet, &layout, &loops, member_loops, run)?;
     // The restore: a killed run's checkpoints carried on.
     let state = match &params.checkpoint {
         Some(cp) => {
@@ -338,7 +388,10 @@ pub fn forecast(
     let outcomes = lockstep.outcomes(&layout);
     let wheelsets = projection::project_all(fleet, &layout, &run, &outcomes)?;
     Ok(FleetForecast {
-        passes: outcomes.iter().map(|t| t.passes).sum(),
+        passes: outcomes
+            .iter()
+            .map(|t| t.passes + t.members.iter().map(|m| m.passes).sum::<usize>())
+            .sum(),
         trajectories: outcomes,
         wheelsets,
         rails,
@@ -368,6 +421,7 @@ fn run_description(
         "backend": name.split_whitespace().next().unwrap_or_default(),
         "inputs": inputs,
         "parameters": format!("{:?}", params.loop_params),
+        "members": format!("{:?}", params.members),
         "shard": params.shard.map(|s| s.to_string()),
     })
 }

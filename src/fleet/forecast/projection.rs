@@ -49,8 +49,34 @@ pub fn nearest_position(t: &TrajectoryOutcome, sd: f64, sh: f64, qr: f64) -> f64
 }
 
 /// Every wheelset of `fleet` whose trajectories this run has (`run`, by
-/// index into the layout's plans; `outcomes` in its order), in the fleet's order.
+/// index into the layout's plans; `outcomes` in its order), in the fleet's
+/// order, with its next event on each member's trajectories.
 pub(super) fn project_all(
+    fleet: &Fleet,
+    layout: &Layout,
+    run: &[usize],
+    outcomes: &[TrajectoryOutcome],
+) -> Result<Vec<WheelsetForecast>> {
+    let mut forecasts = project_on(fleet, layout, run, outcomes)?;
+    let next = |f: &WheelsetForecast| f.next.as_ref().map(|e| (e.distance_from_start, e.date));
+    for f in &mut forecasts {
+        f.members_next.push(next(f));
+    }
+    let count = outcomes.first().map_or(1, |t| t.members.len() + 1);
+    for m in 1..count {
+        let member: Vec<TrajectoryOutcome> = outcomes.iter().map(|t| t.member(m)).collect();
+        for (f, g) in forecasts
+            .iter_mut()
+            .zip(project_on(fleet, layout, run, &member)?)
+        {
+            f.members_next.push(next(&g));
+        }
+    }
+    Ok(forecasts)
+}
+
+/// [`project_all`] on one member's trajectories.
+fn project_on(
     fleet: &Fleet,
     layout: &Layout,
     run: &[usize],
@@ -101,6 +127,7 @@ fn project(
         reprofilings_left: None,
         scrap_date: None,
         overdue: false,
+        members_next: Vec::new(),
     };
     let (mut k, mut x, mut diameter, mut years, mut run) = (first, position, ws.diameter, 0.0, 0.0);
     for n in 0..MAX_EVENTS {

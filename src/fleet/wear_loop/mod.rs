@@ -30,11 +30,13 @@
 //! rails' wear per MGT is reported in `rails.rs`.
 
 mod gauges;
+mod members;
 mod rails;
 mod step;
 mod trajectory;
 
 pub use gauges::{Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume};
+pub use members::{MAX_MEMBERS, Members, Spread, member_seed, step_factor};
 pub use rails::RailWear;
 pub use step::{RouteWear, advance, route_wears};
 pub use trajectory::{ProfilePair, Trajectory, TrajectoryState};
@@ -135,6 +137,9 @@ pub struct Evolution {
     pub passes: usize,
     /// Notes on passes that flagged a derailment risk (they still count).
     pub warnings: Vec<String>,
+    /// What stopped the trajectory before its end, if something did (a
+    /// member's failure; a run's own failure is its error).
+    pub stopped: Option<String>,
 }
 
 /// One wheelset type on one route: the vehicle in each load state, the
@@ -427,29 +432,12 @@ impl WearLoop {
         backend: &dyn Backend,
         mut on_step: impl FnMut(&StepRecord, &[Profile; 2]) -> Result<()>,
     ) -> Result<Evolution> {
-        let mut t = self.trajectory()?;
-        let mut pending = Some((0, t.profiles.clone()));
-        while !t.done {
-            advance(&mut [(self, &mut t)], backend)?;
-            if let Some((k, profiles)) = pending.take() {
-                on_step(&t.steps[k], &profiles)?;
-                if t.steps.len() > k + 1 {
-                    pending = Some((t.steps.len() - 1, t.profiles.clone()));
-                }
-            }
-            if let Some(e) = t.failure.take() {
-                if let Some((k, profiles)) = pending.take() {
-                    on_step(&t.steps[k], &profiles)?;
-                }
-                return Err(e);
-            }
-        }
-        if let Some((k, profiles)) = pending {
-            on_step(&t.steps[k], &profiles)?;
-        }
-        Ok(self.evolution(t))
+        let mut evolutions =
+            run_members(std::slice::from_ref(self), backend, |_, r, p| on_step(r, p))?;
+        Ok(evolutions.remove(0))
     }
 
+    /// The outcome of a finished trajectory.
     /// The outcome of a finished trajectory.
     pub fn evolution(&self, t: Trajectory) -> Evolution {
         Evolution {
@@ -458,6 +446,58 @@ impl WearLoop {
             forecast: t.forecast,
             passes: t.passes,
             warnings: t.warnings,
+            stopped: t.failure.map(|e| e.to_string()),
         }
     }
+}
+
+/// Runs one trajectory from the design wheels of each of `loops` (the
+/// members of one run, [`Members::loops`]) in lockstep on `backend`, one
+/// batch per step; `on_step` sees each member's step record and profiles
+/// as soon as they are complete (see [`WearLoop::run`]). A failure of
+/// member 0 (a pass derailed before its section's end, wheels out of
+/// contact) is the run's error; another member's ends that member, its
+/// [`Evolution::stopped`] saying why.
+pub fn run_members(
+    loops: &[WearLoop],
+    backend: &dyn Backend,
+    mut on_step: impl FnMut(usize, &StepRecord, &[Profile; 2]) -> Result<()>,
+) -> Result<Vec<Evolution>> {
+    let mut ts = loops
+        .iter()
+        .map(WearLoop::trajectory)
+        .collect::<Result<Vec<_>>>()?;
+    let mut pending: Vec<Option<(usize, [Profile; 2])>> =
+        ts.iter().map(|t| Some((0, t.profiles.clone()))).collect();
+    while ts.iter().any(|t| !t.done) {
+        let mut items: Vec<(&WearLoop, &mut Trajectory)> =
+            loops.iter().zip(ts.iter_mut()).collect();
+        advance(&mut items, backend)?;
+        for (m, t) in ts.iter_mut().enumerate() {
+            if let Some((k, profiles)) = pending[m].take() {
+                on_step(m, &t.steps[k], &profiles)?;
+                if t.steps.len() > k + 1 {
+                    pending[m] = Some((t.steps.len() - 1, t.profiles.clone()));
+                }
+            }
+            if t.failure.is_some() {
+                if let Some((k, profiles)) = pending[m].take() {
+                    on_step(m, &t.steps[k], &profiles)?;
+                }
+                if m == 0 {
+                    return Err(t.failure.take().expect("a failure"));
+                }
+            }
+        }
+    }
+    for (m, p) in pending.into_iter().enumerate() {
+        if let Some((k, profiles)) = p {
+            on_step(m, &ts[m].steps[k], &profiles)?;
+        }
+    }
+    Ok(loops
+        .iter()
+        .zip(ts)
+        .map(|(wl, t)| wl.evolution(t))
+        .collect())
 }

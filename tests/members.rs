@@ -1,0 +1,185 @@
+//! Members of a trajectory (`--members`): member 0 is the run without
+//! members, bit for bit; a member run alone equals the same member inside
+//! the batch (CPU); member i's largest step is scaled by 1 + 0.001·i (the
+//! sign alternating), which from the design profile scales the first step
+//! exactly; `--member-seeds` gives members other irregularities; the
+//! forecast's exports carry every member and the spread of each
+//! wheelset's next event.
+
+use railwear::backend::CpuBackend;
+use railwear::export::Values;
+use railwear::fleet::forecast::{ForecastParameters, forecast, standard_track};
+use railwear::fleet::inputs::Fleet;
+use railwear::fleet::route::Route;
+use railwear::fleet::wear_loop::{LoopParameters, Members, WearLoop, run_members, step_factor};
+use std::path::PathBuf;
+
+mod fleet_data;
+use fleet_data::write_fleet;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir()
+        .join(format!("railwear-members-{}", std::process::id()))
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The test fleet's R 150 m route and the wagon, with its limits.
+fn r150(dir: &std::path::Path) -> (Fleet, LoopParameters) {
+    let fleet = Fleet::from_file(&write_fleet(dir)).unwrap();
+    let params = LoopParameters {
+        limits: fleet.limits.clone(),
+        axle_position: Some(1),
+        ..LoopParameters::default()
+    };
+    (fleet, params)
+}
+
+#[test]
+fn member_zero_is_the_run_and_a_member_alone_is_the_member_in_the_batch() {
+    let (fleet, params) = r150(&scratch("loop"));
+    let v = &fleet.vehicle_types[0].vehicle;
+    let route = &fleet.routes[1].route;
+    let track = standard_track().unwrap();
+    let members = Members::checked(3, false).unwrap();
+    let loops = members.loops(v, route, &track, &params).unwrap();
+    let mut seen = [0usize; 3];
+    let batch = run_members(&loops, &CpuBackend, |m, _, _| {
+        seen[m] += 1;
+        Ok(())
+    })
+    .unwrap();
+    // Member 0: the loop without members.
+    let plain = WearLoop::new(v, route, track.clone(), params.clone())
+        .unwrap()
+        .run(&CpuBackend, |_, _| Ok(()))
+        .unwrap();
+    assert!(plain.steps.len() > 2, "{} steps", plain.steps.len());
+    assert_eq!(batch[0].steps, plain.steps);
+    assert_eq!(batch[0].forecast, plain.forecast);
+    // Every member's every step went to the callback once.
+    for (m, e) in batch.iter().enumerate() {
+        assert_eq!(seen[m], e.steps.len(), "member {m}");
+    }
+    // Member 2 alone.
+    let alone = run_members(&loops[2..], &CpuBackend, |_, _, _| Ok(())).unwrap();
+    assert_eq!(alone[0].steps, batch[2].steps);
+    // From the design profile the wear rate is the same for every member:
+    // the first step's distance scales with the step depth, to rounding.
+    let first = |m: usize| batch[m].steps[1].distance;
+    for m in 1..3 {
+        let ratio = first(m) / first(0);
+        assert!(
+            (ratio / step_factor(m) - 1.0).abs() < 1e-9,
+            "member {m}: first step × {ratio}, expected × {}",
+            step_factor(m)
+        );
+    }
+    // The members reach a limit, within a few per cent of member 0.
+    let km = |m: usize| batch[m].forecast.as_ref().expect("a limit").distance;
+    for m in 1..3 {
+        assert!(
+            (km(m) / km(0) - 1.0).abs() < 0.1,
+            "member {m}: {} km against {} km",
+            km(m) / 1e3,
+            km(0) / 1e3
+        );
+    }
+}
+
+#[test]
+fn member_seeds_draw_other_irregularities() {
+    let (fleet, mut params) = r150(&scratch("seeds"));
+    params.max_steps = 1;
+    let v = &fleet.vehicle_types[0].vehicle;
+    let text = std::fs::read_to_string(scratch("seeds").join("r150.toml")).unwrap();
+    let text = text.replace(
+        "name = \"R150\"",
+        "name = \"R150\"\nirregularities = \"medium\"\nseed = 3",
+    );
+    let route = Route::from_toml(&text, "r150-irregular.toml").unwrap();
+    assert!(route.sections[1].irregularities.is_some());
+    let track = standard_track().unwrap();
+    let run = |seeds: bool| {
+        let loops = Members::checked(2, seeds)
+            .unwrap()
+            .loops(v, &route, &track, &params)
+            .unwrap();
+        run_members(&loops, &CpuBackend, |_, _, _| Ok(())).unwrap()
+    };
+    let (same, own) = (run(false), run(true));
+    assert_eq!(same[0].steps, own[0].steps, "member 0 keeps its seed");
+    // Another realisation of the curve's irregularities: another wear
+    // distribution, so another deepest wear and step length than the step
+    // factor alone gives.
+    let d = |e: &railwear::fleet::wear_loop::Evolution| e.steps[1].distance;
+    let by_step = d(&same[1]) / d(&same[0]);
+    let by_seed = d(&own[1]) / d(&own[0]);
+    assert!((by_step / step_factor(1) - 1.0).abs() < 1e-9);
+    assert!(
+        (by_seed / step_factor(1) - 1.0).abs() > 1e-4,
+        "a member on other irregularities stepped × {by_seed}"
+    );
+}
+
+#[test]
+fn forecast_members_carry_the_run_and_the_spread() {
+    let dir = scratch("forecast");
+    let fleet = Fleet::from_file(&write_fleet(&dir)).unwrap();
+    let plain = forecast(&fleet, &ForecastParameters::default(), &CpuBackend, |_| {}).unwrap();
+    let params = ForecastParameters {
+        members: Members::checked(3, false).unwrap(),
+        ..ForecastParameters::default()
+    };
+    let f = forecast(&fleet, &params, &CpuBackend, |_| {}).unwrap();
+    // Member 0 is the run without members.
+    for (a, b) in plain.trajectories.iter().zip(&f.trajectories) {
+        assert_eq!(a.steps, b.steps, "{}", a.id);
+        assert_eq!(a.profiles, b.profiles, "{}", a.id);
+        assert_eq!(b.members.len(), 2);
+    }
+    for (a, b) in plain.wheelsets.iter().zip(&f.wheelsets) {
+        assert_eq!(a.next, b.next);
+        assert_eq!(a.events, b.events);
+        assert_eq!(b.members_next.len(), 3);
+        assert_eq!(
+            b.members_next[0],
+            b.next.as_ref().map(|e| (e.distance_from_start, e.date))
+        );
+    }
+    assert_eq!(plain.rails, f.rails);
+    // The exports: every member's steps, and each wheelset's spread around member 0.
+    let tables = railwear::export::forecast::tables(&fleet, &f).unwrap();
+    let table = |name: &str| tables.iter().find(|t| t.schema.name == name).unwrap();
+    let evolution = table("evolution");
+    let rows: usize = f
+        .trajectories
+        .iter()
+        .map(|t| t.steps.len() + t.members.iter().map(|m| m.steps.len()).sum::<usize>())
+        .sum();
+    assert_eq!(evolution.len(), rows);
+    let floats = |t: &railwear::export::Table, c: &str| match t.column(c) {
+        Some(Values::Float(v)) => v.clone(),
+        _ => panic!("no float column {c}"),
+    };
+    let w = table("wheelsets");
+    let (next, lo, mid, hi) = (
+        floats(w, "next_reprofiling_in_km"),
+        floats(w, "next_in_km_low"),
+        floats(w, "next_in_km_median"),
+        floats(w, "next_in_km_high"),
+    );
+    let mut spread_seen = false;
+    for i in 0..w.len() {
+        let (Some(n), Some(l), Some(m), Some(h)) = (next[i], lo[i], mid[i], hi[i]) else {
+            continue;
+        };
+        assert!(
+            l <= n && n <= h && l <= m && m <= h,
+            "row {i}: {l} {m} {h} around {n}"
+        );
+        spread_seen |= h > l;
+    }
+    assert!(spread_seen, "the members all fell due at one distance");
+}
