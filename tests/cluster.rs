@@ -59,6 +59,7 @@ fn whole(dir: &Path) -> (PathBuf, PathBuf) {
     let whole = dir.join("whole");
     railwear(&[
         "forecast",
+        "--no-cache",
         "--fleet",
         fleet.to_str().unwrap(),
         "--backend",
@@ -82,6 +83,7 @@ fn three_shards_merged_equal_the_unsharded_run() {
         let o = out.to_str().unwrap();
         railwear(&[
             "forecast",
+            "--no-cache",
             "--fleet",
             f,
             "--backend",

@@ -151,6 +151,7 @@ fn plots_show_the_exports() {
     let o = Command::new(BIN)
         .args([
             "forecast",
+            "--no-cache",
             "--backend",
             "cpu",
             "--quiet",

@@ -28,11 +28,19 @@ fn scratch(name: &str) -> PathBuf {
 
 fn forecast(fleet: &Path, out: &Path, extra: &[&str]) -> Command {
     let mut c = Command::new(BIN);
-    c.args(["forecast", "--backend", "cpu", "--members", "2", "--fleet"])
-        .arg(fleet)
-        .arg("--output-dir")
-        .arg(out)
-        .args(extra);
+    c.args([
+        "forecast",
+        "--backend",
+        "cpu",
+        "--members",
+        "2",
+        "--no-cache",
+        "--fleet",
+    ])
+    .arg(fleet)
+    .arg("--output-dir")
+    .arg(out)
+    .args(extra);
     c
 }
 

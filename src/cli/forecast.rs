@@ -7,6 +7,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use railwear::backend::{Backend, BackendChoice, select};
 use railwear::export::{Format, RunMetadata, table_path};
+use railwear::fleet::cache::TrajectoryCache;
 use railwear::fleet::checkpoint::Checkpoint;
 use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Progress, forecast};
 use railwear::fleet::inputs::Fleet;
@@ -36,6 +37,10 @@ pub struct ForecastArgs {
     /// Most wear one step removes anywhere on a wheel, normal to the surface [mm].
     #[arg(long, default_value_t = 0.1)]
     max_step_mm: f64,
+    /// Distance between a pass's FASTSIM wear samples [m] (0.1 resolves a
+    /// 10 mm patch moving over a 1 m wave).
+    #[arg(long, default_value_t = 0.1)]
+    wear_interval_m: f64,
     /// A wear sample takes the FASTSIM strips of its patch's last solved
     /// sample while its inputs stay within this share [-], e.g. 0.03; 0
     /// (the default) solves every sample.
@@ -68,6 +73,14 @@ pub struct ForecastArgs {
     /// Continue the run checkpointed in --state-dir: the same outputs as an uninterrupted run.
     #[arg(long, requires = "state_dir")]
     resume: bool,
+    /// Keep finished trajectories in this folder and read them back on a
+    /// rerun whose physics is the same (a new wheelset list takes seconds);
+    /// default: the user's cache folder (`~/.cache/railwear`).
+    #[arg(long, value_name = "DIR", conflicts_with = "no_cache")]
+    cache_dir: Option<PathBuf>,
+    /// Neither read nor keep cached trajectories.
+    #[arg(long)]
+    no_cache: bool,
     /// Also write the standard plots (every trajectory's gauges and worn
     /// profiles, the plan per month, rail side wear) in OUTPUT_DIR/plots, SVG and PNG.
     #[arg(long, conflicts_with = "shard")]
@@ -162,9 +175,15 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
             resume: args.resume,
         }),
         members: Members::checked(args.members, args.member_seeds)?,
+        cache: match (&args.cache_dir, args.no_cache) {
+            (_, true) => None,
+            (Some(dir), false) => Some(TrajectoryCache { dir: dir.clone() }),
+            (None, false) => TrajectoryCache::user_dir().map(|dir| TrajectoryCache { dir }),
+        },
         ..ForecastParameters::default()
     };
     params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
+    params.loop_params.wear_interval = args.wear_interval_m;
     params.loop_params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
     let show = if args.quiet {
         Show::Quiet
@@ -214,6 +233,19 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
                 result.restored.0,
                 result.restored.1
             );
+        }
+        if result.cached > 0 {
+            println!(
+                "{} of the run's trajectories and members read from the cache {}",
+                result.cached,
+                params
+                    .cache
+                    .as_ref()
+                    .map_or(String::new(), |c| c.dir.display().to_string())
+            );
+        }
+        for note in &result.cache_notes {
+            println!("warning: {note}");
         }
         if let Some(shard) = args.shard {
             println!(

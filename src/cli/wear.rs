@@ -35,6 +35,10 @@ pub struct WearArgs {
     /// Most wear one step removes anywhere on a wheel, normal to the surface [mm].
     #[arg(long, default_value_t = 0.1)]
     max_step_mm: f64,
+    /// Distance between a pass's FASTSIM wear samples [m] (0.1 resolves a
+    /// 10 mm patch moving over a 1 m wave).
+    #[arg(long, default_value_t = 0.1)]
+    wear_interval_m: f64,
     /// A wear sample takes the FASTSIM strips of its patch's last solved
     /// sample while its inputs stay within this share [-], e.g. 0.03; 0
     /// (the default) solves every sample.
@@ -264,6 +268,7 @@ fn loop_parameters(args: &WearArgs) -> anyhow::Result<(LoopParameters, &'static 
     let params = LoopParameters {
         law: WearLaw::from_name(law_name)?,
         max_step_depth: args.max_step_mm * 1e-3,
+        wear_interval: args.wear_interval_m,
         fastsim_reuse: fastsim_reuse(args.fastsim_reuse)?,
         max_distance: args.max_km.map_or(2e9, |km| km * 1e3),
         until_limit: args.until_limit || args.max_km.is_none(),

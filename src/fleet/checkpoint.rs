@@ -58,7 +58,7 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     }
 }
 
-fn encode<T: Serialize>(value: &T, path: &Path) -> Result<Vec<u8>> {
+pub(super) fn encode<T: Serialize>(value: &T, path: &Path) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     ciborium::into_writer(value, &mut bytes).map_err(|e| {
         Error::Simulation(format!("{}: encoding the checkpoint: {e}", path.display()))
@@ -66,7 +66,7 @@ fn encode<T: Serialize>(value: &T, path: &Path) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-fn decode<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
+pub(super) fn decode<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     let bytes = std::fs::read(path).map_err(io(path))?;
     ciborium::from_reader(bytes.as_slice()).map_err(|e| {
         Error::Simulation(format!(

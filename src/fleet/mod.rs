@@ -4,6 +4,7 @@
 //! fleet, its trajectories in lockstep, the maintenance plan, the rails).
 //! Nothing below this layer imports it.
 
+pub mod cache;
 pub mod checkpoint;
 pub mod compare;
 pub mod forecast;

@@ -8,6 +8,7 @@ use super::layout::Layout;
 use super::{MemberOutcome, PROFILE_EXPORT_STEP, Progress, TrajectoryOutcome};
 use crate::backend::Backend;
 use crate::error::Result;
+use crate::fleet::cache::{Lookup, TrajectoryCache};
 use crate::fleet::checkpoint::{Checkpoint, StateDir};
 use crate::fleet::inputs::Fleet;
 use crate::fleet::wear_loop::{ProfilePair, StepRecord, Trajectory, WearLoop, advance};
@@ -26,6 +27,12 @@ pub(super) struct Lockstep {
     start_margins: Vec<Vec<f64>>,
     /// Trajectories and wear steps taken from checkpoints.
     pub(super) restored: (usize, usize),
+    /// The cache, and each trajectory's and member's key in it (member 0 first).
+    cache: Option<(TrajectoryCache, Vec<Vec<String>>)>,
+    /// Trajectories and members read from the cache.
+    pub(super) cached: usize,
+    /// Cache entries that could not be read (recomputed), in words.
+    pub(super) cache_notes: Vec<String>,
     /// Lockstep steps taken (backend batches).
     pub(super) steps: usize,
 }
@@ -72,8 +79,60 @@ impl Lockstep {
             profiles,
             start_margins,
             restored: (0, 0),
+            cache: None,
+            cached: 0,
+            cache_notes: Vec::new(),
             steps: 0,
         })
+    }
+
+    /// Every trajectory and member not restored from a checkpoint read
+    /// from `cache` where it holds one that stands for it, on a backend of
+    /// kind `backend`; the others are kept there as they finish.
+    pub(super) fn read_cache(&mut self, cache: TrajectoryCache, backend: &str, loops: &[WearLoop]) {
+        let mut keys = Vec::with_capacity(self.run.len());
+        for (i, &k) in self.run.iter().enumerate() {
+            let mut of = vec![TrajectoryCache::key(
+                backend,
+                0,
+                &loops[k],
+                &self.trajectories[i],
+            )];
+            of.extend(
+                self.members[i]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, (wl, t))| TrajectoryCache::key(backend, j + 1, wl, t)),
+            );
+            for (m, key) in of.iter().enumerate() {
+                let t = match m {
+                    0 => &mut self.trajectories[i],
+                    _ => &mut self.members[i][m - 1].1,
+                };
+                if t.steps.len() > 1 || t.done {
+                    continue; // restored from a checkpoint
+                }
+                match cache.lookup(key, t.max_distance) {
+                    Lookup::Hit(state, points) => match t.restore(*state) {
+                        Ok(()) => {
+                            self.cached += 1;
+                            if m == 0 {
+                                self.profiles[i] = points;
+                            }
+                        }
+                        Err(e) => self.cache_notes.push(format!(
+                            "a cache entry not of this trajectory, recomputed: {e}"
+                        )),
+                    },
+                    Lookup::Damaged(why) => self
+                        .cache_notes
+                        .push(format!("a damaged cache entry, recomputed: {why}")),
+                    Lookup::Miss => {}
+                }
+            }
+            keys.push(of);
+        }
+        self.cache = Some((cache, keys));
     }
 
     /// Members per trajectory (1: none).
@@ -176,6 +235,12 @@ impl Lockstep {
             if t.steps.len() > before[i].0 {
                 self.profiles[i].push(export_points(t));
             }
+            if let Some((cache, keys)) = &self.cache
+                && t.done
+                && !before[i].1
+            {
+                cache.store(&keys[i][0], t, &self.profiles[i])?;
+            }
             if let Some(dir) = state.as_deref_mut()
                 && !before[i].1
             {
@@ -183,13 +248,19 @@ impl Lockstep {
                 dir.save(k, &layout.plans[k].id, &t.state(), &self.profiles[i])?;
             }
         }
-        if let Some(dir) = state {
-            for (j, (_, t)) in items.iter().enumerate().skip(n) {
-                if !before[j].1 {
-                    let (i, m) = ((j - n) / per, (j - n) % per + 1);
-                    let (slot, id) = member_slot(layout, self.run[i], m);
-                    dir.save(slot, &id, &t.state(), &[])?;
-                }
+        for (j, (_, t)) in items.iter().enumerate().skip(n) {
+            if before[j].1 {
+                continue;
+            }
+            let (i, m) = ((j - n) / per, (j - n) % per + 1);
+            if let Some(dir) = state.as_deref_mut() {
+                let (slot, id) = member_slot(layout, self.run[i], m);
+                dir.save(slot, &id, &t.state(), &[])?;
+            }
+            if let Some((cache, keys)) = &self.cache
+                && t.done
+            {
+                cache.store(&keys[i][m], t, &[])?;
             }
         }
         self.steps += 1;

@@ -48,6 +48,7 @@ mod rails;
 pub use projection::nearest_position;
 pub use rails::rails_from_shares;
 
+use super::cache::TrajectoryCache;
 use super::checkpoint::Checkpoint;
 use super::inputs::Fleet;
 use super::limits::Limit;
@@ -79,6 +80,9 @@ pub struct ForecastParameters {
     /// Checkpoint every trajectory after each wear step ([`super::checkpoint`]),
     /// and continue a killed run's checkpoints.
     pub checkpoint: Option<Checkpoint>,
+    /// Read finished trajectories from this cache where it holds them, and
+    /// keep the others there ([`super::cache`]).
+    pub cache: Option<TrajectoryCache>,
     /// Members of every trajectory, run in the same lockstep batches
     /// (member 0 is the trajectory itself; the others give the spread).
     pub members: Members,
@@ -318,6 +322,10 @@ pub struct FleetForecast {
     pub lockstep_steps: usize,
     /// Trajectories and wear steps taken from checkpoints (a resumed run).
     pub restored: (usize, usize),
+    /// Trajectories and members read from the cache.
+    pub cached: usize,
+    /// Cache entries that could not be read and were recomputed, in words.
+    pub cache_notes: Vec<String>,
     /// Passes run, all trajectories.
     pub passes: usize,
 }
@@ -369,6 +377,10 @@ pub fn forecast(
         }
         None => None,
     };
+    // The cache: trajectories a run with the same physics finished.
+    if let Some(cache) = &params.cache {
+        lockstep.read_cache(cache.clone(), &backend_kind(backend), &loops);
+    }
     // The lockstep steps, until every trajectory is done.
     lockstep.run_to_end(&loops, &layout, backend, state, &mut on_progress)?;
     // The rails: the group trajectories' shares, mixed unless this is a shard.
@@ -385,6 +397,7 @@ pub fn forecast(
     };
     // The outcomes, then every wheelset projected on them.
     let (run, restored, lockstep_steps) = (lockstep.run.clone(), lockstep.restored, lockstep.steps);
+    let (cached, cache_notes) = (lockstep.cached, std::mem::take(&mut lockstep.cache_notes));
     let outcomes = lockstep.outcomes(&layout);
     let wheelsets = projection::project_all(fleet, &layout, &run, &outcomes)?;
     Ok(FleetForecast {
@@ -398,7 +411,18 @@ pub fn forecast(
         rail_shares,
         lockstep_steps,
         restored,
+        cached,
+        cache_notes,
     })
+}
+
+/// The kind of `backend` (`cpu`, `gpu`): the first word of its name.
+fn backend_kind(backend: &dyn Backend) -> String {
+    let name = backend.name();
+    name.split_whitespace()
+        .next()
+        .unwrap_or_default()
+        .to_string()
 }
 
 /// What a checkpoint folder's `run.json` says of the run, so that a resume
@@ -415,10 +439,9 @@ fn run_description(
         .into_iter()
         .map(|(name, sha256)| (name, sha256.into()))
         .collect();
-    let name = backend.name();
     serde_json::json!({
         "railwear": env!("CARGO_PKG_VERSION"),
-        "backend": name.split_whitespace().next().unwrap_or_default(),
+        "backend": backend_kind(backend),
         "inputs": inputs,
         "parameters": format!("{:?}", params.loop_params),
         "members": format!("{:?}", params.members),

@@ -75,6 +75,9 @@ pub struct LoopParameters {
     pub law: WearLaw,
     /// Most material a step removes anywhere, normal to the surface [m].
     pub max_step_depth: f64,
+    /// Distance between a pass's FASTSIM wear samples [m] (see
+    /// [`crate::pass::PassParameters::wear_interval`]).
+    pub wear_interval: f64,
     /// Distance at which the loop stops in any case [m].
     pub max_distance: f64,
     /// Stop at the first limit crossed.
@@ -109,6 +112,7 @@ impl Default for LoopParameters {
         Self {
             law: WearLaw::Brr,
             max_step_depth: 0.1e-3,
+            wear_interval: 0.1,
             max_distance: 2e9,
             until_limit: true,
             smoothing: SMOOTHING,
@@ -186,6 +190,13 @@ impl WearLoop {
             1e-6,
             2e-3,
             "1 µm to 2 mm",
+        )?;
+        crate::error::check_range(
+            "distance between wear samples [m]",
+            params.wear_interval,
+            0.01,
+            5.0,
+            "0.01 to 5 m",
         )?;
         crate::error::check_range("wet factor [-]", params.wet_factor, 0.0, 1.0, "0 to 1")?;
         if let Some(mu) = params.flange_mu {
@@ -282,6 +293,7 @@ impl WearLoop {
         }
         let mut p = PassParameters::new(sec.speed, friction);
         p.wear_law = self.params.law;
+        p.wear_interval = self.params.wear_interval;
         p.creep = self.params.creep;
         p.defer_wear = !inline;
         p.fastsim_reuse = self.params.fastsim_reuse;
@@ -420,6 +432,28 @@ impl WearLoop {
             done: false,
             failure: None,
         })
+    }
+
+    /// Everything that determines trajectory `t`'s steps, in words: the
+    /// route (its sections and their irregularity seeds), the vehicle in
+    /// each load state, the track, the design wheel, every loop
+    /// parameter, the trajectory's start profiles and its limits' diameter
+    /// shift — all but its stopping distance (see [`crate::fleet::cache`]).
+    /// Floats are written exactly (Rust's shortest round-trip form).
+    pub fn fingerprint(&self, t: &Trajectory) -> String {
+        format!(
+            "{:?}",
+            (
+                &self.route,
+                &self.vehicles,
+                &self.followed,
+                &self.track,
+                &self.design,
+                &self.params,
+                &t.start,
+                t.limit_diameter_shift.to_bits(),
+            )
+        )
     }
 
     /// Runs one trajectory from the design wheels on `backend`;

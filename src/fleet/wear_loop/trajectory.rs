@@ -106,11 +106,12 @@ impl Trajectory {
     }
 
     /// This trajectory (fresh from its start) carried on to `state`: the
-    /// same trajectory as the one `state` was taken of.
+    /// same trajectory as the one `state` was taken of. On an error the
+    /// trajectory is as it was.
     pub fn restore(&mut self, state: TrajectoryState) -> Result<()> {
         let kind = self.start[0].kind();
         let [(l, lp), (r, rp)] = state.profiles;
-        self.profiles = [Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?];
+        let profiles = [Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?];
         for (side, w) in state.worn_area.iter().enumerate() {
             if w.grid != self.worn_area[side].grid {
                 return Err(Error::Simulation(format!(
@@ -119,6 +120,7 @@ impl Trajectory {
                 )));
             }
         }
+        self.profiles = profiles;
         self.worn_area = state.worn_area;
         self.steps = state.steps;
         self.forecast = state.forecast;
