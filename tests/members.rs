@@ -183,3 +183,40 @@ fn forecast_members_carry_the_run_and_the_spread() {
     }
     assert!(spread_seen, "the members all fell due at one distance");
 }
+
+/// The fast settings (the default) against the reference on the test
+/// fleet's R 150 m routes, dry and lubricated, five members each: member 0's
+/// first limit within the reference members' range widened by 3 % of
+/// their median, on the same limit, and the fast members' spread no wider
+/// than 1.5 × the reference's + 2 % (issue 23's criterion; the full
+/// comparison on `mainline`, `mountain` and the demo is the `--ignored`
+/// test `tests/settings.rs`).
+#[test]
+fn fast_settings_lie_inside_the_reference_spread_on_short_routes() {
+    use railwear::fleet::wear_loop::{Settings, SpreadCheck};
+    let (fleet, params) = r150(&scratch("settings"));
+    let v = &fleet.vehicle_types[0].vehicle;
+    let track = standard_track().unwrap();
+    let members = Members::checked(5, false).unwrap();
+    for r in [0, 1] {
+        let route = &fleet.routes[r].route;
+        let first_limits = |s: Settings| -> Vec<_> {
+            let loops = members
+                .loops(v, route, &track, &s.applied(params.clone()))
+                .unwrap();
+            run_members(&loops, &CpuBackend, |_, _, _| Ok(()))
+                .unwrap()
+                .into_iter()
+                .map(|e| e.forecast)
+                .collect()
+        };
+        let check = SpreadCheck::of(
+            &first_limits(Settings::Reference),
+            &first_limits(Settings::Fast),
+        )
+        .expect("every member reaches a limit");
+        let name = &fleet.routes[r].name;
+        println!("{name}: {check:?}");
+        assert!(check.passes(), "{name}: {check:?}");
+    }
+}

@@ -3,6 +3,7 @@
 use clap::{Args, ValueEnum};
 use railwear::backend::gpu::GpuBackend;
 use railwear::backend::{Backend as _, CpuBackend, FastsimBatch, PassBatch};
+use railwear::fleet::wear_loop::{Members, Settings};
 use railwear::pass::PassResult;
 use railwear::pass::standard::StandardPass;
 use std::time::Instant;
@@ -31,6 +32,42 @@ pub struct BenchArgs {
     /// Fleet file (forecast; default: the built-in demo fleet).
     #[arg(long)]
     fleet: Option<std::path::PathBuf>,
+    /// Route of the wear workload (built-in name or file).
+    #[arg(long, default_value = "mainline")]
+    route: String,
+    /// The wear loop's settings (forecast, wear): fast, reference, or both
+    /// one after the other on the same backend with their ratio.
+    #[arg(long, value_enum, default_value = "reference")]
+    settings: SettingsChoice,
+    /// Members of every trajectory (forecast, wear).
+    #[arg(long, default_value_t = 1)]
+    members: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SettingsChoice {
+    Fast,
+    Reference,
+    /// Reference, then fast, and the ratio of their times.
+    Both,
+}
+
+impl SettingsChoice {
+    fn list(self) -> Vec<Settings> {
+        match self {
+            SettingsChoice::Fast => vec![Settings::Fast],
+            SettingsChoice::Reference => vec![Settings::Reference],
+            SettingsChoice::Both => vec![Settings::Reference, Settings::Fast],
+        }
+    }
+}
+
+/// Prints the reference's time over the fast settings', where both ran.
+fn print_ratio(times: &[(Settings, f64)]) {
+    let of = |s: Settings| times.iter().find(|t| t.0 == s).map(|t| t.1);
+    if let (Some(r), Some(f)) = (of(Settings::Reference), of(Settings::Fast)) {
+        println!("reference_over_fast {:.3}", r / f);
+    }
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -39,8 +76,11 @@ enum Workload {
     StandardPass,
     /// FASTSIM 20 × 20 on a batch of typical patches (`FastsimBatch::typical`).
     Fastsim,
-    /// The fleet forecast of the demo fleet (or `--fleet`), exports left out.
+    /// The fleet forecast of the demo fleet (or `--fleet`), exports left
+    /// out, the cache off (a cold run).
     Forecast,
+    /// `railwear wear` on `--route` to its first limit (the two-axle wagon, CPU).
+    Wear,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -72,26 +112,89 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         Workload::Fastsim => fastsim(&args, &pool),
         Workload::StandardPass => standard_pass(&args, &pool),
         Workload::Forecast => forecast(&args, &pool),
+        Workload::Wear => wear(&args, &pool),
     }
+}
+
+/// `railwear wear` on `--route` at each of `--settings` on the CPU: time,
+/// passes, each member's first limit, and the ratio of the times.
+fn wear(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
+    use railwear::fleet::route::Route;
+    use railwear::fleet::wear_loop::{LoopParameters, run_members};
+    let vehicle = railwear::vehicle::Vehicle::built_in("two-axle-wagon")?;
+    let route = Route::load(&args.route)?;
+    let track = railwear::fleet::forecast::standard_track()?;
+    let members = Members::checked(args.members, false)?;
+    println!(
+        "workload wear, two-axle-wagon on `{}`, {} members",
+        route.name, members.count
+    );
+    let mut times = Vec::new();
+    for settings in args.settings.list() {
+        let params = settings.applied(LoopParameters::default());
+        let loops = members.loops(&vehicle, &route, &track, &params)?;
+        let start = Instant::now();
+        let evolutions = pool.install(|| run_members(&loops, &CpuBackend, |_, _, _| Ok(())))?;
+        let s = start.elapsed().as_secs_f64();
+        println!("settings {}: {s:.3} s", settings.name());
+        println!(
+            "  passes {}",
+            evolutions.iter().map(|e| e.passes).sum::<usize>()
+        );
+        for (m, e) in evolutions.iter().enumerate() {
+            match &e.forecast {
+                Some(f) => println!(
+                    "  member {m}: {:.0} km, {}",
+                    f.distance / 1e3,
+                    f.description
+                ),
+                None => println!("  member {m}: no limit"),
+            }
+        }
+        times.push((settings, s));
+    }
+    print_ratio(&times);
+    Ok(())
 }
 
 /// The forecast on each backend asked for: wheelsets, trajectories, wear
 /// steps and passes per second, the same fleet on both.
 fn forecast(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
-    use super::forecast::{Show, run_forecast};
     use super::load_fleet;
     use railwear::fleet::forecast::ForecastParameters;
     let fleet = load_fleet(args.fleet.as_ref())?;
-    let mut params = ForecastParameters::default();
-    params.loop_params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
     println!(
         "workload forecast, fleet `{}`, {} wheelsets",
         fleet.name,
         fleet.wheelsets.len()
     );
+    let mut times = Vec::new();
+    for settings in args.settings.list() {
+        let mut params = ForecastParameters {
+            members: Members::checked(args.members, false)?,
+            ..ForecastParameters::default()
+        };
+        params.loop_params = settings.applied(params.loop_params);
+        params.loop_params.fastsim_reuse = super::settings::fastsim_reuse(args.fastsim_reuse)?;
+        println!("settings {}", settings.name());
+        let s = forecast_on(args, pool, &fleet, &params)?;
+        times.push((settings, s));
+    }
+    print_ratio(&times);
+    Ok(())
+}
+
+/// One forecast on each backend asked for; the CPU's time (else the GPU's) [s].
+fn forecast_on(
+    args: &BenchArgs,
+    pool: &rayon::ThreadPool,
+    fleet: &railwear::fleet::inputs::Fleet,
+    params: &railwear::fleet::forecast::ForecastParameters,
+) -> anyhow::Result<f64> {
+    use super::forecast::{Show, run_forecast};
     let timed = |name: String, backend: &dyn railwear::backend::Backend| {
         let start = Instant::now();
-        let f = run_forecast(&fleet, &params, backend, Show::Quiet)?;
+        let f = run_forecast(fleet, params, backend, Show::Quiet)?;
         let s = start.elapsed().as_secs_f64();
         let steps: usize = f.trajectories.iter().map(|t| t.steps.len() - 1).sum();
         println!("backend {name}: {s:.3} s");
@@ -117,7 +220,7 @@ fn forecast(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     if let [Some(cpu), Some(gpu)] = times {
         println!("gpu_over_cpu {:.3}", cpu / gpu);
     }
-    Ok(())
+    Ok(times[0].or(times[1]).unwrap_or_default())
 }
 
 /// FASTSIM patches per second on each backend asked for, the same batch on both.
@@ -166,7 +269,7 @@ const CHUNK: usize = 1000;
 /// on both (every pass the standard one, FASTSIM wear samples included).
 fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     let mut standard = StandardPass::new()?;
-    standard.params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
+    standard.params.fastsim_reuse = super::settings::fastsim_reuse(args.fastsim_reuse)?;
     let start = Instant::now();
     let setup = standard.setup()?;
     println!("workload standard-pass, {} passes", args.passes);

@@ -29,20 +29,14 @@ pub struct CompareArgs {
     /// File format of the table.
     #[arg(long, value_enum, default_value = "parquet")]
     format: Format,
-    /// Most wear one step removes anywhere on a wheel [mm].
-    #[arg(long, default_value_t = 0.1)]
-    max_step_mm: f64,
+    #[command(flatten)]
+    numerics: super::settings::LoopSettingsArgs,
     /// No progress; the table only.
     #[arg(long)]
     quiet: bool,
 }
 
 pub fn run(args: CompareArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        args.max_step_mm > 0.0 && args.max_step_mm <= 2.0,
-        "--max-step-mm must be more than 0 and at most 2 (got {})",
-        args.max_step_mm
-    );
     let mut fleets: Vec<(String, Fleet)> = Vec::new();
     for path in &args.scenarios {
         let s = Scenario::from_file(path)?;
@@ -52,7 +46,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     }
     let backend = select(args.backend)?;
     let mut params = ForecastParameters::default();
-    params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
+    params.loop_params = args.numerics.apply(params.loop_params)?;
     let show = if args.quiet {
         super::forecast::Show::Quiet
     } else {

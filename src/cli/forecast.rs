@@ -17,6 +17,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use super::settings::LoopSettingsArgs;
 use super::{grouped, load_fleet};
 
 /// Options of `railwear forecast`.
@@ -34,18 +35,8 @@ pub struct ForecastArgs {
     /// File format of the exports.
     #[arg(long, value_enum, default_value = "parquet")]
     format: Format,
-    /// Most wear one step removes anywhere on a wheel, normal to the surface [mm].
-    #[arg(long, default_value_t = 0.1)]
-    max_step_mm: f64,
-    /// Distance between a pass's FASTSIM wear samples [m] (0.1 resolves a
-    /// 10 mm patch moving over a 1 m wave).
-    #[arg(long, default_value_t = 0.1)]
-    wear_interval_m: f64,
-    /// A wear sample takes the FASTSIM strips of its patch's last solved
-    /// sample while its inputs stay within this share [-], e.g. 0.03; 0
-    /// (the default) solves every sample.
-    #[arg(long, default_value_t = 0.0)]
-    fastsim_reuse: f64,
+    #[command(flatten)]
+    numerics: LoopSettingsArgs,
     /// Run N members of every trajectory in the same lockstep batches:
     /// member 0 as without members, member i with the largest step scaled
     /// by 1 + 0.001·i, the sign alternating (the loop's numerical spread);
@@ -159,11 +150,6 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
         fleet.limits.critical_speed_factor = Some(f);
     }
     anyhow::ensure!(
-        args.max_step_mm > 0.0 && args.max_step_mm <= 2.0,
-        "--max-step-mm must be more than 0 and at most 2 (got {})",
-        args.max_step_mm
-    );
-    anyhow::ensure!(
         args.shard.is_none() || args.format == Format::Parquet,
         "--shard writes Parquet partitions; leave out --format csv (`railwear merge --format csv` writes the merged tables as CSV)"
     );
@@ -182,9 +168,7 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
         },
         ..ForecastParameters::default()
     };
-    params.loop_params.max_step_depth = args.max_step_mm * 1e-3;
-    params.loop_params.wear_interval = args.wear_interval_m;
-    params.loop_params.fastsim_reuse = super::wear::fastsim_reuse(args.fastsim_reuse)?;
+    params.loop_params = args.numerics.apply(params.loop_params)?;
     let show = if args.quiet {
         Show::Quiet
     } else {

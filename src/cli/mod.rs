@@ -9,6 +9,7 @@ mod merge;
 mod pass;
 mod plot;
 mod profile;
+mod settings;
 mod stability;
 mod validate;
 mod wear;

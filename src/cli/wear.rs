@@ -3,6 +3,7 @@
 
 use super::grouped;
 use super::pass::{RailArgs, VehicleArgs};
+use super::settings::LoopSettingsArgs;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use railwear::backend::{BackendChoice, select};
@@ -32,18 +33,8 @@ pub struct WearArgs {
     /// demo routes it wears treads about 10× faster), archard.
     #[arg(long, value_enum, default_value = "brr")]
     law: LawName,
-    /// Most wear one step removes anywhere on a wheel, normal to the surface [mm].
-    #[arg(long, default_value_t = 0.1)]
-    max_step_mm: f64,
-    /// Distance between a pass's FASTSIM wear samples [m] (0.1 resolves a
-    /// 10 mm patch moving over a 1 m wave).
-    #[arg(long, default_value_t = 0.1)]
-    wear_interval_m: f64,
-    /// A wear sample takes the FASTSIM strips of its patch's last solved
-    /// sample while its inputs stay within this share [-], e.g. 0.03; 0
-    /// (the default) solves every sample.
-    #[arg(long, default_value_t = 0.0)]
-    fastsim_reuse: f64,
+    #[command(flatten)]
+    numerics: LoopSettingsArgs,
     /// Stop at the first limit (the default when --max-km is not given).
     #[arg(long)]
     until_limit: bool,
@@ -143,6 +134,7 @@ fn csv_row(r: &StepRecord) -> String {
 }
 
 pub fn run(args: WearArgs) -> anyhow::Result<()> {
+    let started = std::time::Instant::now();
     let vehicle = args.vehicle.load()?;
     let route = Route::load(&args.route)?;
     let track = args.rails.track()?;
@@ -176,6 +168,14 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     if members.count > 1 {
         print_members(&members, &evolutions);
     }
+    let p = loops[0].params();
+    println!(
+        "steps of {} mm, wear samples every {} m: {} s on {}",
+        p.max_step_depth * 1e3,
+        p.wear_interval,
+        grouped(started.elapsed().as_secs_f64().round()),
+        backend.name()
+    );
     Ok(())
 }
 
@@ -267,9 +267,6 @@ fn loop_parameters(args: &WearArgs) -> anyhow::Result<(LoopParameters, &'static 
     };
     let params = LoopParameters {
         law: WearLaw::from_name(law_name)?,
-        max_step_depth: args.max_step_mm * 1e-3,
-        wear_interval: args.wear_interval_m,
-        fastsim_reuse: fastsim_reuse(args.fastsim_reuse)?,
         max_distance: args.max_km.map_or(2e9, |km| km * 1e3),
         until_limit: args.until_limit || args.max_km.is_none(),
         flange_mu: args.flange_mu,
@@ -278,6 +275,7 @@ fn loop_parameters(args: &WearArgs) -> anyhow::Result<(LoopParameters, &'static 
         axle_position: args.axle_position,
         ..LoopParameters::default()
     };
+    let params = args.numerics.apply(params)?;
     anyhow::ensure!(
         params.max_distance > 0.0,
         "--max-km must be positive (got {})",
@@ -410,13 +408,4 @@ fn print_outcome(evolution: &Evolution) {
         );
     }
     println!("{} passes", evolution.passes);
-}
-
-/// The FASTSIM reuse tolerance of `--fastsim-reuse` (0: none).
-pub fn fastsim_reuse(tolerance: f64) -> anyhow::Result<Option<f64>> {
-    anyhow::ensure!(
-        (0.0..=0.5).contains(&tolerance),
-        "--fastsim-reuse must be between 0 and 0.5 (got {tolerance})"
-    );
-    Ok((tolerance > 0.0).then_some(tolerance))
 }

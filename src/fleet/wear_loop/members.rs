@@ -5,7 +5,7 @@
 //! spread of a route known only by its track class). Member 0 is the run
 //! itself; the members' first-limit distances give the forecast's spread.
 
-use super::{LoopParameters, WearLoop};
+use super::{Forecast, LoopParameters, WearLoop};
 use crate::contact::geometry::Track;
 use crate::error::Result;
 use crate::fleet::route::Route;
@@ -151,6 +151,70 @@ impl Spread {
         } else {
             ["min", "median", "max"]
         }
+    }
+}
+
+/// How a run's first limit stands against a reference's members — the
+/// test a faster setting must pass (issue 23): its member 0 within the
+/// reference members' [min, max] widened by 3 % of their median, on the
+/// same limit (or on one of theirs where they disagree), and its own
+/// members' spread no wider than 1.5 × the reference's + 2 % of the
+/// reference median.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpreadCheck {
+    /// The reference members' first-limit distances: min, median, max [m].
+    pub reference: [f64; 3],
+    /// The candidate's member 0 [m].
+    pub candidate: f64,
+    /// The candidate members' min and max [m].
+    pub candidate_range: [f64; 2],
+    /// Member 0 within the widened reference range.
+    pub inside: bool,
+    /// Member 0 on the reference's limit.
+    pub same_limit: bool,
+    /// The candidate's spread within the allowed width.
+    pub narrow: bool,
+}
+
+/// Widening of the reference range, as a share of its median [-].
+const WINDOW_WIDENING: f64 = 0.03;
+/// The candidate's spread may be this many times the reference's …
+const WIDTH_FACTOR: f64 = 1.5;
+/// … plus this share of the reference median [-].
+const WIDTH_ALLOWANCE: f64 = 0.02;
+
+impl SpreadCheck {
+    /// The check of `candidate`'s members (member 0 first) against
+    /// `reference`'s; `None` where a member of either reaches no limit.
+    pub fn of(reference: &[Option<Forecast>], candidate: &[Option<Forecast>]) -> Option<Self> {
+        let sorted = |fs: &[Option<Forecast>]| -> Option<Vec<f64>> {
+            let mut d: Vec<f64> = fs
+                .iter()
+                .map(|f| f.as_ref().map(|f| f.distance))
+                .collect::<Option<_>>()?;
+            d.sort_by(f64::total_cmp);
+            Some(d)
+        };
+        let (r, c) = (sorted(reference)?, sorted(candidate)?);
+        let first = candidate.first()?.as_ref()?;
+        let median = Spread::of(&r.iter().map(|&x| Some(x)).collect::<Vec<_>>()).values[1]?;
+        let (lo, hi) = (r[0], r[r.len() - 1]);
+        let widen = WINDOW_WIDENING * median;
+        let allowed = WIDTH_FACTOR * (hi - lo) + WIDTH_ALLOWANCE * median;
+        let limits: Vec<_> = reference.iter().flatten().map(|f| f.limit).collect();
+        Some(Self {
+            reference: [lo, median, hi],
+            candidate: first.distance,
+            candidate_range: [c[0], c[c.len() - 1]],
+            inside: (lo - widen..=hi + widen).contains(&first.distance),
+            same_limit: limits.contains(&first.limit),
+            narrow: c[c.len() - 1] - c[0] <= allowed,
+        })
+    }
+
+    /// All three hold.
+    pub fn passes(&self) -> bool {
+        self.inside && self.same_limit && self.narrow
     }
 }
 

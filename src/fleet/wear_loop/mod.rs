@@ -32,12 +32,14 @@
 mod gauges;
 mod members;
 mod rails;
+mod settings;
 mod step;
 mod trajectory;
 
 pub use gauges::{Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume};
-pub use members::{MAX_MEMBERS, Members, Spread, member_seed, step_factor};
+pub use members::{MAX_MEMBERS, Members, Spread, SpreadCheck, member_seed, step_factor};
 pub use rails::RailWear;
+pub use settings::{FAST_WEAR_INTERVAL, Settings};
 pub use step::{RouteWear, advance, route_wears};
 pub use trajectory::{ProfilePair, Trajectory, TrajectoryState};
 

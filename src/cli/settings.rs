@@ -1,0 +1,74 @@
+//! The wear loop's numerical settings on the command line, shared by
+//! `wear`, `forecast`, `compare` and `bench`: a preset and the flags that override it.
+
+use clap::{Args, ValueEnum};
+use railwear::fleet::wear_loop::{LoopParameters, Settings};
+
+/// A preset's name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SettingsName {
+    /// FASTSIM wear samples every 0.5 m (docs/performance.md: how it stands against the reference).
+    Fast,
+    /// Wear samples every 0.1 m, as every result up to issue 22 was validated (the default).
+    Reference,
+}
+
+impl SettingsName {
+    pub fn settings(self) -> Settings {
+        match self {
+            SettingsName::Fast => Settings::Fast,
+            SettingsName::Reference => Settings::Reference,
+        }
+    }
+}
+
+/// Options of the wear loop's numerics.
+#[derive(Debug, Args)]
+pub struct LoopSettingsArgs {
+    /// Numerical settings of the wear loop: `fast` or `reference`
+    /// (docs/performance.md compares them); the two flags below override it.
+    #[arg(long, value_enum, default_value = "reference")]
+    settings: SettingsName,
+    /// Most wear one step removes anywhere on a wheel, normal to the
+    /// surface [mm] (both presets: 0.1).
+    #[arg(long)]
+    max_step_mm: Option<f64>,
+    /// Distance between a pass's FASTSIM wear samples [m] (fast: 0.5, reference: 0.1).
+    #[arg(long)]
+    wear_interval_m: Option<f64>,
+    /// A wear sample takes the FASTSIM strips of its patch's last solved
+    /// sample while its inputs stay within this share [-], e.g. 0.03; 0
+    /// (the default) solves every sample.
+    #[arg(long, default_value_t = 0.0)]
+    fastsim_reuse: f64,
+}
+
+impl LoopSettingsArgs {
+    /// The preset.
+    pub fn settings(&self) -> Settings {
+        self.settings.settings()
+    }
+
+    /// `params` with the preset, the overrides and the reuse applied.
+    pub fn apply(&self, params: LoopParameters) -> anyhow::Result<LoopParameters> {
+        let mut p = self.settings().applied(params);
+        // Their ranges are checked where the loops are built, the field named.
+        if let Some(mm) = self.max_step_mm {
+            p.max_step_depth = mm * 1e-3;
+        }
+        if let Some(m) = self.wear_interval_m {
+            p.wear_interval = m;
+        }
+        p.fastsim_reuse = fastsim_reuse(self.fastsim_reuse)?;
+        Ok(p)
+    }
+}
+
+/// The FASTSIM reuse tolerance of `--fastsim-reuse` (0: none).
+pub fn fastsim_reuse(tolerance: f64) -> anyhow::Result<Option<f64>> {
+    anyhow::ensure!(
+        (0.0..=0.5).contains(&tolerance),
+        "--fastsim-reuse must be between 0 and 0.5 (got {tolerance})"
+    );
+    Ok((tolerance > 0.0).then_some(tolerance))
+}
