@@ -5,7 +5,8 @@
 //!
 //! An entry is keyed by the SHA-256 of everything that determines the
 //! trajectory's steps: the engine (its version and the hash of its own
-//! sources, `build.rs`), the backend's kind, the member, and the loop's
+//! sources, `build.rs`), the backend (`cpu`, or the GPU's adapter and
+//! driver), the member, and the loop's
 //! [`fingerprint`](super::wear_loop::WearLoop::fingerprint) (route,
 //! vehicle, track, design wheel, every loop parameter, start profiles,
 //! limits' diameter shift). The one input left out is how far the
@@ -77,7 +78,7 @@ impl TrajectoryCache {
     }
 
     /// The key of trajectory `t` (fresh from its start) of loop `wl`, as
-    /// member `member`, on a backend of kind `backend` (`cpu`, `gpu`).
+    /// member `member`, on the backend `backend` identifies (`cpu`, or a GPU's name).
     pub fn key(backend: &str, member: usize, wl: &WearLoop, t: &Trajectory) -> String {
         let mut h = Sha256::new();
         for part in [

@@ -27,8 +27,9 @@ pub(super) struct Lockstep {
     start_margins: Vec<Vec<f64>>,
     /// Trajectories and wear steps taken from checkpoints.
     pub(super) restored: (usize, usize),
-    /// The cache, and each trajectory's and member's key in it (member 0 first).
-    cache: Option<(TrajectoryCache, Vec<Vec<String>>)>,
+    /// The cache, each trajectory's and member's key in it (member 0
+    /// first), and the backend's identity the keys were made for.
+    cache: Option<(TrajectoryCache, Vec<Vec<String>>, String)>,
     /// Trajectories and members read from the cache.
     pub(super) cached: usize,
     /// Cache entries that could not be read (recomputed), in words.
@@ -88,7 +89,9 @@ impl Lockstep {
 
     /// Every trajectory and member not restored from a checkpoint read
     /// from `cache` where it holds one that stands for it, on a backend of
-    /// kind `backend`; the others are kept there as they finish.
+    /// identity `backend` ([`super::cache_identity`]); the others are kept
+    /// there as they finish, unless the backend changed on the way (a GPU
+    /// that failed, its work gone on on the CPU).
     pub(super) fn read_cache(&mut self, cache: TrajectoryCache, backend: &str, loops: &[WearLoop]) {
         let mut keys = Vec::with_capacity(self.run.len());
         for (i, &k) in self.run.iter().enumerate() {
@@ -132,7 +135,7 @@ impl Lockstep {
             }
             keys.push(of);
         }
-        self.cache = Some((cache, keys));
+        self.cache = Some((cache, keys, backend.to_string()));
     }
 
     /// Members per trajectory (1: none).
@@ -221,6 +224,10 @@ impl Lockstep {
         mut state: Option<&mut StateDir>,
     ) -> Result<()> {
         let (n, per) = (self.run.len(), self.member_count() - 1);
+        let cache = self
+            .cache
+            .as_ref()
+            .filter(|(_, _, identity)| *identity == super::cache_identity(backend));
         let mut items: Vec<(&WearLoop, &mut Trajectory)> = self
             .run
             .iter()
@@ -235,7 +242,7 @@ impl Lockstep {
             if t.steps.len() > before[i].0 {
                 self.profiles[i].push(export_points(t));
             }
-            if let Some((cache, keys)) = &self.cache
+            if let Some((cache, keys, _)) = cache
                 && t.done
                 && !before[i].1
             {
@@ -257,7 +264,7 @@ impl Lockstep {
                 let (slot, id) = member_slot(layout, self.run[i], m);
                 dir.save(slot, &id, &t.state(), &[])?;
             }
-            if let Some((cache, keys)) = &self.cache
+            if let Some((cache, keys, _)) = cache
                 && t.done
             {
                 cache.store(&keys[i][m], t, &[])?;

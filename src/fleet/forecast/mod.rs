@@ -379,7 +379,7 @@ pub fn forecast(
     };
     // The cache: trajectories a run with the same physics finished.
     if let Some(cache) = &params.cache {
-        lockstep.read_cache(cache.clone(), &backend_kind(backend), &loops);
+        lockstep.read_cache(cache.clone(), &cache_identity(backend), &loops);
     }
     // The lockstep steps, until every trajectory is done.
     lockstep.run_to_end(&loops, &layout, backend, state, &mut on_progress)?;
@@ -416,7 +416,17 @@ pub fn forecast(
     })
 }
 
-/// The kind of `backend` (`cpu`, `gpu`): the first word of its name.
+/// What of `backend` a cached trajectory depends on: `cpu` (its results
+/// do not depend on the threads), or a GPU's whole name (adapter and
+/// driver: f32 arithmetic may differ between them).
+pub(super) fn cache_identity(backend: &dyn Backend) -> String {
+    match backend_kind(backend).as_str() {
+        "cpu" => "cpu".into(),
+        _ => backend.name(),
+    }
+}
+
+/// The kind of `backend` (`cpu`, `gpu:`): the first word of its name.
 fn backend_kind(backend: &dyn Backend) -> String {
     let name = backend.name();
     name.split_whitespace()
