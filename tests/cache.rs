@@ -7,14 +7,12 @@
 //! writing one cache at the same time leave whole entries that a later
 //! unsharded run reads.
 
-use railwear::export::forecast::ALL;
-use railwear::export::{Table, TableSchema};
 use railwear::fleet::cache::{TrajectoryCache, is_whole};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod fleet_data;
-use fleet_data::write_fleet;
+use fleet_data::{same_tables, write_fleet};
 
 const BIN: &str = env!("CARGO_BIN_EXE_railwear");
 
@@ -42,23 +40,6 @@ fn run(mut c: Command) -> String {
     let o = c.output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn read(path: &Path, schema: &'static TableSchema) -> Table {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    railwear::export::parquet::read(bytes, schema, &path.display().to_string())
-        .unwrap()
-        .0
-}
-
-/// Every table of `a` equals `b`'s, value for value.
-fn same_tables(a: &Path, b: &Path) {
-    for schema in ALL {
-        let file = format!("{}.parquet", schema.name);
-        let (x, y) = (read(&a.join(&file), schema), read(&b.join(&file), schema));
-        assert!(!x.is_empty(), "{file} is empty");
-        assert!(x == y, "{file}: {} and {} differ", a.display(), b.display());
-    }
 }
 
 /// How many trajectories the summary says came from the cache.

@@ -5,13 +5,11 @@
 //! a Slurm job array and from a Kubernetes Indexed Job; the merge refuses
 //! a missing shard and another fleet's partitions.
 
-use railwear::export::forecast::ALL;
-use railwear::export::{Table, TableSchema};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod fleet_data;
-use fleet_data::write_fleet;
+use fleet_data::{read_table as read, same_tables, write_fleet};
 
 const BIN: &str = env!("CARGO_BIN_EXE_railwear");
 
@@ -33,24 +31,6 @@ fn railwear(args: &[&str]) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn read(path: &Path, schema: &'static TableSchema) -> Table {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    railwear::export::parquet::read(bytes, schema, &path.display().to_string())
-        .unwrap()
-        .0
-}
-
-/// Every table of `a` equals `b`'s, row for row and value for value.
-fn same_tables(a: &Path, b: &Path) {
-    for schema in ALL {
-        let file = format!("{}.parquet", schema.name);
-        let (x, y) = (read(&a.join(&file), schema), read(&b.join(&file), schema));
-        assert!(!x.is_empty(), "{file} is empty");
-        assert_eq!(x.len(), y.len(), "{file}: rows");
-        assert!(x == y, "{file}: values differ");
-    }
 }
 
 /// The test fleet, its unsharded forecast in `DIR/whole`, on the CPU.

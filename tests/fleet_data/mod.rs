@@ -76,3 +76,35 @@ flange_mu = 0.1
     .unwrap();
     fleet
 }
+
+/// A Parquet export of `schema` read back with the engine's reader.
+#[allow(dead_code)] // not every test crate that includes this module reads exports
+pub fn read_table(
+    path: &Path,
+    schema: &'static railwear::export::TableSchema,
+) -> railwear::export::Table {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    railwear::export::parquet::read(bytes, schema, &path.display().to_string())
+        .unwrap()
+        .0
+}
+
+/// Every forecast table (Parquet) in folder `a` equals `b`'s, row for row and value for value.
+#[allow(dead_code)] // not every test crate that includes this module compares runs
+pub fn same_tables(a: &Path, b: &Path) {
+    for schema in railwear::export::forecast::ALL {
+        let file = format!("{}.parquet", schema.name);
+        let (x, y) = (
+            read_table(&a.join(&file), schema),
+            read_table(&b.join(&file), schema),
+        );
+        assert!(!x.is_empty(), "{file} is empty");
+        assert_eq!(x.len(), y.len(), "{file}: rows");
+        assert!(
+            x == y,
+            "{file}: values of {} and {} differ",
+            a.display(),
+            b.display()
+        );
+    }
+}
