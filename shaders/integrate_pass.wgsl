@@ -818,8 +818,8 @@ fn integrate_pass(@builtin(global_invocation_id) id: vec3<u32>) {
         let s = job.s0 + speed * t;
         record(&state, s, speed * dt);
         outcome.step = step + 1u;
-        // Samples at s0 + k·interval, as the CPU's f64 sum places them.
-        if s >= job.s0 + f32(outcome.samples) * job.wear_interval {
+        // Samples at s0 + offset + k·interval, as the CPU's f64 sum places them.
+        if s >= job.s0 + job.sample_offset + f32(outcome.samples) * job.wear_interval {
             sample_wear(s);
             outcome.samples += 1u;
         }

@@ -448,6 +448,10 @@ fn pass_kernel_matches_the_cpu() {
     // branches (wear numbers 2–7 % apart), and a 1e-7 m kick moves the CPU
     // from one to the other. A 1 µm kick on both backends picks the branch.
     bogie_params.initial_shift = 1e-6;
+    // The bogie's samples every 0.5 m from 0.3 m on (the wear loop's
+    // staggered samples): both backends place them there.
+    bogie_params.wear_interval = 0.5;
+    bogie_params.sample_offset = 0.3;
     let batch = PassBatch {
         passes: vec![(&wagon, wagon_params), (&bogie_setup, bogie_params)],
     };
@@ -475,7 +479,20 @@ fn pass_kernel_matches_the_cpu() {
                 .push(format!("{what}: gpu {g} vs cpu {c}"));
         }
     };
-    for (c, g) in cpu.iter().zip(&on_gpu) {
+    for ((c, g), (setup, params)) in cpu.iter().zip(&on_gpu).zip(&batch.passes) {
+        let s0 = setup.plan(params).unwrap().s0 + params.sample_offset;
+        for r in [c, g] {
+            let first = r
+                .wear_samples
+                .iter()
+                .map(|s| s.s)
+                .fold(f64::INFINITY, f64::min);
+            let step = params.speed * setup.plan(params).unwrap().time_step;
+            assert!(
+                (s0 - 1e-4..s0 + step + 1e-4).contains(&first),
+                "first wear sample at {first} m, expected within a time step after {s0} m (f32: ±0.1 mm)"
+            );
+        }
         let (sc, sg) = (c.summary(), g.summary());
         assert_eq!(sc.derailment, sg.derailment, "{:?}", sg.derailment_reason);
         close("distance", sc.distance_m, sg.distance_m, sc.distance_m);

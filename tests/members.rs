@@ -220,3 +220,49 @@ fn fast_settings_lie_inside_the_reference_spread_on_short_routes() {
         assert!(check.passes(), "{name}: {check:?}");
     }
 }
+
+/// The trapezoidal update carries a prediction from step to
+/// step (the profiles the next passes run on, the rate that predicted
+/// them): a trajectory restored from its state after two steps goes on
+/// bit for bit as the one that was never stopped, and its first step is
+/// Euler's.
+#[test]
+fn a_trapezoid_trajectory_restored_from_its_state_goes_on_as_before() {
+    use railwear::fleet::wear_loop::{ProfileUpdate, advance};
+    let (fleet, params) = r150(&scratch("trapezoid"));
+    let v = &fleet.vehicle_types[0].vehicle;
+    let route = &fleet.routes[1].route;
+    let track = standard_track().unwrap();
+    let fast = LoopParameters {
+        update: ProfileUpdate::Trapezoid,
+        staggered_samples: true,
+        wear_interval: 0.5,
+        ..params.clone()
+    };
+    let wl = WearLoop::new(v, route, track.clone(), fast.clone()).unwrap();
+    let mut whole = wl.trajectory().unwrap();
+    for _ in 0..2 {
+        advance(&mut [(&wl, &mut whole)], &CpuBackend).unwrap();
+    }
+    let state = whole.state();
+    assert!(state.predicted.is_some(), "no prediction after two steps");
+    let mut restored = wl.trajectory().unwrap();
+    restored.restore(state.clone()).unwrap();
+    assert_eq!(restored.state(), state);
+    for _ in 0..2 {
+        advance(&mut [(&wl, &mut whole)], &CpuBackend).unwrap();
+        advance(&mut [(&wl, &mut restored)], &CpuBackend).unwrap();
+    }
+    assert_eq!(restored.state(), whole.state());
+    // The first step: Euler's from the same passes.
+    let euler = LoopParameters {
+        update: ProfileUpdate::Euler,
+        ..fast
+    };
+    let wl_euler = WearLoop::new(v, route, track, euler).unwrap();
+    let mut first = wl_euler.trajectory().unwrap();
+    advance(&mut [(&wl_euler, &mut first)], &CpuBackend).unwrap();
+    let (a, b) = (&first.steps[1], &whole.steps[1]);
+    assert_eq!((a.distance, a.max_depth), (b.distance, b.max_depth));
+    assert_eq!(a.wheels, b.wheels);
+}

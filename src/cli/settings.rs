@@ -2,15 +2,27 @@
 //! `wear`, `forecast`, `compare` and `bench`: a preset and the flags that override it.
 
 use clap::{Args, ValueEnum};
-use railwear::fleet::wear_loop::{LoopParameters, Settings};
+use railwear::fleet::wear_loop::{LoopParameters, ProfileUpdate, Settings};
 
 /// A preset's name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SettingsName {
-    /// FASTSIM wear samples every 0.5 m (docs/performance.md: how it stands against the reference).
+    /// Trapezoidal steps of 0.1 mm, FASTSIM wear samples every 0.5 m
+    /// staggered from step to step (docs/performance.md: how it stands
+    /// against the reference).
     Fast,
-    /// Wear samples every 0.1 m, as every result up to issue 22 was validated (the default).
+    /// Euler steps of 0.1 mm, wear samples every 0.1 m, as every result up
+    /// to issue 22 was validated.
     Reference,
+}
+
+/// A profile update's name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum UpdateName {
+    /// Forward Euler: the step's rate on its start profile (reference).
+    Euler,
+    /// The trapezoidal rule, its end rate on a predicted profile (fast).
+    Trapezoid,
 }
 
 impl SettingsName {
@@ -26,7 +38,7 @@ impl SettingsName {
 #[derive(Debug, Args)]
 pub struct LoopSettingsArgs {
     /// Numerical settings of the wear loop: `fast` or `reference`
-    /// (docs/performance.md compares them); the two flags below override it.
+    /// (docs/performance.md compares them); the four flags below override it.
     #[arg(long, value_enum, default_value = "reference")]
     settings: SettingsName,
     /// Most wear one step removes anywhere on a wheel, normal to the
@@ -36,6 +48,14 @@ pub struct LoopSettingsArgs {
     /// Distance between a pass's FASTSIM wear samples [m] (fast: 0.5, reference: 0.1).
     #[arg(long)]
     wear_interval_m: Option<f64>,
+    /// How a step's wear rate makes the next profile (fast: trapezoid, the
+    /// rate averaged with the rate on a predicted profile; reference: euler).
+    #[arg(long, value_enum)]
+    profile_update: Option<UpdateName>,
+    /// Whether each step's wear samples start a golden-ratio fraction of
+    /// their spacing further than the last step's (fast: true, reference: false).
+    #[arg(long)]
+    staggered_samples: Option<bool>,
     /// A wear sample takes the FASTSIM strips of its patch's last solved
     /// sample while its inputs stay within this share [-], e.g. 0.03; 0
     /// (the default) solves every sample.
@@ -58,6 +78,15 @@ impl LoopSettingsArgs {
         }
         if let Some(m) = self.wear_interval_m {
             p.wear_interval = m;
+        }
+        if let Some(s) = self.staggered_samples {
+            p.staggered_samples = s;
+        }
+        if let Some(u) = self.profile_update {
+            p.update = match u {
+                UpdateName::Euler => ProfileUpdate::Euler,
+                UpdateName::Trapezoid => ProfileUpdate::Trapezoid,
+            };
         }
         p.fastsim_reuse = fastsim_reuse(self.fastsim_reuse)?;
         Ok(p)

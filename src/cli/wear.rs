@@ -170,9 +170,15 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
     }
     let p = loops[0].params();
     println!(
-        "steps of {} mm, wear samples every {} m: {} s on {}",
+        "{} steps of {} mm, wear samples every {} m{}: {} s on {}",
+        p.update.name(),
         p.max_step_depth * 1e3,
         p.wear_interval,
+        if p.staggered_samples {
+            ", staggered"
+        } else {
+            ""
+        },
         grouped(started.elapsed().as_secs_f64().round()),
         backend.name()
     );

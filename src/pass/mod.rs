@@ -69,6 +69,9 @@ pub struct PassParameters {
     pub time_step: Option<f64>,
     /// Distance between FASTSIM wear samples [m]; 0.1 m resolves a 10 mm patch moving over a 1 m wave.
     pub wear_interval: f64,
+    /// Where the first wear sample lies past the vehicle's start [m], in
+    /// [0, `wear_interval`): the samples lie at s0 + offset + k·interval.
+    pub sample_offset: f64,
     /// FASTSIM grid of the wear samples.
     pub wear_grid: FastsimParameters,
     /// Rail-joint dips (jointed track), or none (continuously welded rail).
@@ -134,6 +137,7 @@ impl PassParameters {
             creep: CreepMethod::ShenHedrickElkins,
             time_step: None,
             wear_interval: 0.1,
+            sample_offset: 0.0,
             wear_grid: FastsimParameters {
                 nx: 20,
                 ny: 20,
@@ -341,6 +345,13 @@ impl<'a> PassSetup<'a> {
             100.0,
             "1 mm to 100 m",
         )?;
+        if !(0.0..params.wear_interval).contains(&params.sample_offset) {
+            return Err(crate::Error::Parameter {
+                name: "first wear sample's offset [m]",
+                value: params.sample_offset,
+                expected: "at least 0 and less than the distance between wear samples",
+            });
+        }
         if let Some(j) = &params.joints {
             j.validate()?;
             if j.vertical_depth > 0.0 && self.vehicle.primary_kz == 0.0 {
@@ -420,7 +431,7 @@ impl<'a> PassSetup<'a> {
         }
         let mut result = PassResult::new(v, self.layout, params, dt, self.climb_shift);
         result.settle = plan.settle;
-        let mut next_sample = s0;
+        let mut next_sample = s0 + params.sample_offset;
         let mut wheels = vec![[None; 2]; v.wheelsets.len()];
         let len = state.len();
         // The state's derivative, the integrator's stages and the force accumulator, reused every step.

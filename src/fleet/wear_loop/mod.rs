@@ -39,7 +39,7 @@ mod trajectory;
 pub use gauges::{Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume};
 pub use members::{MAX_MEMBERS, Members, Spread, SpreadCheck, member_seed, step_factor};
 pub use rails::RailWear;
-pub use settings::{FAST_WEAR_INTERVAL, Settings};
+pub use settings::{FAST_WEAR_INTERVAL, ProfileUpdate, Settings};
 pub use step::{RouteWear, advance, route_wears};
 pub use trajectory::{ProfilePair, Trajectory, TrajectoryState};
 
@@ -80,6 +80,15 @@ pub struct LoopParameters {
     /// Distance between a pass's FASTSIM wear samples [m] (see
     /// [`crate::pass::PassParameters::wear_interval`]).
     pub wear_interval: f64,
+    /// How a step's wear rate makes the next profile: from the rate on
+    /// the step's start profile alone, or averaged with the rate on a
+    /// predicted end profile ([`ProfileUpdate`]).
+    pub update: ProfileUpdate,
+    /// Each step's wear samples start at a golden-ratio fraction of their
+    /// spacing further than the step before's (step n: frac(n·0.618…) ×
+    /// `wear_interval`), so that consecutive steps sample the route at
+    /// other places; otherwise every step samples at the same places.
+    pub staggered_samples: bool,
     /// Distance at which the loop stops in any case [m].
     pub max_distance: f64,
     /// Stop at the first limit crossed.
@@ -115,6 +124,8 @@ impl Default for LoopParameters {
             law: WearLaw::Brr,
             max_step_depth: 0.1e-3,
             wear_interval: 0.1,
+            update: ProfileUpdate::Euler,
+            staggered_samples: false,
             max_distance: 2e9,
             until_limit: true,
             smoothing: SMOOTHING,
@@ -307,6 +318,21 @@ impl WearLoop {
         p
     }
 
+    /// Where the wear samples of a trajectory's wear step `step` (0: its
+    /// first) start past the vehicle's start [m]: 0, or with staggered
+    /// samples frac(step·(√5 − 1)/2) of their spacing. The golden ratio's
+    /// fractions fill the spacing evenly in any run of consecutive steps
+    /// (Weyl's equidistribution): five steps at 0.5 m sample the route
+    /// about as densely as one at 0.1 m, and the profile changes little
+    /// in five steps.
+    fn sample_offset(&self, step: usize) -> f64 {
+        if !self.params.staggered_samples {
+            return 0.0;
+        }
+        let golden = 0.5 * (5f64.sqrt() - 1.0);
+        (step as f64 * golden).fract() * self.params.wear_interval
+    }
+
     fn wheelset(&self, profiles: &[Profile; 2]) -> Wheelset {
         let v = &self.vehicles[0].0;
         Wheelset {
@@ -421,6 +447,7 @@ impl WearLoop {
         let first = self.record(0, 0.0, 0, &start, &worn_area)?;
         Ok(Trajectory {
             profiles: start.clone(),
+            predicted: None,
             start,
             worn_area,
             steps: vec![first],

@@ -5,8 +5,9 @@
 //! by the route's shares ([`RouteWear`]), then each trajectory's step: its
 //! length from the fastest wear, the new profiles, the record, the limits.
 
+use super::ProfileUpdate;
 use super::WearLoop;
-use super::trajectory::Trajectory;
+use super::trajectory::{Predicted, Trajectory};
 use crate::backend::{
     Backend, PassBatch, PassWearGrids, WearBatch, WearSurfaces, solve_wear_samples,
 };
@@ -220,8 +221,8 @@ impl WearLoop {
     }
 
     /// Applies one step's route wear to `t`: the step length from the
-    /// fastest wear, the profiles, the record and the limit check. Returns
-    /// the new record.
+    /// fastest wear, the profiles, the record and the limit check; under
+    /// the trapezoidal update, the prediction for the next step.
     fn apply(&self, t: &mut Trajectory, wear: RouteWear) -> Result<()> {
         t.passes += wear.passes;
         for w in wear.warnings {
@@ -233,6 +234,59 @@ impl WearLoop {
             wear.wheels[0].smoothed(self.params.smoothing),
             wear.wheels[1].smoothed(self.params.smoothing),
         ];
+        // The step's rate: the passes' own (Euler, and the trapezoid's
+        // first step) or their mean with the rate that predicted the
+        // profiles they ran on, over the step fixed by that prediction.
+        let (step, applied, applied_rails) = match t.predicted.take() {
+            Some(p) => (
+                p.step,
+                [mean(&p.rates[0], &rates[0]), mean(&p.rates[1], &rates[1])],
+                p.rails
+                    .iter()
+                    .zip(&wear.rails)
+                    .map(|(a, b)| [mean(&a[0], &b[0]), mean(&a[1], &b[1])])
+                    .collect(),
+            ),
+            None => (
+                self.step_length(t, &rates)?,
+                rates.clone(),
+                wear.rails.clone(),
+            ),
+        };
+        for (i, rails) in applied_rails.iter().enumerate() {
+            if t.rail_sum.len() <= i {
+                t.rail_sum.push(rails.clone().map(|r| ProfileWear {
+                    area: vec![0.0; r.area.len()],
+                    ..r
+                }));
+            }
+            for side in 0..2 {
+                t.rail_sum[i][side].add_scaled(&rails[side], step);
+            }
+        }
+        t.distance += step;
+        for side in 0..2 {
+            t.worn_area[side].add_scaled(&applied[side], step);
+        }
+        let next = self.worn_profiles(t, &t.worn_area, t.distance)?;
+        let rec = self.record(t.steps.len(), t.distance, t.passes, &next, &t.worn_area)?;
+        t.profiles = next;
+        t.steps.push(rec);
+        if t.forecast.is_none() {
+            t.forecast = self.forecast(&t.steps, t.limit_diameter_shift);
+        }
+        t.done = (t.forecast.is_some() && self.params.until_limit)
+            || t.distance >= t.max_distance
+            || t.steps.len() > self.params.max_steps;
+        if self.params.update == ProfileUpdate::Trapezoid && !t.done {
+            t.predicted = Some(self.predicted(t, rates, wear.rails)?);
+        }
+        Ok(())
+    }
+
+    /// The longest step from `t`'s current profiles that wears at most the
+    /// largest step anywhere at `rates` [m] (to its stopping distance at most).
+    fn step_length(&self, t: &Trajectory, rates: &[ProfileWear; 2]) -> Result<f64> {
         let fastest = (0..2)
             .map(|s| {
                 rates[s]
@@ -247,38 +301,53 @@ impl WearLoop {
                 self.route.name
             )));
         }
-        let step = (self.params.max_step_depth / fastest).min(t.max_distance - t.distance);
-        for (i, rails) in wear.rails.iter().enumerate() {
-            if t.rail_sum.len() <= i {
-                t.rail_sum.push(rails.clone().map(|r| ProfileWear {
-                    area: vec![0.0; r.area.len()],
-                    ..r
-                }));
-            }
-            for side in 0..2 {
-                t.rail_sum[i][side].add_scaled(&rails[side], step);
-            }
-        }
-        t.distance += step;
-        for side in 0..2 {
-            t.worn_area[side].add_scaled(&rates[side], step);
-        }
-        let name = format!("{} worn {:.0} km", self.design.name(), t.distance / 1e3);
-        let next = [
-            worn(&t.start[0], &t.worn_area[0], name.clone())?,
-            worn(&t.start[1], &t.worn_area[1], name)?,
-        ];
-        let rec = self.record(t.steps.len(), t.distance, t.passes, &next, &t.worn_area)?;
-        t.profiles = next;
-        t.steps.push(rec);
-        if t.forecast.is_none() {
-            t.forecast = self.forecast(&t.steps, t.limit_diameter_shift);
-        }
-        t.done = (t.forecast.is_some() && self.params.until_limit)
-            || t.distance >= t.max_distance
-            || t.steps.len() > self.params.max_steps;
-        Ok(())
+        Ok((self.params.max_step_depth / fastest).min(t.max_distance - t.distance))
     }
+
+    /// The trapezoidal update's prediction of `t`'s next step from its
+    /// current profiles at `rates` (with the rails' `rails`).
+    fn predicted(
+        &self,
+        t: &Trajectory,
+        rates: [ProfileWear; 2],
+        rails: Vec<[ProfileWear; 2]>,
+    ) -> Result<Predicted> {
+        let step = self.step_length(t, &rates)?;
+        let mut area = t.worn_area.clone();
+        for side in 0..2 {
+            area[side].add_scaled(&rates[side], step);
+        }
+        Ok(Predicted {
+            profiles: self.worn_profiles(t, &area, t.distance + step)?,
+            rates,
+            rails,
+            step,
+        })
+    }
+
+    /// `t`'s start profiles less the worn `area`, named for `distance` [m].
+    fn worn_profiles(
+        &self,
+        t: &Trajectory,
+        area: &[ProfileWear; 2],
+        distance: f64,
+    ) -> Result<[Profile; 2]> {
+        let name = format!("{} worn {:.0} km", self.design.name(), distance / 1e3);
+        Ok([
+            worn(&t.start[0], &area[0], name.clone())?,
+            worn(&t.start[1], &area[1], name)?,
+        ])
+    }
+}
+
+/// The mean of two wear rates on one grid.
+fn mean(a: &ProfileWear, b: &ProfileWear) -> ProfileWear {
+    let mut m = a.clone();
+    m.area
+        .iter_mut()
+        .zip(&b.area)
+        .for_each(|(x, y)| *x = 0.5 * (*x + y));
+    m
 }
 
 /// Moves every unfinished trajectory of `items` (each with its loop) by one
@@ -351,21 +420,30 @@ fn contact_models(
     items: &mut [(&WearLoop, &mut Trajectory)],
     active: &[usize],
 ) -> (Vec<usize>, Vec<PassContact>) {
-    let built: Vec<Result<PassContact>> = active
+    let built: Vec<Result<(PassContact, Option<PassContact>)>> = active
         .par_iter()
-        .map(|&i| items[i].0.contact(&items[i].1.profiles))
+        .map(|&i| {
+            let (wl, t) = &items[i];
+            let own = wl.contact(&t.profiles)?;
+            // The trapezoidal update's passes run on the predicted wheels.
+            let passes = match &t.predicted {
+                Some(p) => Some(wl.contact(&p.profiles)?),
+                None => None,
+            };
+            Ok((own, passes))
+        })
         .collect();
     let mut ready = Vec::with_capacity(active.len());
     let mut contacts = Vec::with_capacity(active.len());
     for (&i, c) in active.iter().zip(built) {
         match c {
-            Ok(c) => {
+            Ok((own, passes)) => {
                 let (wl, t) = &mut items[i];
-                wl.record_stability(t, &c);
+                wl.record_stability(t, &own);
                 // A critical speed below its limit ends the trajectory here.
                 if !t.done {
                     ready.push(i);
-                    contacts.push(c);
+                    contacts.push(passes.unwrap_or(own));
                 }
             }
             Err(e) => items[i].1.stop_with(e),
@@ -386,12 +464,21 @@ fn run_passes(
 ) -> Vec<(usize, Vec<PassResult>)> {
     let inline = backend.solves_inline();
     let loops: Vec<&WearLoop> = ready.iter().map(|&i| items[i].0).collect();
+    let offsets: Vec<f64> = ready
+        .iter()
+        .map(|&i| items[i].0.sample_offset(items[i].1.steps.len() - 1))
+        .collect();
     let batch_of = |k: usize| {
         let wl = loops[k];
+        let offset = offsets[k];
         wl.jobs()
             .into_iter()
             .zip(&setups[k])
-            .map(move |((sec, _), s)| (s, wl.pass_parameters(&wl.route.sections[sec], inline)))
+            .map(move |((sec, _), s)| {
+                let mut p = wl.pass_parameters(&wl.route.sections[sec], inline);
+                p.sample_offset = offset;
+                (s, p)
+            })
     };
     let batch = PassBatch {
         passes: (0..ready.len()).flat_map(batch_of).collect(),
@@ -436,7 +523,7 @@ fn lay_wear(
                 i,
                 items[i]
                     .0
-                    .collect_wear(backend, &items[i].1.profiles, passes),
+                    .collect_wear(backend, items[i].1.pass_profiles(), passes),
             )
         })
         .collect()

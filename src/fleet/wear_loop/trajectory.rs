@@ -22,6 +22,9 @@ pub struct Trajectory {
     pub(super) worn_area: [ProfileWear; 2],
     /// The current profiles.
     pub(super) profiles: [Profile; 2],
+    /// The trapezoidal update's prediction for the next step (the profiles
+    /// its passes run on), `None` under Euler and before the first step.
+    pub(super) predicted: Option<Predicted>,
     /// Every step, the start first.
     pub steps: Vec<StepRecord>,
     /// The first limit crossed.
@@ -50,6 +53,43 @@ pub struct Trajectory {
     pub failure: Option<Error>,
 }
 
+/// The trapezoidal update's prediction of a step's end
+/// ([`ProfileUpdate::Trapezoid`](super::ProfileUpdate)): the step's passes
+/// run on `profiles`, and the step ends at the start's worn area plus
+/// `step` × the mean of `rates` and the passes' rate.
+#[derive(Debug, Clone)]
+pub(super) struct Predicted {
+    /// The predicted profiles (left, right).
+    pub profiles: [Profile; 2],
+    /// The wear rate they were predicted with (the previous step's end
+    /// rate), per metre travelled [m² per node / m].
+    pub rates: [ProfileWear; 2],
+    /// Each section's rail wear at that rate [m² per node / MGT].
+    pub rails: Vec<[ProfileWear; 2]>,
+    /// The step's length [m].
+    pub step: f64,
+}
+
+/// A [`Predicted`] as a checkpoint holds it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PredictedState {
+    /// The predicted profiles (left, right): name and points (y, z) [m].
+    pub profiles: [(String, Vec<(f64, f64)>); 2],
+    /// The rate they were predicted with [m² per node / m].
+    pub rates: [ProfileWear; 2],
+    /// Each section's rail wear at that rate [m² per node / MGT].
+    pub rails: Vec<[ProfileWear; 2]>,
+    /// The step's length [m].
+    pub step: f64,
+}
+
+/// Profiles as a checkpoint holds them: name and points.
+fn as_points(profiles: &[Profile; 2]) -> [(String, Vec<(f64, f64)>); 2] {
+    profiles
+        .clone()
+        .map(|p| (p.name().to_string(), p.points().to_vec()))
+}
+
 /// All a trajectory carries from one wear step to the next (what a
 /// checkpoint holds): its current profiles as points, the worn area, the
 /// step records, the rail wear so far, its stopping state. The start
@@ -61,6 +101,9 @@ pub struct TrajectoryState {
     pub profiles: [(String, Vec<(f64, f64)>); 2],
     /// Area worn from the start so far on each wheel [m² per node].
     pub worn_area: [ProfileWear; 2],
+    /// The trapezoidal update's prediction for the next step.
+    #[serde(default)]
+    pub predicted: Option<PredictedState>,
     /// Every step, the start first.
     pub steps: Vec<StepRecord>,
     /// The first limit crossed.
@@ -87,11 +130,14 @@ impl Trajectory {
     /// Its state now.
     pub fn state(&self) -> TrajectoryState {
         TrajectoryState {
-            profiles: self
-                .profiles
-                .clone()
-                .map(|p| (p.name().to_string(), p.points().to_vec())),
+            profiles: as_points(&self.profiles),
             worn_area: self.worn_area.clone(),
+            predicted: self.predicted.as_ref().map(|p| PredictedState {
+                profiles: as_points(&p.profiles),
+                rates: p.rates.clone(),
+                rails: p.rails.clone(),
+                step: p.step,
+            }),
             steps: self.steps.clone(),
             forecast: self.forecast.clone(),
             passes: self.passes,
@@ -110,10 +156,23 @@ impl Trajectory {
     /// trajectory is as it was.
     pub fn restore(&mut self, state: TrajectoryState) -> Result<()> {
         let kind = self.start[0].kind();
-        let [(l, lp), (r, rp)] = state.profiles;
-        let profiles = [Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?];
-        for (side, w) in state.worn_area.iter().enumerate() {
-            if w.grid != self.worn_area[side].grid {
+        let of_points =
+            |[(l, lp), (r, rp)]: [(String, Vec<(f64, f64)>); 2]| -> Result<[Profile; 2]> {
+                Ok([Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?])
+            };
+        let profiles = of_points(state.profiles)?;
+        let predicted = match state.predicted {
+            Some(p) => Some(Predicted {
+                profiles: of_points(p.profiles)?,
+                rates: p.rates,
+                rails: p.rails,
+                step: p.step,
+            }),
+            None => None,
+        };
+        let rates = predicted.iter().flat_map(|p| &p.rates);
+        for (side, w) in state.worn_area.iter().chain(rates).enumerate() {
+            if w.grid != self.worn_area[side % 2].grid {
                 return Err(Error::Simulation(format!(
                     "a checkpoint's wear grid ({} nodes from {} m) is not the trajectory's ({} from {} m)",
                     w.grid.n, w.grid.y0, self.worn_area[side].grid.n, self.worn_area[side].grid.y0
@@ -121,6 +180,7 @@ impl Trajectory {
             }
         }
         self.profiles = profiles;
+        self.predicted = predicted;
         self.worn_area = state.worn_area;
         self.steps = state.steps;
         self.forecast = state.forecast;
@@ -145,6 +205,14 @@ impl Trajectory {
     /// The current profiles (left, right).
     pub fn profiles(&self) -> &[Profile; 2] {
         &self.profiles
+    }
+
+    /// The profiles the next step's passes run on: the predicted ones
+    /// under the trapezoidal update, else the current ones.
+    pub(super) fn pass_profiles(&self) -> &[Profile; 2] {
+        self.predicted
+            .as_ref()
+            .map_or(&self.profiles, |p| &p.profiles)
     }
 
     /// Each section's rail wear summed over the distance run, left and

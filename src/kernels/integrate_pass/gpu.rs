@@ -257,6 +257,7 @@ fn job(
         time_step: plan.time_step as f32,
         s0: plan.s0 as f32,
         wear_interval: params.wear_interval as f32,
+        sample_offset: params.sample_offset as f32,
         mu_tread: params.friction.tread as f32,
         mu_flange: params.friction.flange as f32,
         ka: polach.ka as f32,
@@ -283,7 +284,6 @@ fn job(
         joint_vertical_length: joint(|j| j.vertical_length),
         joint_lateral_depth: joint(|j| j.lateral_depth),
         joint_lateral_length: joint(|j| j.lateral_length),
-        ..Default::default()
     }
 }
 

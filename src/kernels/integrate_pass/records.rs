@@ -110,8 +110,8 @@ crate::gpu_record! {
         pub joints_staggered: u32,
         /// Bit w set: wheelset w's wear samples are taken (`pass::WearWindow::wheelsets`).
         pub wear_wheelsets: u32,
-        /// Padding.
-        pub pad1: u32,
+        /// The first wear sample's offset past `s0` [m].
+        pub sample_offset: f32,
         /// Speed [m/s].
         pub speed: f32,
         /// Time step [s].
