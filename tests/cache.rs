@@ -8,22 +8,13 @@
 //! unsharded run reads.
 
 use railwear::fleet::cache::{TrajectoryCache, is_whole};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 mod fleet_data;
-use fleet_data::{same_tables, write_fleet};
+use fleet_data::{same_tables, scratch, write_fleet};
 
 const BIN: &str = env!("CARGO_BIN_EXE_railwear");
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir()
-        .join(format!("railwear-cache-{}", std::process::id()))
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn forecast(fleet: &Path, out: &Path, extra: &[&str]) -> Command {
     let mut c = Command::new(BIN);
@@ -51,7 +42,7 @@ fn cached(said: &str) -> usize {
 
 #[test]
 fn warm_reruns_equal_cold_runs_and_changes_miss() {
-    let dir = scratch("rerun");
+    let dir = scratch("cache", "rerun");
     let fleet = write_fleet(&dir);
     let cache = dir.join("cache");
     let c = cache.to_str().unwrap();
@@ -101,7 +92,7 @@ fn warm_reruns_equal_cold_runs_and_changes_miss() {
 
 #[test]
 fn shards_write_one_cache_at_once() {
-    let dir = scratch("shards");
+    let dir = scratch("cache", "shards");
     let fleet = write_fleet(&dir);
     let cache = dir.join("cache");
     let c = cache.to_str().unwrap();

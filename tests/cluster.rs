@@ -9,18 +9,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod fleet_data;
-use fleet_data::{read_table as read, same_tables, write_fleet};
+use fleet_data::{read_table as read, same_tables, scratch, write_fleet};
 
 const BIN: &str = env!("CARGO_BIN_EXE_railwear");
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir()
-        .join(format!("railwear-cluster-{}", std::process::id()))
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// Runs `railwear ARGS`, which must succeed.
 fn railwear(args: &[&str]) -> String {
@@ -53,7 +44,7 @@ fn whole(dir: &Path) -> (PathBuf, PathBuf) {
 
 #[test]
 fn three_shards_merged_equal_the_unsharded_run() {
-    let dir = scratch("merge");
+    let dir = scratch("cluster", "merge");
     let (fleet, whole) = whole(&dir);
     let f = fleet.to_str().unwrap();
     // Each shard in its own folder (machines without a shared file system).
@@ -123,7 +114,7 @@ fn three_shards_merged_equal_the_unsharded_run() {
 /// reads in pyarrow as one Hive-partitioned dataset per table.
 #[test]
 fn slurm_and_kubernetes_shards() {
-    let dir = scratch("schedulers");
+    let dir = scratch("cluster", "schedulers");
     let (fleet, whole) = whole(&dir);
     let f = fleet.to_str().unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("cluster/shard.sh");

@@ -12,18 +12,9 @@ use railwear::fleet::forecast::{ForecastParameters, forecast, standard_track};
 use railwear::fleet::inputs::Fleet;
 use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{LoopParameters, Members, WearLoop, run_members, step_factor};
-use std::path::PathBuf;
 
 mod fleet_data;
-use fleet_data::write_fleet;
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir()
-        .join(format!("railwear-members-{}", std::process::id()))
-        .join(name);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use fleet_data::{scratch, write_fleet};
 
 /// The test fleet's R 150 m route and the wagon, with its limits.
 fn r150(dir: &std::path::Path) -> (Fleet, LoopParameters) {
@@ -38,7 +29,7 @@ fn r150(dir: &std::path::Path) -> (Fleet, LoopParameters) {
 
 #[test]
 fn member_zero_is_the_run_and_a_member_alone_is_the_member_in_the_batch() {
-    let (fleet, params) = r150(&scratch("loop"));
+    let (fleet, params) = r150(&scratch("members", "loop"));
     let v = &fleet.vehicle_types[0].vehicle;
     let route = &fleet.routes[1].route;
     let track = standard_track().unwrap();
@@ -90,10 +81,11 @@ fn member_zero_is_the_run_and_a_member_alone_is_the_member_in_the_batch() {
 
 #[test]
 fn member_seeds_draw_other_irregularities() {
-    let (fleet, mut params) = r150(&scratch("seeds"));
+    let dir = scratch("members", "seeds");
+    let (fleet, mut params) = r150(&dir);
     params.max_steps = 1;
     let v = &fleet.vehicle_types[0].vehicle;
-    let text = std::fs::read_to_string(scratch("seeds").join("r150.toml")).unwrap();
+    let text = std::fs::read_to_string(dir.join("r150.toml")).unwrap();
     let text = text.replace(
         "name = \"R150\"",
         "name = \"R150\"\nirregularities = \"medium\"\nseed = 3",
@@ -125,7 +117,7 @@ fn member_seeds_draw_other_irregularities() {
 
 #[test]
 fn forecast_members_carry_the_run_and_the_spread() {
-    let dir = scratch("forecast");
+    let dir = scratch("members", "forecast");
     let fleet = Fleet::from_file(&write_fleet(&dir)).unwrap();
     let plain = forecast(&fleet, &ForecastParameters::default(), &CpuBackend, |_| {}).unwrap();
     let params = ForecastParameters {
@@ -194,21 +186,16 @@ fn forecast_members_carry_the_run_and_the_spread() {
 #[test]
 fn fast_settings_lie_inside_the_reference_spread_on_short_routes() {
     use railwear::fleet::wear_loop::{Settings, SpreadCheck};
-    let (fleet, params) = r150(&scratch("settings"));
+    let (fleet, params) = r150(&scratch("members", "settings"));
     let v = &fleet.vehicle_types[0].vehicle;
     let track = standard_track().unwrap();
     let members = Members::checked(5, false).unwrap();
     for r in [0, 1] {
         let route = &fleet.routes[r].route;
-        let first_limits = |s: Settings| -> Vec<_> {
-            let loops = members
-                .loops(v, route, &track, &s.applied(params.clone()))
-                .unwrap();
-            run_members(&loops, &CpuBackend, |_, _, _| Ok(()))
+        let first_limits = |s: Settings| {
+            members
+                .first_limits(v, route, &track, &s.applied(params.clone()), &CpuBackend)
                 .unwrap()
-                .into_iter()
-                .map(|e| e.forecast)
-                .collect()
         };
         let check = SpreadCheck::of(
             &first_limits(Settings::Reference),
@@ -229,7 +216,7 @@ fn fast_settings_lie_inside_the_reference_spread_on_short_routes() {
 #[test]
 fn a_trapezoid_trajectory_restored_from_its_state_goes_on_as_before() {
     use railwear::fleet::wear_loop::{ProfileUpdate, advance};
-    let (fleet, params) = r150(&scratch("trapezoid"));
+    let (fleet, params) = r150(&scratch("members", "trapezoid"));
     let v = &fleet.vehicle_types[0].vehicle;
     let route = &fleet.routes[1].route;
     let track = standard_track().unwrap();

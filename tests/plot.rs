@@ -7,22 +7,13 @@
 
 use railwear::export::forecast::{EVOLUTION, PLAN, PROFILES, RAILS, WHEELSETS};
 use railwear::export::{Table, TableSchema, Values};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 mod fleet_data;
-use fleet_data::write_fleet;
+use fleet_data::{scratch, write_fleet};
 
 const BIN: &str = env!("CARGO_BIN_EXE_railwear");
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir()
-        .join(format!("railwear-plot-{}", std::process::id()))
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn read(dir: &Path, schema: &'static TableSchema) -> Table {
     let path = dir.join(format!("{}.parquet", schema.name));
@@ -145,7 +136,7 @@ fn bars_drawn(svg: &str, colour: &str, values: &[f64]) -> bool {
 
 #[test]
 fn plots_show_the_exports() {
-    let dir = scratch("forecast");
+    let dir = scratch("plot", "forecast");
     let fleet = write_fleet(&dir);
     let out = dir.join("out");
     let o = Command::new(BIN)

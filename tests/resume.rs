@@ -8,23 +8,14 @@
 
 use railwear::export::forecast::ALL;
 use railwear::fleet::checkpoint::verify;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 mod fleet_data;
-use fleet_data::write_fleet;
+use fleet_data::{scratch, write_fleet};
 
 const BIN: &str = env!("CARGO_BIN_EXE_railwear");
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir()
-        .join(format!("railwear-resume-{}", std::process::id()))
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn forecast(fleet: &Path, out: &Path, extra: &[&str]) -> Command {
     let mut c = Command::new(BIN);
@@ -66,7 +57,7 @@ fn states(dir: &Path) -> usize {
 
 #[test]
 fn killed_and_resumed_equals_uninterrupted() {
-    let dir = scratch("kill");
+    let dir = scratch("resume", "kill");
     let fleet = write_fleet(&dir);
     let whole = dir.join("whole");
     assert!(

@@ -10,9 +10,7 @@
 use railwear::backend::CpuBackend;
 use railwear::fleet::forecast::standard_track;
 use railwear::fleet::route::Route;
-use railwear::fleet::wear_loop::{
-    Forecast, LoopParameters, Members, Settings, SpreadCheck, run_members,
-};
+use railwear::fleet::wear_loop::{Forecast, LoopParameters, Members, Settings, SpreadCheck};
 use railwear::vehicle::Vehicle;
 
 const MEMBERS: usize = 5;
@@ -22,15 +20,16 @@ fn first_limits(route: &str, settings: Settings) -> Vec<Option<Forecast>> {
     let vehicle = Vehicle::built_in("two-axle-wagon").unwrap();
     let route = Route::load(route).unwrap();
     let params = settings.applied(LoopParameters::default());
-    let loops = Members::checked(MEMBERS, false)
+    Members::checked(MEMBERS, false)
         .unwrap()
-        .loops(&vehicle, &route, &standard_track().unwrap(), &params)
-        .unwrap();
-    run_members(&loops, &CpuBackend, |_, _, _| Ok(()))
+        .first_limits(
+            &vehicle,
+            &route,
+            &standard_track().unwrap(),
+            &params,
+            &CpuBackend,
+        )
         .unwrap()
-        .into_iter()
-        .map(|e| e.forecast)
-        .collect()
 }
 
 /// The members' first-limit km kept in docs/performance.md for `route` at `settings`.

@@ -77,6 +77,18 @@ flange_mu = 0.1
     fleet
 }
 
+/// An empty scratch folder `name` of test suite `suite`, under this
+/// process's own folder in the system's temporary folder.
+#[allow(dead_code)] // not every test crate that includes this module writes files
+pub fn scratch(suite: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir()
+        .join(format!("railwear-{suite}-{}", std::process::id()))
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 /// A Parquet export of `schema` read back with the engine's reader.
 #[allow(dead_code)] // not every test crate that includes this module reads exports
 pub fn read_table(

@@ -5,7 +5,8 @@
 //! spread of a route known only by its track class). Member 0 is the run
 //! itself; the members' first-limit distances give the forecast's spread.
 
-use super::{Forecast, LoopParameters, WearLoop};
+use super::{Forecast, LoopParameters, WearLoop, run_members};
+use crate::backend::Backend;
 use crate::contact::geometry::Track;
 use crate::error::Result;
 use crate::fleet::route::Route;
@@ -103,6 +104,24 @@ impl Members {
                 )
             })
             .collect()
+    }
+
+    /// Each member's first limit of `vehicle` on `route` under `params`
+    /// (`None`: none before its distance), all members in one lockstep
+    /// batch on `backend` ([`run_members`]).
+    pub fn first_limits(
+        &self,
+        vehicle: &Vehicle,
+        route: &Route,
+        track: &Track,
+        params: &LoopParameters,
+        backend: &dyn Backend,
+    ) -> Result<Vec<Option<Forecast>>> {
+        let loops = self.loops(vehicle, route, track, params)?;
+        Ok(run_members(&loops, backend, |_, _, _| Ok(()))?
+            .into_iter()
+            .map(|e| e.forecast)
+            .collect())
     }
 }
 

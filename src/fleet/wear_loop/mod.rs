@@ -41,7 +41,7 @@ pub use members::{MAX_MEMBERS, Members, Spread, SpreadCheck, member_seed, step_f
 pub use rails::RailWear;
 pub use settings::{FAST_WEAR_INTERVAL, ProfileUpdate, Settings};
 pub use step::{RouteWear, advance, route_wears};
-pub use trajectory::{ProfilePair, Trajectory, TrajectoryState};
+pub use trajectory::{Prediction, ProfilePair, Trajectory, TrajectoryState};
 
 use super::limits::Limits;
 use super::route::{Route, RouteSection};

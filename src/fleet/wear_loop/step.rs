@@ -7,7 +7,7 @@
 
 use super::ProfileUpdate;
 use super::WearLoop;
-use super::trajectory::{Predicted, Trajectory};
+use super::trajectory::{Prediction, Trajectory, predicted_profiles};
 use crate::backend::{
     Backend, PassBatch, PassWearGrids, WearBatch, WearSurfaces, solve_wear_samples,
 };
@@ -238,7 +238,7 @@ impl WearLoop {
         // first step) or their mean with the rate that predicted the
         // profiles they ran on, over the step fixed by that prediction.
         let (step, applied, applied_rails) = match t.predicted.take() {
-            Some(p) => (
+            Some((p, _)) => (
                 p.step,
                 [mean(&p.rates[0], &rates[0]), mean(&p.rates[1], &rates[1])],
                 p.rails
@@ -268,7 +268,11 @@ impl WearLoop {
         for side in 0..2 {
             t.worn_area[side].add_scaled(&applied[side], step);
         }
-        let next = self.worn_profiles(t, &t.worn_area, t.distance)?;
+        let name = format!("{} worn {:.0} km", self.design.name(), t.distance / 1e3);
+        let next = [
+            worn(&t.start[0], &t.worn_area[0], name.clone())?,
+            worn(&t.start[1], &t.worn_area[1], name)?,
+        ];
         let rec = self.record(t.steps.len(), t.distance, t.passes, &next, &t.worn_area)?;
         t.profiles = next;
         t.steps.push(rec);
@@ -305,38 +309,18 @@ impl WearLoop {
     }
 
     /// The trapezoidal update's prediction of `t`'s next step from its
-    /// current profiles at `rates` (with the rails' `rails`).
+    /// current profiles at `rates` (with the rails' `rails`), and the
+    /// profiles it predicts.
     fn predicted(
         &self,
         t: &Trajectory,
         rates: [ProfileWear; 2],
         rails: Vec<[ProfileWear; 2]>,
-    ) -> Result<Predicted> {
+    ) -> Result<(Prediction, [Profile; 2])> {
         let step = self.step_length(t, &rates)?;
-        let mut area = t.worn_area.clone();
-        for side in 0..2 {
-            area[side].add_scaled(&rates[side], step);
-        }
-        Ok(Predicted {
-            profiles: self.worn_profiles(t, &area, t.distance + step)?,
-            rates,
-            rails,
-            step,
-        })
-    }
-
-    /// `t`'s start profiles less the worn `area`, named for `distance` [m].
-    fn worn_profiles(
-        &self,
-        t: &Trajectory,
-        area: &[ProfileWear; 2],
-        distance: f64,
-    ) -> Result<[Profile; 2]> {
-        let name = format!("{} worn {:.0} km", self.design.name(), distance / 1e3);
-        Ok([
-            worn(&t.start[0], &area[0], name.clone())?,
-            worn(&t.start[1], &area[1], name)?,
-        ])
+        let p = Prediction { rates, rails, step };
+        let profiles = predicted_profiles(&t.start, &t.worn_area, &p)?;
+        Ok((p, profiles))
     }
 }
 
@@ -427,7 +411,7 @@ fn contact_models(
             let own = wl.contact(&t.profiles)?;
             // The trapezoidal update's passes run on the predicted wheels.
             let passes = match &t.predicted {
-                Some(p) => Some(wl.contact(&p.profiles)?),
+                Some((_, profiles)) => Some(wl.contact(profiles)?),
                 None => None,
             };
             Ok((own, passes))

@@ -5,7 +5,7 @@
 use super::gauges::{Forecast, StepRecord};
 use crate::error::{Error, Result};
 use crate::profile::Profile;
-use crate::wear::distribute::ProfileWear;
+use crate::wear::distribute::{ProfileWear, worn};
 use serde::{Deserialize, Serialize};
 
 /// A wheelset's two profiles (left, right) as points (y, z) [m].
@@ -22,9 +22,9 @@ pub struct Trajectory {
     pub(super) worn_area: [ProfileWear; 2],
     /// The current profiles.
     pub(super) profiles: [Profile; 2],
-    /// The trapezoidal update's prediction for the next step (the profiles
-    /// its passes run on), `None` under Euler and before the first step.
-    pub(super) predicted: Option<Predicted>,
+    /// The trapezoidal update's prediction for the next step and the
+    /// profiles its passes run on; `None` under Euler and before the first step.
+    pub(super) predicted: Option<(Prediction, [Profile; 2])>,
     /// Every step, the start first.
     pub steps: Vec<StepRecord>,
     /// The first limit crossed.
@@ -53,16 +53,15 @@ pub struct Trajectory {
     pub failure: Option<Error>,
 }
 
-/// The trapezoidal update's prediction of a step's end
+/// The trapezoidal update's prediction of a step
 /// ([`ProfileUpdate::Trapezoid`](super::ProfileUpdate)): the step's passes
-/// run on `profiles`, and the step ends at the start's worn area plus
+/// run on the profiles worn by `step` × `rates` more than the trajectory's
+/// ([`predicted_profiles`]), and the step ends at its worn area plus
 /// `step` × the mean of `rates` and the passes' rate.
-#[derive(Debug, Clone)]
-pub(super) struct Predicted {
-    /// The predicted profiles (left, right).
-    pub profiles: [Profile; 2],
-    /// The wear rate they were predicted with (the previous step's end
-    /// rate), per metre travelled [m² per node / m].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Prediction {
+    /// The wear rate of the prediction (the previous step's end rate), per
+    /// metre travelled [m² per node / m].
     pub rates: [ProfileWear; 2],
     /// Each section's rail wear at that rate [m² per node / MGT].
     pub rails: Vec<[ProfileWear; 2]>,
@@ -70,17 +69,22 @@ pub(super) struct Predicted {
     pub step: f64,
 }
 
-/// A [`Predicted`] as a checkpoint holds it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PredictedState {
-    /// The predicted profiles (left, right): name and points (y, z) [m].
-    pub profiles: [(String, Vec<(f64, f64)>); 2],
-    /// The rate they were predicted with [m² per node / m].
-    pub rates: [ProfileWear; 2],
-    /// Each section's rail wear at that rate [m² per node / MGT].
-    pub rails: Vec<[ProfileWear; 2]>,
-    /// The step's length [m].
-    pub step: f64,
+/// The profiles `prediction` predicts for wheels worn by `worn_area` from
+/// `start`: worn by its step at its rate more.
+pub(super) fn predicted_profiles(
+    start: &[Profile; 2],
+    worn_area: &[ProfileWear; 2],
+    prediction: &Prediction,
+) -> Result<[Profile; 2]> {
+    let mut area = worn_area.clone();
+    for side in 0..2 {
+        area[side].add_scaled(&prediction.rates[side], prediction.step);
+    }
+    let name = format!("{} predicted", start[0].name());
+    Ok([
+        worn(&start[0], &area[0], name.clone())?,
+        worn(&start[1], &area[1], name)?,
+    ])
 }
 
 /// Profiles as a checkpoint holds them: name and points.
@@ -103,7 +107,7 @@ pub struct TrajectoryState {
     pub worn_area: [ProfileWear; 2],
     /// The trapezoidal update's prediction for the next step.
     #[serde(default)]
-    pub predicted: Option<PredictedState>,
+    pub predicted: Option<Prediction>,
     /// Every step, the start first.
     pub steps: Vec<StepRecord>,
     /// The first limit crossed.
@@ -132,12 +136,7 @@ impl Trajectory {
         TrajectoryState {
             profiles: as_points(&self.profiles),
             worn_area: self.worn_area.clone(),
-            predicted: self.predicted.as_ref().map(|p| PredictedState {
-                profiles: as_points(&p.profiles),
-                rates: p.rates.clone(),
-                rails: p.rails.clone(),
-                step: p.step,
-            }),
+            predicted: self.predicted.as_ref().map(|(p, _)| p.clone()),
             steps: self.steps.clone(),
             forecast: self.forecast.clone(),
             passes: self.passes,
@@ -156,29 +155,25 @@ impl Trajectory {
     /// trajectory is as it was.
     pub fn restore(&mut self, state: TrajectoryState) -> Result<()> {
         let kind = self.start[0].kind();
-        let of_points =
-            |[(l, lp), (r, rp)]: [(String, Vec<(f64, f64)>); 2]| -> Result<[Profile; 2]> {
-                Ok([Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?])
-            };
-        let profiles = of_points(state.profiles)?;
-        let predicted = match state.predicted {
-            Some(p) => Some(Predicted {
-                profiles: of_points(p.profiles)?,
-                rates: p.rates,
-                rails: p.rails,
-                step: p.step,
-            }),
-            None => None,
-        };
-        let rates = predicted.iter().flat_map(|p| &p.rates);
-        for (side, w) in state.worn_area.iter().chain(rates).enumerate() {
-            if w.grid != self.worn_area[side % 2].grid {
+        let [(l, lp), (r, rp)] = state.profiles;
+        let profiles = [Profile::new(l, kind, &lp)?, Profile::new(r, kind, &rp)?];
+        let rates = state.predicted.iter().flat_map(|p| &p.rates);
+        for (i, w) in state.worn_area.iter().chain(rates).enumerate() {
+            let own = &self.worn_area[i % 2].grid;
+            if w.grid != *own {
                 return Err(Error::Simulation(format!(
                     "a checkpoint's wear grid ({} nodes from {} m) is not the trajectory's ({} from {} m)",
-                    w.grid.n, w.grid.y0, self.worn_area[side].grid.n, self.worn_area[side].grid.y0
+                    w.grid.n, w.grid.y0, own.n, own.y0
                 )));
             }
         }
+        let predicted = match state.predicted {
+            Some(p) => {
+                let predicted = predicted_profiles(&self.start, &state.worn_area, &p)?;
+                Some((p, predicted))
+            }
+            None => None,
+        };
         self.profiles = profiles;
         self.predicted = predicted;
         self.worn_area = state.worn_area;
@@ -210,9 +205,7 @@ impl Trajectory {
     /// The profiles the next step's passes run on: the predicted ones
     /// under the trapezoidal update, else the current ones.
     pub(super) fn pass_profiles(&self) -> &[Profile; 2] {
-        self.predicted
-            .as_ref()
-            .map_or(&self.profiles, |p| &p.profiles)
+        self.predicted.as_ref().map_or(&self.profiles, |(_, p)| p)
     }
 
     /// Each section's rail wear summed over the distance run, left and
