@@ -366,6 +366,32 @@ fn forecast_on_the_gpu_matches_the_cpu() {
     }
 }
 
+/// Members filling the GPU's batch (issue 23): the test fleet's dry
+/// R 150 m trajectory at the fast settings, five members on each backend
+/// in one lockstep batch. The GPU's members are judged as a faster setting
+/// is, against the CPU's (`SpreadCheck`): its member 0 within the CPU
+/// members' range widened by 3 % of their median and on the same limit,
+/// its spread no wider than 1.5 × the CPU's + 2 % of the median. f32
+/// inputs move a trajectory as a 0.1 % longer step does, so parity is the
+/// loop's own spread, not a tolerance of its own.
+#[test]
+fn members_on_the_gpu_lie_inside_the_cpus_spread() {
+    use railwear::fleet::forecast::standard_track;
+    use railwear::fleet::wear_loop::{Members, Settings, SpreadCheck};
+    let Some(gpu) = gpu() else { return };
+    let (fleet, params) = fleet_data::r150(&fleet_data::scratch("gpu", "members"));
+    let v = &fleet.vehicle_types[0].vehicle;
+    let route = &fleet.routes[0].route;
+    let track = standard_track().unwrap();
+    let fast = Settings::Fast.applied(params);
+    let members = Members::checked(5, false).unwrap();
+    let first_limits = |b: &dyn Backend| members.first_limits(v, route, &track, &fast, b).unwrap();
+    let check = SpreadCheck::of(&first_limits(&CpuBackend), &first_limits(&gpu))
+        .expect("every member reaches a limit");
+    println!("{check:?}");
+    assert!(check.passes(), "{check:?}");
+}
+
 /// The creep-force kernel (f32) against the CPU backend (f64) on the sweep
 /// for Kalker's linear theory, Shen–Hedrick–Elkins, Polach (kA 1 and 0.4,
 /// kS 1 and 0.6) and the root law: forces within 1e-4 of the patch's |F|,

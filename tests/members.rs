@@ -14,18 +14,7 @@ use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{LoopParameters, Members, WearLoop, run_members, step_factor};
 
 mod fleet_data;
-use fleet_data::{scratch, write_fleet};
-
-/// The test fleet's R 150 m route and the wagon, with its limits.
-fn r150(dir: &std::path::Path) -> (Fleet, LoopParameters) {
-    let fleet = Fleet::from_file(&write_fleet(dir)).unwrap();
-    let params = LoopParameters {
-        limits: fleet.limits.clone(),
-        axle_position: Some(1),
-        ..LoopParameters::default()
-    };
-    (fleet, params)
-}
+use fleet_data::{r150, scratch, write_fleet};
 
 #[test]
 fn member_zero_is_the_run_and_a_member_alone_is_the_member_in_the_batch() {
@@ -176,7 +165,7 @@ fn forecast_members_carry_the_run_and_the_spread() {
     assert!(spread_seen, "the members all fell due at one distance");
 }
 
-/// The fast settings (the default) against the reference on the test
+/// The fast settings against the reference on the test
 /// fleet's R 150 m routes, dry and lubricated, five members each: member 0's
 /// first limit within the reference members' range widened by 3 % of
 /// their median, on the same limit, and the fast members' spread no wider

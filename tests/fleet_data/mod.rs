@@ -4,6 +4,8 @@
 //! that every trajectory reaches its limit in a few wear steps of the
 //! default 0.1 mm.
 
+use railwear::fleet::inputs::Fleet;
+use railwear::fleet::wear_loop::LoopParameters;
 use std::path::{Path, PathBuf};
 
 /// A route of straight track and one dry curve of `radius` [m], half the distance each, the wagon loaded.
@@ -75,6 +77,19 @@ flange_mu = 0.1
     )
     .unwrap();
     fleet
+}
+
+/// The test fleet, written to `dir`, and the loop parameters of its
+/// R 150 m trajectories (its limits, axle 1): the wagon on routes 0 (dry) and 1 (lubricated).
+#[allow(dead_code)] // not every test crate that includes this module runs wear loops
+pub fn r150(dir: &Path) -> (Fleet, LoopParameters) {
+    let fleet = Fleet::from_file(&write_fleet(dir)).unwrap();
+    let params = LoopParameters {
+        limits: fleet.limits.clone(),
+        axle_position: Some(1),
+        ..LoopParameters::default()
+    };
+    (fleet, params)
 }
 
 /// An empty scratch folder `name` of test suite `suite`, under this
