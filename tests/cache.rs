@@ -3,7 +3,9 @@
 //! wheelset list (other mileages) reads every trajectory from the cache
 //! and equals a cold run of that list; a changed physics input (one
 //! route's flange friction) misses for that route's trajectory alone; a
-//! truncated entry is recomputed with a warning, never read; two shards
+//! truncated entry is recomputed with a warning, never read; a fleet
+//! folder copied elsewhere (a measured profile read from another path)
+//! reads every trajectory from the cache; two shards
 //! writing one cache at the same time leave whole entries that a later
 //! unsharded run reads.
 
@@ -88,6 +90,53 @@ fn warm_reruns_equal_cold_runs_and_changes_miss() {
     assert!(said.contains("damaged cache entry"), "{said}");
     same_tables(&warm, &again);
     assert!(is_whole(&entries[0]), "the damaged entry was not rewritten");
+}
+
+/// The same fleet from another folder: its measured profiles are read
+/// from other paths (a profile's name is its path), but they are the same
+/// wheels, so every trajectory, the measured start's too, comes from the
+/// cache, and the tables are the first folder's.
+#[test]
+fn a_fleet_folder_copied_elsewhere_reads_the_cache() {
+    let dir = scratch("cache", "copied");
+    let (first, second) = (dir.join("first"), dir.join("second"));
+    std::fs::create_dir_all(&first).unwrap();
+    let fleet = write_fleet(&first);
+    let demo = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/fleet/profiles");
+    for side in ["left", "right"] {
+        let name = format!("wagon-100k-{side}.csv");
+        std::fs::copy(Path::new(demo).join(&name), first.join(&name)).unwrap();
+    }
+    let list = first.join("wheelsets.csv");
+    // The list with the measured-profile columns, and a wheelset measured so.
+    let mut rows = String::new();
+    for (i, line) in std::fs::read_to_string(&list).unwrap().lines().enumerate() {
+        rows += line;
+        rows += if i == 0 {
+            ",profile_file,right_profile_file\n"
+        } else {
+            ",,\n"
+        };
+    }
+    rows += "B-measured,B4,wagon,1,r150,40000,990,0,,,,wagon-100k-left.csv,wagon-100k-right.csv\n";
+    std::fs::write(&list, rows).unwrap();
+    std::fs::create_dir_all(&second).unwrap();
+    for entry in std::fs::read_dir(&first).unwrap() {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, second.join(path.file_name().unwrap())).unwrap();
+    }
+    let cache = dir.join("cache");
+    let with_cache = ["--quiet", "--cache-dir", cache.to_str().unwrap()];
+    let (cold, warm) = (dir.join("cold"), dir.join("warm"));
+    run(forecast(&fleet, &cold, &with_cache));
+    assert_eq!(TrajectoryCache { dir: cache.clone() }.entries().len(), 4);
+    let said = run(forecast(
+        &second.join("fleet.toml"),
+        &warm,
+        &with_cache[1..],
+    ));
+    assert_eq!(cached(&said), 4, "{said}");
+    same_tables(&cold, &warm);
 }
 
 #[test]

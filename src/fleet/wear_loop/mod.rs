@@ -466,10 +466,14 @@ impl WearLoop {
     /// Everything that determines trajectory `t`'s steps, in words: the
     /// route (its sections and their irregularity seeds), the vehicle in
     /// each load state, the track, the design wheel, every loop
-    /// parameter, the trajectory's start profiles and its limits' diameter
-    /// shift — all but its stopping distance (see [`crate::fleet::cache`]).
-    /// Floats are written exactly (Rust's shortest round-trip form).
+    /// parameter, the trajectory's start profiles (their points: a
+    /// measured profile's name is the path it was read from, and a fleet
+    /// folder moved or copied elsewhere starts from the same wheels) and
+    /// its limits' diameter shift — all but its stopping distance (see
+    /// [`crate::fleet::cache`]). Floats are written exactly (Rust's
+    /// shortest round-trip form).
     pub fn fingerprint(&self, t: &Trajectory) -> String {
+        let start = t.start.each_ref().map(|p| (p.kind(), p.points()));
         format!(
             "{:?}",
             (
@@ -479,7 +483,7 @@ impl WearLoop {
                 &self.track,
                 &self.design,
                 &self.params,
-                &t.start,
+                start,
                 t.limit_diameter_shift.to_bits(),
             )
         )
