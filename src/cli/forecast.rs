@@ -228,6 +228,12 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
                     .map_or(String::new(), |c| c.dir.display().to_string())
             );
         }
+        if result.resumed > 0 {
+            println!(
+                "{} of the run's trajectories and members gone on from cache entries that stop short of this run",
+                result.resumed
+            );
+        }
         for note in &result.cache_notes {
             println!("warning: {note}");
         }

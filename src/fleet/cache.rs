@@ -8,19 +8,24 @@
 //! sources, `build.rs`), the backend (`cpu`, or the GPU's adapter and
 //! driver), the member, and the loop's
 //! [`fingerprint`](super::wear_loop::WearLoop::fingerprint) (route,
-//! vehicle, track, design wheel, every loop parameter, start profiles,
-//! limits' diameter shift). The one input left out is how far the
-//! trajectory must run, which the wheelset list sets: an entry stands for
-//! a run to distance D when it ran to the same D, or when it ended at a
-//! limit (or a failure) before D — a run to a further D takes the same
-//! steps to the same end. Otherwise it is recomputed and replaced.
+//! vehicle, track, design wheel, every loop parameter, start profiles).
+//! Left out is where the trajectory stops — its stopping distance and its
+//! limits' diameter shift, which the wheelset list sets (the riders'
+//! reach and largest diameter) — since that changes how many of the same
+//! steps it takes, not the steps. An entry read for another stop has the
+//! loop's stopping rule replayed over its steps
+//! ([`WearLoop::replay`]): where the trajectory stops at the entry's last
+//! step it is read as it is (its forecast read again at the new shift);
+//! where it goes further, it goes on from the state it had before that
+//! last step (which the entry keeps too), taking the steps a cold run
+//! takes; where it stops sooner, it is recomputed.
 //!
-//! Entries are CBOR files (`KEY.cbor`: the key again, the distance run
-//! to, the trajectory's state, its exported profile points), written
-//! atomically ([`crate::files::write_atomically`]: a temporary file, then
-//! a rename), so that shards writing one cache at once leave whole
-//! entries; one that cannot be read or is of another key is recomputed,
-//! with a note, never used.
+//! Entries are CBOR files (`KEY.cbor`: the key again, the trajectory's
+//! state when done and before its last step, its exported profile
+//! points), written atomically ([`crate::files::write_atomically`]: a
+//! temporary file, then a rename), so that shards writing one cache at
+//! once leave whole entries; one that cannot be read or is of another key
+//! is recomputed, with a note, never used.
 
 use super::checkpoint::{decode, encode};
 use super::wear_loop::{ProfilePair, Trajectory, TrajectoryState, WearLoop};
@@ -31,7 +36,7 @@ use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
 /// The cache's format: entries of another are keys that never match.
-const FORMAT: &str = "railwear trajectory cache 1";
+const FORMAT: &str = "railwear trajectory cache 2";
 
 /// A folder of cached trajectories.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -45,18 +50,25 @@ pub struct TrajectoryCache {
 struct Entry {
     /// Its key (the file's name, again: a renamed file is not used).
     key: String,
-    /// The distance the trajectory was to run to [m].
-    ran_to: f64,
-    /// Its state when done.
+    /// Its state when done (with the stopping distance and limit shift it ran to).
     state: TrajectoryState,
+    /// Its state before its last wear step: the step records it had then
+    /// (the first ones of `state`'s) and the rest of its state.
+    before_last: Option<(usize, TrajectoryState)>,
     /// Its steps' exported profile points (none for a member).
     points: Vec<ProfilePair>,
 }
 
 /// What a lookup found.
 pub enum Lookup {
-    /// A usable entry: the trajectory's state and its profile points.
+    /// An entry that stands for this run: the trajectory's state when
+    /// done and its profile points.
     Hit(Box<TrajectoryState>, Vec<ProfilePair>),
+    /// An entry that stops short of this run (a nearer limit or stopping
+    /// distance): the state to go on from and its profile points so far.
+    /// The trajectory's prediction, under the trapezoidal update, is to be
+    /// made again for its stopping distance ([`WearLoop::retarget`]).
+    Resume(Box<TrajectoryState>, Vec<ProfilePair>),
     /// None that stands for this run.
     Miss,
     /// An entry that cannot be read: why, in words (it is recomputed).
@@ -99,8 +111,9 @@ impl TrajectoryCache {
         self.dir.join(format!("{key}.cbor"))
     }
 
-    /// The entry of `key`, if it stands for a run to `run_to` [m].
-    pub fn lookup(&self, key: &str, run_to: f64) -> Lookup {
+    /// The entry of `key`, read for a trajectory of loop `wl` that stops
+    /// at `run_to` [m] with the limit diameter shift `shift` [m].
+    pub fn lookup(&self, key: &str, wl: &WearLoop, run_to: f64, shift: f64) -> Lookup {
         let path = self.path(key);
         if !path.exists() {
             return Lookup::Miss;
@@ -109,19 +122,22 @@ impl TrajectoryCache {
             Ok(e) => e,
             Err(e) => return Lookup::Damaged(format!("{}: {e}", path.display())),
         };
-        if entry.key != key || !entry.state.done {
+        if entry.key != key || !entry.state.done || entry.state.steps.is_empty() {
             return Lookup::Damaged(format!("{}: not the entry of its name", path.display()));
         }
-        if !stands_for(&entry, run_to) {
-            return Lookup::Miss;
-        }
-        let mut state = entry.state;
-        state.max_distance = run_to;
-        Lookup::Hit(Box::new(state), entry.points)
+        read_for(entry, wl, run_to, shift)
     }
 
-    /// Keeps finished trajectory `t` (run to `t.max_distance`) under `key`.
-    pub fn store(&self, key: &str, t: &Trajectory, points: &[ProfilePair]) -> Result<()> {
+    /// Keeps finished trajectory `t` under `key`, with the state it had
+    /// before its last step (`before_last`: its step records' count then,
+    /// and [`Trajectory::state_without_steps`]) and its profile points.
+    pub fn store(
+        &self,
+        key: &str,
+        t: &Trajectory,
+        before_last: Option<(usize, TrajectoryState)>,
+        points: &[ProfilePair],
+    ) -> Result<()> {
         let path = self.path(key);
         std::fs::create_dir_all(&self.dir).map_err(|source| crate::Error::Io {
             path: self.dir.clone(),
@@ -129,8 +145,8 @@ impl TrajectoryCache {
         })?;
         let entry = Entry {
             key: key.to_string(),
-            ran_to: t.max_distance,
             state: t.state(),
+            before_last,
             points: points.to_vec(),
         };
         write_atomically(&path, &encode(&entry, &path)?)
@@ -150,17 +166,57 @@ impl TrajectoryCache {
     }
 }
 
-/// Whether a trajectory that ran to `entry.ran_to` takes the steps a run
-/// to `run_to` takes: the same distance, or it ended at a limit no further
-/// than `run_to` (the last step, the one that crossed, fits before it and
-/// was not cut short by the distance it ran to), or
-/// it failed in a step that starts before `run_to`.
-fn stands_for(entry: &Entry, run_to: f64) -> bool {
-    let s = &entry.state;
-    let end = s.steps.last().map_or(0.0, |r| r.distance);
-    entry.ran_to.to_bits() == run_to.to_bits()
-        || (s.failure.is_none() && s.forecast.is_some() && end < entry.ran_to && end <= run_to)
-        || (s.failure.is_some() && end < run_to)
+/// `entry` read for a run of `wl` to `run_to` [m] at limit shift `shift`
+/// [m]: the loop's stopping rule replayed over its steps. Stopping at its
+/// last step (by a limit, the step count, or the distance where that step
+/// ends at it exactly), it is read as it is; going further, or cut by a
+/// distance it does not end at, it goes on from its state before that
+/// step; an entry whose run failed after its last step is read with its
+/// failure where the run gets there; stopping sooner, it misses.
+fn read_for(entry: Entry, wl: &WearLoop, run_to: f64, shift: f64) -> Lookup {
+    let Entry {
+        mut state,
+        before_last,
+        points,
+        ..
+    } = entry;
+    let replay = wl.replay(&state.steps, shift, run_to);
+    let last = state.steps.len() - 1;
+    let exact = |by_distance: bool| {
+        !by_distance || state.steps[last].distance.to_bits() == run_to.to_bits()
+    };
+    let read = match &replay.stop {
+        Some(stop) if stop.at < last => return Lookup::Miss,
+        Some(stop) => exact(stop.by_distance),
+        None => false,
+    };
+    state.max_distance = run_to;
+    state.limit_diameter_shift = shift;
+    if read || (replay.stop.is_none() && state.failure.is_some()) {
+        if read {
+            state.failure = None;
+        }
+        state.forecast = replay.end;
+        return Lookup::Hit(Box::new(state), points);
+    }
+    // Cut at another distance, the last step is taken again; going on, the
+    // state before the last step (or before the step that stopped it
+    // without a record) takes it or the next.
+    let redo = |c: usize| match replay.stop {
+        Some(_) => c == last,
+        None => (1..=last + 1).contains(&c),
+    };
+    let Some((count, mut from)) = before_last.filter(|(c, _)| redo(*c)) else {
+        return Lookup::Miss;
+    };
+    from.steps = state.steps[..count].to_vec();
+    from.forecast = replay.carried[count].clone();
+    from.max_distance = run_to;
+    from.limit_diameter_shift = shift;
+    from.done = false;
+    from.failure = None;
+    let points = points.into_iter().take(count).collect();
+    Lookup::Resume(Box::new(from), points)
 }
 
 /// Whether `path` holds a whole entry (a test's check on concurrent writers).

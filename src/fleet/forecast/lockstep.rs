@@ -11,7 +11,9 @@ use crate::error::Result;
 use crate::fleet::cache::{Lookup, TrajectoryCache};
 use crate::fleet::checkpoint::{Checkpoint, StateDir};
 use crate::fleet::inputs::Fleet;
-use crate::fleet::wear_loop::{ProfilePair, StepRecord, Trajectory, WearLoop, advance};
+use crate::fleet::wear_loop::{
+    ProfilePair, StepRecord, Trajectory, TrajectoryState, WearLoop, advance,
+};
 
 /// The trajectories of a run as they advance.
 pub(super) struct Lockstep {
@@ -32,6 +34,11 @@ pub(super) struct Lockstep {
     cache: Option<(TrajectoryCache, Vec<Vec<String>>, String)>,
     /// Trajectories and members read from the cache.
     pub(super) cached: usize,
+    /// Trajectories and members gone on from cache entries that stop short of this run.
+    pub(super) resumed: usize,
+    /// Each running trajectory's and member's state before the step under
+    /// way (its step records' count, the rest of its state), for the cache.
+    before: Vec<Option<(usize, TrajectoryState)>>,
     /// Cache entries that could not be read (recomputed), in words.
     pub(super) cache_notes: Vec<String>,
     /// Lockstep steps taken (backend batches).
@@ -82,6 +89,8 @@ impl Lockstep {
             restored: (0, 0),
             cache: None,
             cached: 0,
+            resumed: 0,
+            before: Vec::new(),
             cache_notes: Vec::new(),
             steps: 0,
         })
@@ -108,29 +117,48 @@ impl Lockstep {
                     .map(|(j, (wl, t))| TrajectoryCache::key(backend, j + 1, wl, t)),
             );
             for (m, key) in of.iter().enumerate() {
-                let t = match m {
-                    0 => &mut self.trajectories[i],
-                    _ => &mut self.members[i][m - 1].1,
+                let (wl, t) = match m {
+                    0 => (&loops[k], &mut self.trajectories[i]),
+                    _ => {
+                        let (wl, t) = &mut self.members[i][m - 1];
+                        (&*wl, t)
+                    }
                 };
                 if t.steps.len() > 1 || t.done {
                     continue; // restored from a checkpoint
                 }
-                match cache.lookup(key, t.max_distance) {
-                    Lookup::Hit(state, points) => match t.restore(*state) {
-                        Ok(()) => {
-                            self.cached += 1;
-                            if m == 0 {
-                                self.profiles[i] = points;
-                            }
+                let (state, points, resumed) =
+                    match cache.lookup(key, wl, t.max_distance, t.limit_diameter_shift) {
+                        Lookup::Hit(state, points) => (state, points, false),
+                        Lookup::Resume(state, points) => (state, points, true),
+                        Lookup::Damaged(why) => {
+                            self.cache_notes
+                                .push(format!("a damaged cache entry, recomputed: {why}"));
+                            continue;
                         }
-                        Err(e) => self.cache_notes.push(format!(
+                        Lookup::Miss => continue,
+                    };
+                let fresh = t.state();
+                let read = t.restore(*state).and_then(|()| match resumed {
+                    true => wl.retarget(t),
+                    false => Ok(()),
+                });
+                match read {
+                    Ok(()) => {
+                        match resumed {
+                            true => self.resumed += 1,
+                            false => self.cached += 1,
+                        }
+                        if m == 0 {
+                            self.profiles[i] = points;
+                        }
+                    }
+                    Err(e) => {
+                        t.restore(fresh).expect("a trajectory's own fresh state");
+                        self.cache_notes.push(format!(
                             "a cache entry not of this trajectory, recomputed: {e}"
-                        )),
-                    },
-                    Lookup::Damaged(why) => self
-                        .cache_notes
-                        .push(format!("a damaged cache entry, recomputed: {why}")),
-                    Lookup::Miss => {}
+                        ));
+                    }
                 }
             }
             keys.push(of);
@@ -237,6 +265,12 @@ impl Lockstep {
         items.extend(self.members.iter_mut().flatten().map(|(wl, t)| (&*wl, t)));
         let before: Vec<(usize, bool)> =
             items.iter().map(|(_, t)| (t.steps.len(), t.done)).collect();
+        if cache.is_some() {
+            self.before = items
+                .iter()
+                .map(|(_, t)| (!t.done).then(|| (t.steps.len(), t.state_without_steps())))
+                .collect();
+        }
         advance(&mut items, backend)?;
         for (i, (_, t)) in items.iter().enumerate().take(n) {
             if t.steps.len() > before[i].0 {
@@ -246,7 +280,7 @@ impl Lockstep {
                 && t.done
                 && !before[i].1
             {
-                cache.store(&keys[i][0], t, &self.profiles[i])?;
+                cache.store(&keys[i][0], t, self.before[i].take(), &self.profiles[i])?;
             }
             if let Some(dir) = state.as_deref_mut()
                 && !before[i].1
@@ -267,7 +301,7 @@ impl Lockstep {
             if let Some((cache, keys, _)) = cache
                 && t.done
             {
-                cache.store(&keys[i][m], t, &[])?;
+                cache.store(&keys[i][m], t, self.before[j].take(), &[])?;
             }
         }
         self.steps += 1;

@@ -324,6 +324,10 @@ pub struct FleetForecast {
     pub restored: (usize, usize),
     /// Trajectories and members read from the cache.
     pub cached: usize,
+    /// Trajectories and members gone on from cache entries that stop
+    /// short of this run (a limit or a stopping distance that came nearer
+    /// with another wheelset list), their steps before it read.
+    pub resumed: usize,
     /// Cache entries that could not be read and were recomputed, in words.
     pub cache_notes: Vec<String>,
     /// Passes run, all trajectories.
@@ -397,7 +401,8 @@ pub fn forecast(
     };
     // The outcomes, then every wheelset projected on them.
     let (run, restored, lockstep_steps) = (lockstep.run.clone(), lockstep.restored, lockstep.steps);
-    let (cached, cache_notes) = (lockstep.cached, std::mem::take(&mut lockstep.cache_notes));
+    let (cached, resumed) = (lockstep.cached, lockstep.resumed);
+    let cache_notes = std::mem::take(&mut lockstep.cache_notes);
     let outcomes = lockstep.outcomes(&layout);
     let wheelsets = projection::project_all(fleet, &layout, &run, &outcomes)?;
     Ok(FleetForecast {
@@ -412,6 +417,7 @@ pub fn forecast(
         lockstep_steps,
         restored,
         cached,
+        resumed,
         cache_notes,
     })
 }

@@ -32,6 +32,7 @@
 mod gauges;
 mod members;
 mod rails;
+mod replay;
 mod settings;
 mod step;
 mod trajectory;
@@ -39,6 +40,7 @@ mod trajectory;
 pub use gauges::{Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume};
 pub use members::{MAX_MEMBERS, Members, Spread, SpreadCheck, member_seed, step_factor};
 pub use rails::RailWear;
+pub use replay::{Replay, Stop};
 pub use settings::{FAST_WEAR_INTERVAL, ProfileUpdate, Settings};
 pub use step::{RouteWear, advance, route_wears};
 pub use trajectory::{Prediction, ProfilePair, Trajectory, TrajectoryState};
@@ -468,10 +470,11 @@ impl WearLoop {
     /// each load state, the track, the design wheel, every loop
     /// parameter, the trajectory's start profiles (their points: a
     /// measured profile's name is the path it was read from, and a fleet
-    /// folder moved or copied elsewhere starts from the same wheels) and
-    /// its limits' diameter shift — all but its stopping distance (see
-    /// [`crate::fleet::cache`]). Floats are written exactly (Rust's
-    /// shortest round-trip form).
+    /// folder moved or copied elsewhere starts from the same wheels) — all
+    /// but where it stops (its stopping distance and its limits' diameter
+    /// shift), which sets how many of the same steps it takes, not the
+    /// steps ([`Self::replay`], [`crate::fleet::cache`]). Floats are
+    /// written exactly (Rust's shortest round-trip form).
     pub fn fingerprint(&self, t: &Trajectory) -> String {
         let start = t.start.each_ref().map(|p| (p.kind(), p.points()));
         format!(
@@ -484,7 +487,6 @@ impl WearLoop {
                 &self.design,
                 &self.params,
                 start,
-                t.limit_diameter_shift.to_bits(),
             )
         )
     }

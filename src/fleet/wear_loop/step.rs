@@ -279,9 +279,12 @@ impl WearLoop {
         if t.forecast.is_none() {
             t.forecast = self.forecast(&t.steps, t.limit_diameter_shift);
         }
-        t.done = (t.forecast.is_some() && self.params.until_limit)
-            || t.distance >= t.max_distance
-            || t.steps.len() > self.params.max_steps;
+        t.done = self.ends(
+            t.forecast.is_some(),
+            t.distance,
+            t.max_distance,
+            t.steps.len(),
+        );
         if self.params.update == ProfileUpdate::Trapezoid && !t.done {
             t.predicted = Some(self.predicted(t, rates, wear.rails)?);
         }
@@ -311,6 +314,16 @@ impl WearLoop {
     /// The trapezoidal update's prediction of `t`'s next step from its
     /// current profiles at `rates` (with the rails' `rails`), and the
     /// profiles it predicts.
+    /// `t`'s prediction (restored from a cache entry that ran to another
+    /// stopping distance) made again for its own stopping distance: the
+    /// step it predicts is cut at the distance the trajectory now stops at.
+    pub fn retarget(&self, t: &mut Trajectory) -> Result<()> {
+        if let Some((p, _)) = t.predicted.take() {
+            t.predicted = Some(self.predicted(t, p.rates, p.rails)?);
+        }
+        Ok(())
+    }
+
     fn predicted(
         &self,
         t: &Trajectory,

@@ -134,10 +134,20 @@ impl Trajectory {
     /// Its state now.
     pub fn state(&self) -> TrajectoryState {
         TrajectoryState {
+            steps: self.steps.clone(),
+            ..self.state_without_steps()
+        }
+    }
+
+    /// Its state now without its step records (the cache keeps the state
+    /// a trajectory had before its last step this way: its records are
+    /// the finished trajectory's but the last).
+    pub fn state_without_steps(&self) -> TrajectoryState {
+        TrajectoryState {
             profiles: as_points(&self.profiles),
             worn_area: self.worn_area.clone(),
             predicted: self.predicted.as_ref().map(|(p, _)| p.clone()),
-            steps: self.steps.clone(),
+            steps: Vec::new(),
             forecast: self.forecast.clone(),
             passes: self.passes,
             warnings: self.warnings.clone(),
