@@ -4,7 +4,7 @@
 //! `cargo test`. A reader may refuse its input (an error naming the file
 //! and field) but never panic, and what it accepts holds finite numbers.
 
-use railwear::fleet::inputs::Fleet;
+use railwear::fleet::inputs::{Fleet, MeasurementHistory};
 use railwear::fleet::limits::Limits;
 use railwear::fleet::route::Route;
 use railwear::profile::ProfileKind;
@@ -17,12 +17,13 @@ use std::collections::BTreeMap;
 pub type Target = fn(&[u8]);
 
 /// The targets by name, as `cargo fuzz run NAME` knows them.
-pub const TARGETS: [(&str, Target); 5] = [
+pub const TARGETS: [(&str, Target); 6] = [
     ("profile_csv", profile_csv),
     ("vehicle_toml", vehicle_toml),
     ("route_toml", route_toml),
     ("fleet_toml", fleet_toml),
     ("wheelset_list", wheelset_list),
+    ("measurement_history", measurement_history),
 ];
 
 fn text(data: &[u8]) -> String {
@@ -98,6 +99,31 @@ pub fn wheelset_list(data: &[u8]) {
                     .iter()
                     .all(|w| w.diameter.is_finite() && w.annual_distance.is_finite()),
                 "a wheelset with a non-finite number"
+            ),
+            Err(e) => said(e),
+        }
+    }
+}
+
+/// The wheelset list of the measurement-history target's fleet.
+pub const MEASURED: &str = "wheelset_id,vehicle_id,vehicle_type,axle_position,route,annual_km,diameter_mm,km_since_reprofiling\nW-1,V-1,wagon,1,main,60000,990,1000\nW-2,V-1,wagon,2,main,60000,985,1000\n";
+
+/// A measurement history of the fleet [`FLEET`] with [`MEASURED`], read
+/// as CSV and as Parquet.
+pub fn measurement_history(data: &[u8]) {
+    let list = BTreeMap::from([("wheelsets.csv".to_string(), MEASURED.as_bytes().to_vec())]);
+    let fleet = Fleet::from_memory(&FLEET.replace("LIST", "wheelsets.csv"), "fleet.toml", list)
+        .expect("the fuzz fleet");
+    for name in ["history.csv", "history.parquet"] {
+        match MeasurementHistory::from_memory(name, data.to_vec(), BTreeMap::new(), &fleet) {
+            Ok(h) => assert!(
+                h.inspections
+                    .iter()
+                    .all(|i| [i.since_reprofiling, i.sd, i.sh, i.qr]
+                        .iter()
+                        .chain(&i.diameter)
+                        .all(|v| v.is_finite())),
+                "an inspection with a non-finite number"
             ),
             Err(e) => said(e),
         }

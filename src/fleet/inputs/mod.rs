@@ -11,14 +11,17 @@
 //! exports' metadata.
 //!
 //! `fleet_file.rs` reads the fleet file, `scenario.rs` what a scenario
-//! changes, `wheelset_table.rs` the wheelset list, `demo.rs` holds the
-//! built-in demo.
+//! changes, `wheelset_table.rs` the wheelset list (a table of `table.rs`),
+//! `demo.rs` holds the built-in demo.
 
 pub mod demo;
 mod fleet_file;
+mod measurements;
 mod scenario;
+mod table;
 mod wheelset_table;
 
+pub use measurements::{Inspection, MeasurementHistory, Reprofiling};
 pub use scenario::{RouteScenario, Scenario};
 pub use wheelset_table::MEASURED_SMOOTHING;
 
