@@ -399,3 +399,65 @@ fn critical_speed_limit_fires_before_the_gauges() {
         );
     }
 }
+
+/// Every wear rate scaled by k (`LoopParameters::wear_scale`, a wear
+/// coefficient other than the law's) gives the same trajectory with its
+/// distances divided by k: the step rule takes the step that wears a set
+/// depth, so each step is the unscaled one shortened by k (issue 24's
+/// premise: a calibration's factor needs no new simulation). Bit for bit
+/// at k = 2 and 1/2 (the scaling is exact in floating point), the rails'
+/// wear per MGT k times; at k = 1.3 to rounding as the loop amplifies it
+/// (below).
+#[test]
+fn a_scaled_wear_rate_stretches_the_trajectory() {
+    use railwear::fleet::wear_loop::stretched;
+    let route = curve_route(200.0, 40.0);
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    let params = |k: f64| LoopParameters {
+        limits: tight_limits(),
+        wear_scale: k,
+        ..LoopParameters::default()
+    };
+    let plain = run(&route, params(1.0));
+    assert!(plain.steps.len() > 3 && plain.forecast.is_some());
+    let wl = WearLoop::new(&v, &route, track(), params(1.0)).unwrap();
+    for k in [2.0, 0.5] {
+        let scaled = run(&route, params(k));
+        assert_eq!(scaled.steps, stretched(&plain.steps, k), "k = {k}");
+        assert_eq!(
+            scaled.forecast,
+            wl.forecast(&stretched(&plain.steps, k), 0.0)
+        );
+        for (ra, rb) in scaled.rails.iter().zip(&plain.rails) {
+            let times_k = |w: [f64; 2]| w.map(|x| k * x);
+            assert_eq!(ra.side_wear_per_mgt, times_k(rb.side_wear_per_mgt));
+            assert_eq!(ra.top_wear_per_mgt, times_k(rb.top_wear_per_mgt));
+        }
+    }
+    // At k = 1.3 the scaling rounds, and the loop amplifies a rounding
+    // about 10³-fold a step (its own sensitivity: a 0.1 % longer step moves
+    // a limit by per cents): the first step to rounding, the rest within
+    // 10⁻³ of the distance and 1 µm of the gauges, far inside the loop's
+    // spread.
+    let k = 1.3;
+    let scaled = run(&route, params(k));
+    let expected = stretched(&plain.steps, k);
+    assert_eq!(scaled.steps.len(), expected.len());
+    let first = (scaled.steps[1].distance, expected[1].distance);
+    assert!((first.0 / first.1 - 1.0).abs() < 1e-14, "{first:?}");
+    for (a, b) in scaled.steps.iter().zip(&expected).skip(1) {
+        assert!(
+            (a.distance / b.distance - 1.0).abs() < 1e-3,
+            "step {}",
+            a.step
+        );
+        for (wa, wb) in a.wheels.iter().zip(&b.wheels) {
+            for (x, y) in [(wa.sd, wb.sd), (wa.sh, wb.sh), (wa.qr, wb.qr)] {
+                assert!((x - y).abs() < 1e-6, "step {}: {x} against {y}", a.step);
+            }
+        }
+    }
+    let (fa, fb) = (scaled.forecast.unwrap(), plain.forecast.unwrap());
+    assert_eq!(fa.limit, fb.limit);
+    assert!((fa.distance * k / fb.distance - 1.0).abs() < 1e-3);
+}

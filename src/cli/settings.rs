@@ -61,6 +61,11 @@ pub struct LoopSettingsArgs {
     /// (the default) solves every sample.
     #[arg(long, default_value_t = 0.0)]
     fastsim_reuse: f64,
+    /// Every wear rate, the wheels' and the rails', times this [-]: the
+    /// wear law's coefficient scaled (1, the default: the law's own). At k
+    /// the trajectory is the one at 1 with its distances divided by k.
+    #[arg(long, default_value_t = 1.0)]
+    wear_scale: f64,
 }
 
 impl LoopSettingsArgs {
@@ -89,6 +94,7 @@ impl LoopSettingsArgs {
             };
         }
         p.fastsim_reuse = fastsim_reuse(self.fastsim_reuse)?;
+        p.wear_scale = self.wear_scale;
         Ok(p)
     }
 }

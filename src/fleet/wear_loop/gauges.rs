@@ -203,6 +203,24 @@ impl WearLoop {
     }
 }
 
+/// The steps of a trajectory whose every wear rate is `k` times `steps`'
+/// (`LoopParameters::wear_scale`): the same wheels, each reached after
+/// 1/k of the distance and tonnage. The step rule takes the step that
+/// wears a set depth, so each step of the scaled run is the unscaled one
+/// shortened by k: the same profiles, gauges and passes (bit for bit where
+/// k is a power of two, to rounding otherwise). A calibration fits k on
+/// stretched trajectories without running the loop again.
+pub fn stretched(steps: &[StepRecord], k: f64) -> Vec<StepRecord> {
+    steps
+        .iter()
+        .map(|r| StepRecord {
+            distance: r.distance / k,
+            gross_mtkm: r.gross_mtkm / k,
+            ..r.clone()
+        })
+        .collect()
+}
+
 /// A limit crossed along a trajectory, interpolated between two steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Crossing {

@@ -37,7 +37,9 @@ mod settings;
 mod step;
 mod trajectory;
 
-pub use gauges::{Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume};
+pub use gauges::{
+    Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume, stretched,
+};
 pub use members::{MAX_MEMBERS, Members, Spread, SpreadCheck, member_seed, step_factor};
 pub use rails::RailWear;
 pub use replay::{Replay, Stop};
@@ -103,6 +105,12 @@ pub struct LoopParameters {
     /// rail is the only effect; below 1 where wear tests show a lower
     /// coefficient in wet contact too).
     pub wet_factor: f64,
+    /// Factor on every wear rate, the wheels' and the rails' [-] (1: the
+    /// law's own): a wear coefficient scaled, as a calibration to measured
+    /// wheels scales it. A trajectory at factor k is the trajectory at 1
+    /// with its distances divided by k ([`stretched`]): each step wears
+    /// the same depth in 1/k of the distance.
+    pub wear_scale: f64,
     /// Creep law of the dynamics.
     pub creep: CreepMethod,
     /// Wheel limits.
@@ -133,6 +141,7 @@ impl Default for LoopParameters {
             smoothing: SMOOTHING,
             flange_mu: None,
             wet_factor: 1.0,
+            wear_scale: 1.0,
             creep: CreepMethod::ShenHedrickElkins,
             limits: Limits::default(),
             rail_side_wear_limit: 0.010,
@@ -214,6 +223,13 @@ impl WearLoop {
             "0.01 to 5 m",
         )?;
         crate::error::check_range("wet factor [-]", params.wet_factor, 0.0, 1.0, "0 to 1")?;
+        crate::error::check_range(
+            "wear scale [-]",
+            params.wear_scale,
+            1e-3,
+            1e3,
+            "0.001 to 1000",
+        )?;
         if let Some(mu) = params.flange_mu {
             crate::error::check_range("flange friction [-]", mu, 0.01, 1.0, "0.01 to 1")?;
         }

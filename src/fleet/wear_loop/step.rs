@@ -176,7 +176,7 @@ impl WearLoop {
     /// The route's wear from its passes' (`per_pass`, in the order of
     /// [`Self::jobs`]): the wheels' weighted by each section's and load
     /// state's share of the distance, each section's rails by the load
-    /// states' shares per MGT of the traffic.
+    /// states' shares per MGT of the traffic, all by the wear scale.
     fn weighted(&self, per_pass: Vec<PassWear>) -> RouteWear {
         let wheel_grid = self.grid();
         let rail_grids = self.rail_grids();
@@ -192,6 +192,7 @@ impl WearLoop {
         };
         // Vehicle passages per MGT of this traffic: 1e9 kg over the mean gross mass.
         let passages_per_mgt = 1e9 / self.mean_mass;
+        let scale = self.params.wear_scale;
         for (i, sec) in self.route.sections.iter().enumerate() {
             let mut rails = [
                 ProfileWear::new(rail_grids[0].clone()),
@@ -199,11 +200,11 @@ impl WearLoop {
             ];
             for (k, (_, load_share)) in self.vehicles.iter().enumerate() {
                 let r = &per_pass[i * self.vehicles.len() + k];
-                let w = sec.share * load_share;
+                let w = sec.share * load_share * scale;
                 for side in 0..2 {
                     out.wheels[side].add_scaled(&r.wheels[side], w);
                     out.wheel_mass[side] += w * r.mass[side];
-                    rails[side].add_scaled(&r.rails[side], load_share * passages_per_mgt);
+                    rails[side].add_scaled(&r.rails[side], load_share * passages_per_mgt * scale);
                 }
                 out.warnings.extend(r.warning.clone());
             }
