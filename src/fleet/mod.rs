@@ -5,6 +5,7 @@
 //! Nothing below this layer imports it.
 
 pub mod cache;
+pub mod calibration;
 pub mod checkpoint;
 pub mod compare;
 pub mod forecast;
