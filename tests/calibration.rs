@@ -7,7 +7,7 @@
 
 use railwear::backend::CpuBackend;
 use railwear::contact::geometry::Track;
-use railwear::fleet::calibration::{GaugeNoise, Observation, fit_factor};
+use railwear::fleet::calibration::{FactorFit, GaugeNoise, Observation, fit_factor};
 use railwear::fleet::limits::Limits;
 use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{LoopParameters, StepRecord, WearLoop};
@@ -78,15 +78,21 @@ impl Draws {
 }
 
 /// `n` inspections of the left wheel of a group whose wear is `k` times
-/// `steps`', at distances spread over its life, with gauge noise.
-fn history(steps: &[StepRecord], k: f64, n: usize, seed: u64) -> Vec<Observation> {
+/// `steps`', with gauge noise, at distances drawn over its life — at
+/// random, or `regular`ly (the j-th in the j-th n-th of its life, as
+/// inspections at set mileages fall).
+fn history(steps: &[StepRecord], k: f64, n: usize, seed: u64, regular: bool) -> Vec<Observation> {
     let noise = GaugeNoise::default();
     let sigma = [noise.sd, noise.sh, noise.qr];
     let end = steps.last().unwrap().distance / k;
     let mut draws = Draws(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
     (0..n)
-        .map(|_| {
-            let x = end * draws.uniform();
+        .map(|j| {
+            let u = draws.uniform();
+            let x = match regular {
+                true => end * (j as f64 + u) / n as f64,
+                false => end * u,
+            };
             // The true wheel: the unscaled trajectory at k·x, linear between steps.
             let at = k * x;
             let i = steps.windows(2).position(|w| at <= w[1].distance).unwrap();
@@ -112,7 +118,7 @@ fn a_groups_factor_is_recovered_from_noisy_inspections() {
     let k = 1.35;
     let mut inside = 0;
     for seed in 1..=20 {
-        let fit = fit_factor(&steps, &history(&steps, k, 30, seed), &noise).unwrap();
+        let fit = fit_factor(&steps, &history(&steps, k, 30, seed, false), &noise).unwrap();
         assert!(
             (fit.k / k - 1.0).abs() < 0.10,
             "seed {seed}: {:.3} against {k}",
@@ -142,7 +148,7 @@ fn fewer_inspections_give_a_wider_interval() {
     let steps = trajectory();
     let noise = GaugeNoise::default();
     for seed in 1..=5 {
-        let all = history(&steps, 0.8, 40, seed);
+        let all = history(&steps, 0.8, 40, seed, false);
         let width = |obs: &[Observation]| {
             let f = fit_factor(&steps, obs, &noise).unwrap();
             (f.interval.1 / f.interval.0).ln()
@@ -153,4 +159,92 @@ fn fewer_inspections_give_a_wider_interval() {
             "seed {seed}: 6 inspections {few:.3}, 40 {many:.3}"
         );
     }
+}
+
+/// Per-wheelset factors about their group's (log-normal, hierarchical):
+/// 40 wheelsets whose own factors spread by τ = 0.2 on the log scale about
+/// 1.2, six inspections each at set mileages. The group's factor from all inspections is
+/// within 10 % of 1.2, the spread estimated within 0.1 – 0.3, the
+/// wheelsets' fitted factors correlate with their true ones (ρ ≥ 0.8 on
+/// the log scale), each lies between its group's and its own unpooled fit
+/// to 1 % (its likelihood is not log-concave everywhere: the wheel it fits
+/// best can change along k); with its first two inspections a
+/// wheelset's interval is wider and, on average, it is pulled further
+/// towards its group than with six.
+#[test]
+fn wheelset_factors_follow_their_own_wheels_about_the_groups() {
+    use railwear::fleet::calibration::{fit_wheelset_factor, wheelset_spread};
+    let steps = trajectory();
+    let noise = GaugeNoise::default();
+    let (group, tau) = (1.2, 0.2);
+    let mut draws = Draws(0x5eed);
+    let truth: Vec<f64> = (0..40)
+        .map(|_| group * (tau * draws.normal()).exp())
+        .collect();
+    let histories: Vec<Vec<Observation>> = truth
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| history(&steps, k, 6, 100 + i as u64, true))
+        .collect();
+    let all: Vec<Observation> = histories.iter().flatten().copied().collect();
+    let g = fit_factor(&steps, &all, &noise).unwrap();
+    assert!((g.k / group - 1.0).abs() < 0.10, "group {:.3}", g.k);
+    let own: Vec<_> = histories
+        .iter()
+        .map(|h| fit_factor(&steps, h, &noise).unwrap())
+        .collect();
+    let spread = wheelset_spread(&own);
+    assert!((0.1..=0.3).contains(&spread), "spread {spread:.3}");
+    let fitted: Vec<_> = histories
+        .iter()
+        .map(|h| fit_wheelset_factor(&steps, h, &noise, g.k, spread).unwrap())
+        .collect();
+    let ln = |v: &mut dyn Iterator<Item = f64>| v.map(f64::ln).collect::<Vec<_>>();
+    let (a, b) = (
+        ln(&mut fitted.iter().map(|f| f.k)),
+        ln(&mut truth.iter().copied()),
+    );
+    let rho = correlation(&a, &b);
+    assert!(rho >= 0.8, "ρ = {rho:.3}");
+    let width = |f: &FactorFit| (f.interval.1 / f.interval.0).ln();
+    // How far a posterior is pulled from its own unpooled fit to the group's (0 to 1).
+    let pull = |post: &FactorFit, own: &FactorFit| {
+        let span = (own.k / g.k).ln();
+        (span.abs() > 1e-3).then(|| (own.k / post.k).ln() / span)
+    };
+    let (mut pulls_two, mut pulls_six) = (Vec::new(), Vec::new());
+    for (i, (six, own_six)) in fitted.iter().zip(&own).enumerate() {
+        let two = fit_wheelset_factor(&steps, &histories[i][..2], &noise, g.k, spread).unwrap();
+        let own_two = fit_factor(&steps, &histories[i][..2], &noise).unwrap();
+        let (lo, hi) = (g.k.min(own_six.k), g.k.max(own_six.k));
+        assert!(
+            six.k >= lo * 0.99 && six.k <= hi * 1.01,
+            "wheelset {i}: {:.3} not between the group's {:.3} and its own {:.3}",
+            six.k,
+            g.k,
+            own_six.k
+        );
+        assert!(
+            width(&two) > width(six),
+            "wheelset {i}: {two:?} against {six:?}"
+        );
+        pulls_two.extend(pull(&two, &own_two));
+        pulls_six.extend(pull(six, own_six));
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!(
+        mean(&pulls_two) > mean(&pulls_six),
+        "pulled to the group: {:.3} with two inspections, {:.3} with six",
+        mean(&pulls_two),
+        mean(&pulls_six)
+    );
+}
+
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
 }

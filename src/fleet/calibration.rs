@@ -19,6 +19,13 @@
 //! ln k between 1/20 and 20; its 80 % interval is where D(k) − D(k̂) ≤
 //! 1.642, the 80 % quantile of χ² with one degree of freedom (the profile
 //! likelihood's interval, Wilks).
+//!
+//! A wheelset's own factor ([`fit_wheelset_factor`]) is its group's with
+//! a log-normal spread: ln k_i ~ N(ln k, τ²), τ estimated from the
+//! group's wheelsets ([`wheelset_spread`]); its posterior mode and
+//! interval come from its own inspections' D(k_i) plus the prior's
+//! ((ln k_i − ln k)/τ)², so a wheelset with few inspections stays near its
+//! group and one with many follows its own wheels.
 
 use super::wear_loop::StepRecord;
 use crate::error::{Error, Result};
@@ -137,6 +144,64 @@ pub fn fit_factor(
     obs: &[Observation],
     noise: &GaugeNoise,
 ) -> Result<FactorFit> {
+    fit_with_prior(steps, obs, noise, None)
+}
+
+/// A wheelset's own factor k_i, fitted to its own inspections `obs` on
+/// its group's trajectory `steps` with its group's factor `group` and the
+/// spread `tau` of the group's wheelsets about it (a log-normal prior:
+/// ln k_i ~ N(ln `group`, `tau`²)): the posterior's mode and 80 %
+/// interval, from D(k_i) + ((ln k_i − ln `group`) / `tau`)². The fewer its
+/// inspections, the nearer its group's factor it stays.
+pub fn fit_wheelset_factor(
+    steps: &[StepRecord],
+    obs: &[Observation],
+    noise: &GaugeNoise,
+    group: f64,
+    tau: f64,
+) -> Result<FactorFit> {
+    if !(group > 0.0 && tau > 0.0) {
+        return Err(Error::Simulation(format!(
+            "a wheelset's factor needs its group's factor and spread above 0 (got {group}, {tau})"
+        )));
+    }
+    fit_with_prior(steps, obs, noise, Some((group.ln(), tau)))
+}
+
+/// The spread τ of a group's wheelsets' own factors about the group's,
+/// on the log scale [-], from their fits without a prior (`fits`, each on
+/// its own inspections): the variance of their ln k beyond what their own
+/// uncertainty explains (a moment estimate: τ² = var(ln k̂_i) − mean(s_i²),
+/// s_i each fit's standard error of ln k from its 80 % interval, the
+/// interval's half-width over 1.2816), 0 where the fits explain it all.
+pub fn wheelset_spread(fits: &[FactorFit]) -> f64 {
+    if fits.len() < 2 {
+        return 0.0;
+    }
+    let n = fits.len() as f64;
+    let ln: Vec<f64> = fits.iter().map(|f| f.k.ln()).collect();
+    let mean = ln.iter().sum::<f64>() / n;
+    let var = ln.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    let se2 = fits
+        .iter()
+        .map(|f| ((f.interval.1 / f.interval.0).ln() / 2.0 / Z_80).powi(2))
+        .sum::<f64>()
+        / n;
+    (var - se2).max(0.0).sqrt()
+}
+
+/// The standard normal's 90 % quantile: an 80 % interval's half-width in
+/// standard errors.
+const Z_80: f64 = 1.281_551_565_544_600_5;
+
+/// The fit of [`fit_factor`], with a normal prior on ln k (its centre and
+/// standard deviation) where `prior` gives one, else flat.
+fn fit_with_prior(
+    steps: &[StepRecord],
+    obs: &[Observation],
+    noise: &GaugeNoise,
+    prior: Option<(f64, f64)>,
+) -> Result<FactorFit> {
     if steps.len() < 2 || obs.is_empty() {
         return Err(Error::Simulation(format!(
             "a factor fit needs a trajectory of two steps or more and an inspection ({} steps, {} inspections)",
@@ -144,7 +209,8 @@ pub fn fit_factor(
             obs.len()
         )));
     }
-    let d = |ln_k: f64| deviance(steps, obs, noise, ln_k.exp());
+    let penalty = |ln_k: f64| prior.map_or(0.0, |(centre, tau)| ((ln_k - centre) / tau).powi(2));
+    let d = |ln_k: f64| deviance(steps, obs, noise, ln_k.exp()) + penalty(ln_k);
     let (lo, hi) = (FACTOR_RANGE.0.ln(), FACTOR_RANGE.1.ln());
     let at = |i: usize| lo + (hi - lo) * i as f64 / (SEARCH_POINTS - 1) as f64;
     let coarse: Vec<f64> = (0..SEARCH_POINTS).map(|i| d(at(i))).collect();
