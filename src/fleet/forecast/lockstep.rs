@@ -36,9 +36,6 @@ pub(super) struct Lockstep {
     pub(super) cached: usize,
     /// Trajectories and members gone on from cache entries that stop short of this run.
     pub(super) resumed: usize,
-    /// Each running trajectory's and member's state before the step under
-    /// way (its step records' count, the rest of its state), for the cache.
-    before: Vec<Option<(usize, TrajectoryState)>>,
     /// Cache entries that could not be read (recomputed), in words.
     pub(super) cache_notes: Vec<String>,
     /// Lockstep steps taken (backend batches).
@@ -90,7 +87,6 @@ impl Lockstep {
             cache: None,
             cached: 0,
             resumed: 0,
-            before: Vec::new(),
             cache_notes: Vec::new(),
             steps: 0,
         })
@@ -265,12 +261,15 @@ impl Lockstep {
         items.extend(self.members.iter_mut().flatten().map(|(wl, t)| (&*wl, t)));
         let before: Vec<(usize, bool)> =
             items.iter().map(|(_, t)| (t.steps.len(), t.done)).collect();
-        if cache.is_some() {
-            self.before = items
+        // Each running one's state before this step (its records' count and
+        // the rest of its state), kept with its cache entry if it finishes.
+        let mut before_step: Vec<Option<(usize, TrajectoryState)>> = match cache {
+            Some(_) => items
                 .iter()
                 .map(|(_, t)| (!t.done).then(|| (t.steps.len(), t.state_without_steps())))
-                .collect();
-        }
+                .collect(),
+            None => Vec::new(),
+        };
         advance(&mut items, backend)?;
         for (i, (_, t)) in items.iter().enumerate().take(n) {
             if t.steps.len() > before[i].0 {
@@ -280,7 +279,7 @@ impl Lockstep {
                 && t.done
                 && !before[i].1
             {
-                cache.store(&keys[i][0], t, self.before[i].take(), &self.profiles[i])?;
+                cache.store(&keys[i][0], t, before_step[i].take(), &self.profiles[i])?;
             }
             if let Some(dir) = state.as_deref_mut()
                 && !before[i].1
@@ -301,7 +300,7 @@ impl Lockstep {
             if let Some((cache, keys, _)) = cache
                 && t.done
             {
-                cache.store(&keys[i][m], t, self.before[j].take(), &[])?;
+                cache.store(&keys[i][m], t, before_step[j].take(), &[])?;
             }
         }
         self.steps += 1;
