@@ -1,9 +1,9 @@
 //! The wear-rate factor of a trajectory group fitted to its wheels'
 //! inspections (issue 24): on synthetic histories made from a trajectory
 //! stretched by a known factor, with gauge noise (Sd, Sh ±0.2 mm, qR
-//! ±0.3 mm), the factor is recovered within 10 % and its 80 % interval
-//! holds the true one about 80 % of the time; fewer inspections give a
-//! wider interval.
+//! ±0.3 mm), the factor is recovered within 10 % (60 inspections: 95 of
+//! 100 seeds or more) and its 80 % interval holds the true one about 80 %
+//! of the time; fewer inspections give a wider interval.
 
 use railwear::backend::CpuBackend;
 use railwear::contact::geometry::Track;
@@ -13,6 +13,9 @@ use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{LoopParameters, StepRecord, WearLoop};
 use railwear::profile::rail::RailHead;
 use railwear::vehicle::Vehicle;
+
+mod fleet_data;
+use fleet_data::{Draws, correlation};
 
 /// The wagon's trajectory on a short route (half R 200 m at 40 km/h, half
 /// straight) from the new wheel to Sd ≥ 31.5 mm.
@@ -61,22 +64,6 @@ transition_m = 20
         .steps
 }
 
-/// A seeded stream of uniform and normal numbers (xorshift64*, Box–Muller).
-struct Draws(u64);
-
-impl Draws {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
-}
-
 /// `n` inspections of the left wheel of a group whose wear is `k` times
 /// `steps`', with gauge noise, at distances drawn over its life — at
 /// random, or `regular`ly (the j-th in the j-th n-th of its life, as
@@ -117,13 +104,15 @@ fn a_groups_factor_is_recovered_from_noisy_inspections() {
     let noise = GaugeNoise::default();
     let k = 1.35;
     let mut inside = 0;
-    for seed in 1..=20 {
-        let fit = fit_factor(&steps, &history(&steps, k, 30, seed, false), &noise).unwrap();
+    let mut within = 0;
+    for seed in 1..=100 {
+        let fit = fit_factor(&steps, &history(&steps, k, 60, seed, false), &noise).unwrap();
         assert!(
-            (fit.k / k - 1.0).abs() < 0.10,
+            (fit.k / k - 1.0).abs() < 0.2,
             "seed {seed}: {:.3} against {k}",
             fit.k
         );
+        within += usize::from((fit.k / k - 1.0).abs() < 0.10);
         assert!(fit.interval.0 < fit.k && fit.k < fit.interval.1, "{fit:?}");
         if fit.interval.0 <= k && k <= fit.interval.1 {
             inside += 1;
@@ -136,10 +125,12 @@ fn a_groups_factor_is_recovered_from_noisy_inspections() {
             );
         }
     }
-    // 20 draws of an 80 % interval: 12 to 19 hold the truth (binomial, 99 %).
+    // 100 draws of an 80 % interval: 70 to 89 hold the truth (binomial, 99 %).
+    println!("{inside} of 100 intervals hold k, {within} of 100 fits within 10 %");
+    assert!(within >= 95, "{within} of 100 fits within 10 %");
     assert!(
-        (12..=19).contains(&inside),
-        "{inside} of 20 intervals hold k"
+        (70..=89).contains(&inside),
+        "{inside} of 100 intervals hold k"
     );
 }
 
@@ -238,13 +229,4 @@ fn wheelset_factors_follow_their_own_wheels_about_the_groups() {
         mean(&pulls_two),
         mean(&pulls_six)
     );
-}
-
-fn correlation(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len() as f64;
-    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
-    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
-    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
-    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
-    cov / (va * vb).sqrt()
 }

@@ -9,6 +9,7 @@ use railwear::backend::{Backend, BackendChoice, select};
 use railwear::export::{Format, RunMetadata, table_path};
 use railwear::fleet::cache::TrajectoryCache;
 use railwear::fleet::checkpoint::Checkpoint;
+use railwear::fleet::forecast::bands::BandParameters;
 use railwear::fleet::forecast::{EventKind, FleetForecast, ForecastParameters, Progress, forecast};
 use railwear::fleet::inputs::Fleet;
 use railwear::fleet::wear_loop::{Members, Spread};
@@ -37,6 +38,10 @@ pub struct ForecastArgs {
     format: Format,
     #[command(flatten)]
     numerics: LoopSettingsArgs,
+    /// The calibration file (`railwear calibrate`) whose wear-rate factors
+    /// the wheelsets take, in place of any the fleet file names.
+    #[arg(long, value_name = "FILE")]
+    calibration: Option<PathBuf>,
     /// Run N members of every trajectory in the same lockstep batches:
     /// member 0 as without members, member i with the largest step scaled
     /// by 1 + 0.001·i, the sign alternating (the loop's numerical spread);
@@ -48,6 +53,23 @@ pub struct ForecastArgs {
     /// random irregularities (the spread of a route known by its track class).
     #[arg(long)]
     member_seeds: bool,
+    /// Also draw every wheelset's P10/P50/P90 next reprofiling (distance,
+    /// date, limiting criterion) and the plan's reprofilings per month
+    /// with their band, from the calibration's factors (else a stated
+    /// prior), the members' spread and the fleet's `annual_km_cv`; written
+    /// as `bands` and `plan_bands` (docs/guide/forecast.md).
+    #[arg(long, conflicts_with = "shard")]
+    bands: bool,
+    /// Draws of the bands.
+    #[arg(long, default_value_t = 200, requires = "bands")]
+    band_draws: usize,
+    /// Seed of the bands' draws: the same seed, the same bands.
+    #[arg(long, default_value_t = 1, requires = "bands")]
+    band_seed: u64,
+    /// Standard deviation of ln k where no calibration gives the factor [-]
+    /// (0.3: P10–P90 of 0.68–1.47, the published scatter of wear coefficients).
+    #[arg(long, default_value_t = railwear::fleet::forecast::bands::PRIOR_LN_SD, requires = "bands")]
+    prior_factor_sd: f64,
     /// Reprofile, too, when a wheelset's linear critical speed falls below
     /// its route's line speed times this factor (e.g. 1.1); overrides the fleet's limits file [-].
     #[arg(long)]
@@ -64,6 +86,20 @@ pub struct ForecastArgs {
     /// Continue the run checkpointed in --state-dir: the same outputs as an uninterrupted run.
     #[arg(long, requires = "state_dir")]
     resume: bool,
+    #[command(flatten)]
+    cache: CacheArgs,
+    /// Also write the standard plots (every trajectory's gauges and worn
+    /// profiles, the plan per month, rail side wear) in OUTPUT_DIR/plots, SVG and PNG.
+    #[arg(long, conflicts_with = "shard")]
+    plots: bool,
+    /// No progress and no summary; errors only.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Where finished trajectories are kept (`forecast`, `calibrate`).
+#[derive(Debug, Args)]
+pub struct CacheArgs {
     /// Keep finished trajectories in this folder and read them back on a
     /// rerun whose physics is the same (a new wheelset list takes seconds);
     /// default: the user's cache folder (`~/.cache/railwear`).
@@ -72,13 +108,17 @@ pub struct ForecastArgs {
     /// Neither read nor keep cached trajectories.
     #[arg(long)]
     no_cache: bool,
-    /// Also write the standard plots (every trajectory's gauges and worn
-    /// profiles, the plan per month, rail side wear) in OUTPUT_DIR/plots, SVG and PNG.
-    #[arg(long, conflicts_with = "shard")]
-    plots: bool,
-    /// No progress and no summary; errors only.
-    #[arg(long)]
-    quiet: bool,
+}
+
+impl CacheArgs {
+    /// The cache the options name, if any.
+    pub fn cache(&self) -> Option<TrajectoryCache> {
+        match (&self.cache_dir, self.no_cache) {
+            (_, true) => None,
+            (Some(dir), false) => Some(TrajectoryCache { dir: dir.clone() }),
+            (None, false) => TrajectoryCache::user_dir().map(|dir| TrajectoryCache { dir }),
+        }
+    }
 }
 
 /// How progress is shown.
@@ -149,6 +189,9 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
         );
         fleet.limits.critical_speed_factor = Some(f);
     }
+    if let Some(path) = &args.calibration {
+        fleet.apply_calibration_file(path)?;
+    }
     anyhow::ensure!(
         args.shard.is_none() || args.format == Format::Parquet,
         "--shard writes Parquet partitions; leave out --format csv (`railwear merge --format csv` writes the merged tables as CSV)"
@@ -161,13 +204,24 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
             resume: args.resume,
         }),
         members: Members::checked(args.members, args.member_seeds)?,
-        cache: match (&args.cache_dir, args.no_cache) {
-            (_, true) => None,
-            (Some(dir), false) => Some(TrajectoryCache { dir: dir.clone() }),
-            (None, false) => TrajectoryCache::user_dir().map(|dir| TrajectoryCache { dir }),
-        },
+        cache: args.cache.cache(),
+        bands: args.bands.then_some(BandParameters {
+            draws: args.band_draws,
+            seed: args.band_seed,
+            prior_ln_sd: args.prior_factor_sd,
+        }),
         ..ForecastParameters::default()
     };
+    anyhow::ensure!(
+        (1..=100_000).contains(&args.band_draws),
+        "--band-draws {}: expected 1 to 100000",
+        args.band_draws
+    );
+    anyhow::ensure!(
+        (0.0..=3.0).contains(&args.prior_factor_sd),
+        "--prior-factor-sd {}: expected 0 to 3 (a standard deviation of ln k)",
+        args.prior_factor_sd
+    );
     params.loop_params = args.numerics.apply(params.loop_params)?;
     let show = if args.quiet {
         Show::Quiet
@@ -194,6 +248,19 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
                 &meta,
                 |schema| Ok(table_path(&args.output_dir, schema, args.format)),
             )?;
+            if let Some(b) = &result.bands {
+                for table in [
+                    railwear::export::bands::wheelsets(&fleet, b),
+                    railwear::export::bands::months(b),
+                ] {
+                    written.extend(railwear::export::write_table(
+                        &table,
+                        &args.output_dir,
+                        args.format,
+                        &meta,
+                    )?);
+                }
+            }
             if args.plots {
                 // The plots take the tables whole (docs/guide/plots.md).
                 let tables = railwear::export::forecast::tables(&fleet, &result)?;
@@ -290,6 +357,9 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
         fleet.start_date,
         fleet.horizon_years
     );
+    if let Some(file) = &fleet.calibration {
+        out += &calibration_line(fleet, file);
+    }
     out += &format!(
         "{} trajectories ({} shared, {} from measured profiles), {} lockstep wear steps, {} passes on {backend} in {seconds:.0} s\n",
         f.trajectories.len(),
@@ -303,6 +373,7 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
     out += &by_criterion(f);
     out += &rails_due(fleet, f);
     out += &member_spreads(f);
+    out += &band_summary(f);
     for t in f.trajectories.iter().filter(|t| t.stopped.is_some()) {
         out += &format!(
             "trajectory {} {}; its wheelsets have no forecast beyond it\n",
@@ -317,6 +388,71 @@ pub fn summary(fleet: &Fleet, f: &FleetForecast, backend: &str, seconds: f64) ->
         );
     }
     out
+}
+
+/// The bands: the plan's first twelve months with their P10–P90, and how
+/// wide the wheelsets' bands are (nothing without `--bands`).
+fn band_summary(f: &FleetForecast) -> String {
+    let Some(b) = &f.bands else {
+        return String::new();
+    };
+    let mut out = format!(
+        "\nreprofilings per month over {} draws: mean (P10–P90)\n",
+        b.params.draws
+    );
+    out += &four_a_line(b.months.iter().take(12).map(|m| {
+        format!(
+            "  {}-{:02} {:>6.1} ({:.0}–{:.0})",
+            m.month.0, m.month.1, m.mean, m.reprofilings[0], m.reprofilings[2]
+        )
+    }));
+    let mut widths: Vec<f64> = b
+        .wheelsets
+        .iter()
+        .filter_map(|w| match w.next_distance {
+            [Some(lo), Some(mid), Some(hi)] if mid > 0.0 => Some((hi - lo) / mid),
+            _ => None,
+        })
+        .collect();
+    widths.sort_by(f64::total_cmp);
+    if let Some(median) = widths.get(widths.len() / 2) {
+        out += &format!(
+            "next event's P10–P90 width over its P50: median {:.0} % over {} wheelsets\n",
+            median * 100.0,
+            widths.len()
+        );
+    }
+    out
+}
+
+/// The wheelsets' wear factors from the calibration `file`.
+fn calibration_line(fleet: &Fleet, file: &str) -> String {
+    let k: Vec<f64> = fleet
+        .wheelsets
+        .iter()
+        .filter(|w| w.wear_factor != Default::default())
+        .map(|w| w.wear_factor.k)
+        .collect();
+    let (lo, hi) = k
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &k| (a.min(k), b.max(k)));
+    match k.is_empty() {
+        true => format!("calibration {file}: no wheelset of this fleet calibrated\n"),
+        false => format!(
+            "calibration {file}: {} of {} wheelsets at wear factors {lo:.2} to {hi:.2}, the rest at the law's rates\n",
+            k.len(),
+            fleet.wheelsets.len()
+        ),
+    }
+}
+
+/// `cells` four to a line, each line's trailing spaces cut.
+fn four_a_line(cells: impl Iterator<Item = String>) -> String {
+    let cells: Vec<String> = cells.collect();
+    cells
+        .chunks(4)
+        .map(|c| format!("{}\n", c.concat().trim_end()))
+        .collect()
 }
 
 /// Events per quarter over the horizon, four quarters a line.
@@ -335,19 +471,11 @@ fn per_quarter(f: &FleetForecast) -> String {
         }
     }
     let mut out = String::from("\nwheelsets due per quarter (reprofile / replace):\n");
-    let mut line = String::new();
-    for (i, ((y, q), (r, x))) in quarters.iter().enumerate() {
-        line += &format!("  {y}-Q{q} {r:>4} / {x:<3}");
-        if i % 4 == 3 {
-            out += line.trim_end();
-            out += "\n";
-            line.clear();
-        }
-    }
-    if !line.is_empty() {
-        out += line.trim_end();
-        out += "\n";
-    }
+    out += &four_a_line(
+        quarters
+            .iter()
+            .map(|((y, q), (r, x))| format!("  {y}-Q{q} {r:>4} / {x:<3}")),
+    );
     if quarters.is_empty() {
         out += "  none within the horizon\n";
     }

@@ -2,6 +2,7 @@
 
 mod bearing;
 mod bench;
+mod calibrate;
 mod compare;
 mod contact;
 mod forecast;
@@ -30,6 +31,8 @@ pub struct Cli {
 enum Command {
     /// Every wheelset of a fleet (the built-in demo by default): reprofiling dates, the maintenance plan, rail wear; Parquet or CSV exports.
     Forecast(forecast::ForecastArgs),
+    /// Wear-rate factors per trajectory group and per wheelset fitted to the fleet's measured gauges (a measurement history): a report and the calibration file a forecast reads.
+    Calibrate(calibrate::CalibrateArgs),
     /// One fleet under several scenarios (friction management, speeds, vehicles) in one batch: change in reprofiling interval, reprofilings per year and rail life.
     Compare(compare::CompareArgs),
     /// The partitions of a sharded forecast (`forecast --shard k/n`) merged into the files of one unsharded run.
@@ -63,6 +66,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Forecast(args) => forecast::run(args),
         Command::Merge(args) => merge::run(args),
+        Command::Calibrate(args) => calibrate::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Schema => {
             print!("{}", railwear::export::schema_page());

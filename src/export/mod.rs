@@ -7,6 +7,8 @@
 //! command line, the SHA-256 of every input (Parquet: key-value metadata;
 //! CSV: a `NAME.csv.meta.json` beside it).
 
+pub mod bands;
+pub mod calibration;
 pub mod compare;
 pub mod csv;
 pub mod forecast;
@@ -480,6 +482,12 @@ pub fn schema_page() -> String {
     out += "A shard (`railwear forecast --shard 3/8`: shard 3 of 8) writes `rail_shares` instead \
             of `rails` and `rail_profiles` ([Running on a cluster](cluster.md)):\n\n";
     out += &schema_markdown(&[&forecast::RAIL_SHARES]);
+    out += "`railwear forecast --bands` also writes the bands \
+            ([The forecast](forecast.md#bands-p10-p50-p90)):\n\n";
+    out += &schema_markdown(&bands::ALL);
+    out += "`railwear calibrate` writes its report as these two tables \
+            ([Calibrating to measured wheels](calibration.md)):\n\n";
+    out += &schema_markdown(&calibration::ALL);
     out
 }
 

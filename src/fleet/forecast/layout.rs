@@ -18,17 +18,6 @@ pub(super) struct Plan {
     pub(super) start: Start,
 }
 
-fn mirror(p: usize, n: usize) -> usize {
-    p.min(n + 1 - p)
-}
-
-fn group_id(fleet: &Fleet, t: usize, r: usize, p: usize) -> String {
-    format!(
-        "{}/{}/axle{p}",
-        fleet.vehicle_types[t].name, fleet.routes[r].name
-    )
-}
-
 /// The loop parameters of plan `p`: the run's, with the fleet's law,
 /// limits, the route's flange friction and the plan's axle position.
 fn plan_parameters(fleet: &Fleet, params: &ForecastParameters, p: &Plan) -> LoopParameters {
@@ -62,9 +51,8 @@ impl Layout {
         let mut plans: Vec<Plan> = Vec::new();
         let mut group_of = vec![0usize; fleet.wheelsets.len()];
         for (w, ws) in fleet.wheelsets.iter().enumerate() {
-            let n = fleet.vehicle_types[ws.vehicle_type].vehicle.wheelsets.len();
-            let p = mirror(ws.axle_position, n);
-            let id = group_id(fleet, ws.vehicle_type, ws.route, p);
+            let p = fleet.group_axle_position(w);
+            let id = fleet.group_id(w);
             group_of[w] = match plans.iter().position(|q| q.id == id) {
                 Some(k) => k,
                 None => {
@@ -216,12 +204,14 @@ impl Layout {
         let mut biggest: f64 = 0.0;
         for w in self.riders(k) {
             let ws = &fleet.wheelsets[w];
-            let span = ws.annual_distance * fleet.horizon_years;
+            // A calibrated wheelset runs along its trajectory k times as fast.
+            let factor = ws.wear_factor.k;
+            let span = factor * ws.annual_distance * fleet.horizon_years;
             biggest = biggest.max(ws.diameter);
             match (&ws.measured, k < groups) {
                 (Measured::Gauges { .. }, true) => to_limit = true,
                 (Measured::Profile { .. }, true) => reach = reach.max(span),
-                (_, true) => reach = reach.max(ws.since_reprofiling + span),
+                (_, true) => reach = reach.max(factor * ws.since_reprofiling + span),
                 (_, false) => reach = reach.max(span),
             }
         }

@@ -37,9 +37,10 @@
 //! [`forecast`] reads as its stages: the plan (`layout.rs`), the restore
 //! of a killed run's checkpoints and the lockstep steps (`lockstep.rs`),
 //! the rails (`rails.rs`), the trajectories' outcomes, the projection of
-//! every wheelset (`projection.rs`), and the [`FleetForecast`] the exports
-//! are written from.
+//! every wheelset (`projection.rs`), its bands where asked (`bands.rs`),
+//! and the [`FleetForecast`] the exports are written from.
 
+pub mod bands;
 mod layout;
 mod lockstep;
 mod projection;
@@ -86,6 +87,8 @@ pub struct ForecastParameters {
     /// Members of every trajectory, run in the same lockstep batches
     /// (member 0 is the trajectory itself; the others give the spread).
     pub members: Members,
+    /// Draw the wheelsets' P10/P50/P90 bands ([`bands`]).
+    pub bands: Option<bands::BandParameters>,
 }
 
 /// Where a trajectory starts.
@@ -332,6 +335,8 @@ pub struct FleetForecast {
     pub cache_notes: Vec<String>,
     /// Passes run, all trajectories.
     pub passes: usize,
+    /// The bands, where [`ForecastParameters::bands`] asked for them.
+    pub bands: Option<bands::Bands>,
 }
 
 /// How far the lockstep run is, after each step.
@@ -405,7 +410,13 @@ pub fn forecast(
     let cache_notes = std::mem::take(&mut lockstep.cache_notes);
     let outcomes = lockstep.outcomes(&layout);
     let wheelsets = projection::project_all(fleet, &layout, &run, &outcomes)?;
+    // The bands: every wheelset's projection again at drawn factors, members and distances.
+    let bands = params
+        .bands
+        .map(|b| bands::bands(fleet, &layout, &run, &outcomes, &b))
+        .transpose()?;
     Ok(FleetForecast {
+        bands,
         passes: outcomes
             .iter()
             .map(|t| t.passes + t.members.iter().map(|m| m.passes).sum::<usize>())

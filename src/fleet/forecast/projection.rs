@@ -3,7 +3,10 @@
 //! gauges) the limit crossed first at its own diameter, the date from its
 //! annual distance, the cut and the diameter after it; then cycle after
 //! cycle on its group's trajectory from the design profile, a cut below
-//! the scrap diameter being a replacement.
+//! the scrap diameter being a replacement. A wheelset with a calibrated
+//! wear factor k ([`crate::fleet::inputs::WearFactor`]) stands on its
+//! trajectories at k times its own distance: the trajectory of rates k
+//! times the law's, stretched.
 
 use super::layout::Layout;
 use super::{Event, EventKind, TrajectoryOutcome, WheelsetForecast, date_after};
@@ -75,6 +78,48 @@ pub(super) fn project_all(
     Ok(forecasts)
 }
 
+/// How fast a wheelset runs along its trajectories: its wear factor and
+/// annual distance, its own or a draw's ([`super::bands`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Pace {
+    /// The factor on its wear rates [-].
+    pub(super) factor: f64,
+    /// Its distance per year [m].
+    pub(super) annual: f64,
+}
+
+impl Pace {
+    /// Wheelset `w`'s own: its calibrated factor and its annual distance.
+    pub(super) fn own(fleet: &Fleet, w: usize) -> Self {
+        let ws = &fleet.wheelsets[w];
+        Self {
+            factor: ws.wear_factor.k,
+            annual: ws.annual_distance,
+        }
+    }
+}
+
+/// Where each of `layout`'s plans' outcome is in `outcomes` (`run`'s order).
+pub(super) fn outcome_index(layout: &Layout, run: &[usize]) -> Vec<Option<usize>> {
+    let mut outcome_of = vec![None; layout.plans.len()];
+    for (i, &k) in run.iter().enumerate() {
+        outcome_of[k] = Some(i);
+    }
+    outcome_of
+}
+
+/// Wheelset `w`'s group and own trajectories in the run's outcomes
+/// (`outcome_of` from [`outcome_index`]), if the run has them.
+pub(super) fn trajectories_of(
+    layout: &Layout,
+    outcome_of: &[Option<usize>],
+    w: usize,
+) -> Option<(usize, Option<usize>)> {
+    let group = outcome_of[layout.group_of[w]]?;
+    let own = layout.own_of[w].map(|k| outcome_of[k].expect("a unit runs whole"));
+    Some((group, own))
+}
+
 /// [`project_all`] on one member's trajectories.
 fn project_on(
     fleet: &Fleet,
@@ -82,27 +127,24 @@ fn project_on(
     run: &[usize],
     outcomes: &[TrajectoryOutcome],
 ) -> Result<Vec<WheelsetForecast>> {
-    // Where each plan's outcome is, if this run has it.
-    let mut outcome_of = vec![None; layout.plans.len()];
-    for (i, &k) in run.iter().enumerate() {
-        outcome_of[k] = Some(i);
-    }
+    let outcome_of = outcome_index(layout, run);
     (0..fleet.wheelsets.len())
         .filter_map(|w| {
-            let group = outcome_of[layout.group_of[w]]?;
-            let own = layout.own_of[w].map(|k| outcome_of[k].expect("a unit runs whole"));
-            Some(project(fleet, outcomes, w, group, own))
+            let (group, own) = trajectories_of(layout, &outcome_of, w)?;
+            Some(project(fleet, outcomes, w, group, own, Pace::own(fleet, w)))
         })
         .collect()
 }
 
-/// The projection of wheelset `w` over the horizon, cycle after cycle.
-fn project(
+/// The projection of wheelset `w` over the horizon, cycle after cycle,
+/// at `pace`.
+pub(super) fn project(
     fleet: &Fleet,
     trajectories: &[TrajectoryOutcome],
     w: usize,
     group: usize,
     own: Option<usize>,
+    pace: Pace,
 ) -> Result<WheelsetForecast> {
     let ws = &fleet.wheelsets[w];
     let limits = &fleet.limits;
@@ -110,12 +152,15 @@ fn project(
     let nominal = 2.0 * vehicle.wheel_radius;
     let scrap = nominal - limits.diameter_allowance;
     let first = own.unwrap_or(group);
+    // A calibrated wheelset runs along its trajectories `factor` times as
+    // fast as its own distance: the trajectory of its wear rates.
+    let Pace { factor, annual } = pace;
     let position = match (&ws.measured, own) {
         (_, Some(_)) => 0.0,
         (Measured::Gauges { sd, sh, qr }, None) => {
             nearest_position(&trajectories[group], *sd, *sh, *qr)
         }
-        _ => ws.since_reprofiling,
+        _ => factor * ws.since_reprofiling,
     };
     let mut out = WheelsetForecast {
         wheelset: w,
@@ -141,8 +186,8 @@ fn project(
         if n == 0 && to_go <= 0.0 {
             out.overdue = true;
         }
-        years += to_go / ws.annual_distance;
-        run += to_go;
+        years += to_go / (factor * annual);
+        run += to_go / factor;
         let before = diameter + t.diameter_at(c.distance) - t.diameter_at(x);
         let after = before - 2.0 * c.cut;
         let kind = if after < scrap {
@@ -157,7 +202,7 @@ fn project(
             date,
             years,
             distance_from_start: run,
-            distance_in_cycle: c.distance,
+            distance_in_cycle: c.distance / factor,
             kind,
             limit: c.limit,
             criterion: c.limit.describe(limits, before),

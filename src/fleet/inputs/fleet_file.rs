@@ -27,6 +27,10 @@ pub(super) struct FleetFile {
     limits: Option<String>,
     #[serde(default)]
     wear_law: Option<String>,
+    #[serde(default)]
+    calibration: Option<String>,
+    #[serde(default)]
+    annual_km_cv: Option<f64>,
     wheelsets: String,
     vehicle_types: BTreeMap<String, String>,
     routes: BTreeMap<String, RouteEntry>,
@@ -69,6 +73,7 @@ impl Fleet {
         let horizon_years = f.horizon_years(file)?;
         let limits = f.limits(&source, &mut inputs)?;
         let law = f.wear_law(file)?;
+        let annual_cv = f.annual_cv(file)?;
         if f.vehicle_types.is_empty() || f.routes.is_empty() {
             return Err(input_error(
                 file,
@@ -87,7 +92,7 @@ impl Fleet {
             &source,
             &mut inputs,
         )?;
-        Ok(Self {
+        let mut fleet = Self {
             name: f.name,
             start_date,
             horizon_years,
@@ -97,7 +102,16 @@ impl Fleet {
             routes,
             wheelsets,
             inputs,
-        })
+            calibration: None,
+            annual_cv,
+        };
+        if let Some(name) = &f.calibration {
+            let (bytes, shown) = source.read(name)?;
+            let text = String::from_utf8(bytes)
+                .map_err(|_| input_error(&shown, 0, "calibration", "not UTF-8 text".into()))?;
+            fleet.apply_calibration(&text, &shown)?;
+        }
+        Ok(fleet)
     }
 }
 
@@ -126,6 +140,22 @@ impl FleetFile {
             ));
         }
         Ok(horizon_years)
+    }
+
+    /// The annual distance's coefficient of variation [-]: 0 to 1.
+    fn annual_cv(&self, file: &str) -> Result<f64> {
+        let cv = self.annual_km_cv.unwrap_or(0.0);
+        if !(0.0..=1.0).contains(&cv) {
+            return Err(input_error(
+                file,
+                0,
+                "annual_km_cv",
+                format!(
+                    "{cv}; expected 0 to 1 (the year-to-year spread of a wheelset's annual km over its mean)"
+                ),
+            ));
+        }
+        Ok(cv)
     }
 
     /// EN 15313's limits, or the limits file named.

@@ -14,6 +14,7 @@
 //! changes, `wheelset_table.rs` the wheelset list (a table of `table.rs`),
 //! `demo.rs` holds the built-in demo.
 
+mod calibration_file;
 pub mod demo;
 mod fleet_file;
 mod measurements;
@@ -21,6 +22,9 @@ mod scenario;
 mod table;
 mod wheelset_table;
 
+pub use calibration_file::{
+    CALIBRATION_FORMAT, CalibrationFile, GroupEntry, NoiseEntry, WearFactor, WheelsetEntry, Z_80,
+};
 pub use measurements::{Inspection, MeasurementHistory, Reprofiling};
 pub use scenario::{RouteScenario, Scenario};
 pub use wheelset_table::MEASURED_SMOOTHING;
@@ -106,6 +110,9 @@ pub struct Wheelset {
     pub since_reprofiling: f64,
     /// What was measured.
     pub measured: Measured,
+    /// The factor on its wear rates from the fleet's calibration (1
+    /// without one): it runs along its trajectory that many times as fast.
+    pub wear_factor: WearFactor,
 }
 
 /// An input file and its SHA-256 (for the exports' metadata).
@@ -138,6 +145,11 @@ pub struct Fleet {
     pub wheelsets: Vec<Wheelset>,
     /// Every input file read, with its hash.
     pub inputs: Vec<InputFile>,
+    /// The calibration file its wheelsets' wear factors come from, if any.
+    pub calibration: Option<String>,
+    /// The coefficient of variation of a wheelset's annual distance from
+    /// year to year [-] (the forecast's bands; 0: as listed).
+    pub annual_cv: f64,
 }
 
 /// SHA-256 of `bytes`, hexadecimal.
@@ -210,6 +222,27 @@ impl Fleet {
     /// files it names, given by name (a service that receives uploads, the fuzz targets).
     pub fn from_memory(text: &str, file: &str, files: BTreeMap<String, Vec<u8>>) -> Result<Self> {
         Self::parse(text, file, Source::Memory(files), None)
+    }
+
+    /// The trajectory group of wheelset `w`: `TYPE/ROUTE/axleP`, P the
+    /// lower of its axle position and its mirror (vehicles run their
+    /// routes both ways, so position p shares with n + 1 − p).
+    pub fn group_id(&self, w: usize) -> String {
+        let ws = &self.wheelsets[w];
+        format!(
+            "{}/{}/axle{}",
+            self.vehicle_types[ws.vehicle_type].name,
+            self.routes[ws.route].name,
+            self.group_axle_position(w)
+        )
+    }
+
+    /// The axle position wheelset `w`'s group stands for: the lower of
+    /// its own and its mirror n + 1 − p [-].
+    pub fn group_axle_position(&self, w: usize) -> usize {
+        let ws = &self.wheelsets[w];
+        let n = self.vehicle_types[ws.vehicle_type].vehicle.wheelsets.len();
+        ws.axle_position.min(n + 1 - ws.axle_position)
     }
 
     /// Every input file and its SHA-256, as the exports' metadata lists them.

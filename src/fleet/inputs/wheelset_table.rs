@@ -7,7 +7,8 @@
 
 use super::table::{Cell, RawTable};
 use super::{
-    FleetRoute, InputFile, Measured, Source, VehicleType, Wheelset, input_error, sha256_hex,
+    FleetRoute, InputFile, Measured, Source, VehicleType, WearFactor, Wheelset, input_error,
+    sha256_hex,
 };
 use crate::error::Result;
 use crate::fleet::limits::Limits;
@@ -194,6 +195,7 @@ fn wheelset_row(
         diameter: diameter_mm * 1e-3,
         since_reprofiling: since_km * 1e3,
         measured,
+        wear_factor: WearFactor::default(),
     })
 }
 

@@ -1,0 +1,142 @@
+//! `railwear calibrate`: a fleet's wear-rate factors fitted to its
+//! wheels' measured gauges — per trajectory group and per wheelset — with
+//! the report (Markdown and tables) and the calibration file a forecast reads.
+
+use anyhow::Context;
+use clap::Args;
+use railwear::backend::{BackendChoice, select};
+use railwear::export::{Format, RunMetadata, write_table};
+use railwear::fleet::calibration::{GaugeNoise, calibrate};
+use railwear::fleet::forecast::ForecastParameters;
+use railwear::fleet::inputs::MeasurementHistory;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use super::forecast::{CacheArgs, Show, run_forecast};
+use super::load_fleet;
+use super::settings::LoopSettingsArgs;
+
+/// Options of `railwear calibrate`.
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// Fleet file (TOML); without it, the built-in demo fleet.
+    #[arg(long)]
+    fleet: Option<PathBuf>,
+    /// The measurement history: inspections of the fleet's wheelsets
+    /// (CSV or Parquet; docs/guide/fleet-inputs.md).
+    #[arg(long, value_name = "FILE")]
+    measurements: PathBuf,
+    /// The calibration file to write [default: OUTPUT_DIR/calibration.toml].
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Folder for the report: calibration.md and its two tables (created if missing).
+    #[arg(long, default_value = "railwear-out")]
+    output_dir: PathBuf,
+    /// Where the trajectories' passes run.
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: BackendChoice,
+    /// File format of the report's tables.
+    #[arg(long, value_enum, default_value = "parquet")]
+    format: Format,
+    #[command(flatten)]
+    numerics: LoopSettingsArgs,
+    /// The flange thickness gauge's noise, one standard deviation [mm].
+    #[arg(long, default_value_t = 0.2)]
+    noise_sd_mm: f64,
+    /// The flange height gauge's noise, one standard deviation [mm].
+    #[arg(long, default_value_t = 0.2)]
+    noise_sh_mm: f64,
+    /// The qR gauge's noise, one standard deviation [mm].
+    #[arg(long, default_value_t = 0.3)]
+    noise_qr_mm: f64,
+    #[command(flatten)]
+    cache: CacheArgs,
+    /// No progress and no report on standard output; errors only.
+    #[arg(long)]
+    quiet: bool,
+}
+
+pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    // Everything is read and checked before anything runs or is written.
+    let fleet = load_fleet(args.fleet.as_ref())?;
+    let history = MeasurementHistory::read(&args.measurements, &fleet)?;
+    let noise = noise(&args)?;
+    let backend = select(args.backend)?;
+    let mut params = ForecastParameters {
+        cache: args.cache.cache(),
+        ..ForecastParameters::default()
+    };
+    params.loop_params = args.numerics.apply(params.loop_params)?;
+    let show = if args.quiet {
+        Show::Quiet
+    } else {
+        Show::Progress
+    };
+    // The fleet's trajectories (from the cache where a forecast kept them), then the fits.
+    let forecast = run_forecast(&fleet, &params, backend.as_ref(), show)?;
+    let c = calibrate(&fleet, &history, &forecast, &noise)?;
+    // The report and the calibration file.
+    std::fs::create_dir_all(&args.output_dir)
+        .with_context(|| format!("creating {}", args.output_dir.display()))?;
+    let command = std::env::args().collect::<Vec<_>>().join(" ");
+    let mut inputs = fleet.input_hashes();
+    inputs.extend(
+        history
+            .inputs
+            .iter()
+            .map(|i| (i.name.clone(), i.sha256.clone())),
+    );
+    let meta = RunMetadata::new(&backend.name(), &command, &inputs);
+    let report = railwear::export::calibration::markdown(&fleet, &history, &c);
+    let mut written = Vec::new();
+    for table in [
+        railwear::export::calibration::factors(&fleet, &c),
+        railwear::export::calibration::held_out(&fleet, &history, &c),
+    ] {
+        written.extend(write_table(&table, &args.output_dir, args.format, &meta)?);
+    }
+    let md = args.output_dir.join("calibration.md");
+    railwear::files::write_atomically(&md, report.as_bytes())?;
+    let file = args
+        .output
+        .clone()
+        .unwrap_or_else(|| args.output_dir.join("calibration.toml"));
+    railwear::files::write_atomically(&file, c.file(&fleet, &history).to_toml().as_bytes())?;
+    if !args.quiet {
+        print!("{report}");
+        println!(
+            "\n{} trajectories ({} read from the cache), {} passes, in {:.0} s",
+            forecast.trajectories.len(),
+            forecast.cached,
+            super::grouped(forecast.passes as f64),
+            started.elapsed().as_secs_f64()
+        );
+        println!(
+            "written: {}, {}, {}",
+            file.display(),
+            md.display(),
+            super::forecast::exports_line(args.format, &written)
+        );
+    }
+    Ok(())
+}
+
+/// The gauges' noise of the options, each checked [m].
+fn noise(args: &CalibrateArgs) -> anyhow::Result<GaugeNoise> {
+    for (flag, v) in [
+        ("--noise-sd-mm", args.noise_sd_mm),
+        ("--noise-sh-mm", args.noise_sh_mm),
+        ("--noise-qr-mm", args.noise_qr_mm),
+    ] {
+        anyhow::ensure!(
+            v > 0.0 && v <= 5.0,
+            "{flag} {v}: expected above 0 and at most 5 mm (one standard deviation of the gauge)"
+        );
+    }
+    Ok(GaugeNoise {
+        sd: args.noise_sd_mm * 1e-3,
+        sh: args.noise_sh_mm * 1e-3,
+        qr: args.noise_qr_mm * 1e-3,
+    })
+}

@@ -1,0 +1,367 @@
+//! The fits: a group's factor, a wheelset's about its group's, the
+//! spread of a group's wheelsets (the method in the module above).
+
+use crate::error::{Error, Result};
+use crate::fleet::inputs::Z_80;
+use crate::fleet::wear_loop::StepRecord;
+
+/// χ²₁'s 80 % quantile: an 80 % interval's rise of −2 log-likelihood.
+pub const CHI2_1_80: f64 = 1.642_374_415_149_818;
+/// The factors a fit may find [-]: from 1/20 to 20 of the law's wear.
+pub const FACTOR_RANGE: (f64, f64) = (0.05, 20.0);
+/// Points of the coarse search over ln k.
+const SEARCH_POINTS: usize = 481;
+
+/// The measurement noise of each gauge: one standard deviation [m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaugeNoise {
+    /// Flange thickness Sd [m].
+    pub sd: f64,
+    /// Flange height Sh [m].
+    pub sh: f64,
+    /// Flange slope qR [m].
+    pub qr: f64,
+}
+
+impl Default for GaugeNoise {
+    /// A wheel gauge's typical repeatability: Sd and Sh ±0.2 mm, qR ±0.3 mm.
+    fn default() -> Self {
+        Self {
+            sd: 0.2e-3,
+            sh: 0.2e-3,
+            qr: 0.3e-3,
+        }
+    }
+}
+
+/// One inspection of a wheel of the group.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    /// Distance since the wheel's reprofiling [m].
+    pub distance: f64,
+    /// Sd, Sh, qR measured [m].
+    pub gauges: [f64; 3],
+}
+
+/// A fitted wear-rate factor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FactorFit {
+    /// The factor on every wear rate that fits best [-].
+    pub k: f64,
+    /// Its 80 % interval [-].
+    pub interval: (f64, f64),
+    /// The fit's root-mean-square residual of Sd, Sh and qR [m].
+    pub rmse: [f64; 3],
+    /// Inspections fitted.
+    pub count: usize,
+}
+
+/// Degree of the polynomials a trajectory's gauges are smoothed with.
+const CURVE_DEGREE: usize = 4;
+
+/// A trajectory's gauges Sd, Sh, qR on each wheel as smooth functions of
+/// distance: least-squares polynomials of degree [`CURVE_DEGREE`] (fewer
+/// where the trajectory has fewer steps) through its steps, straight on
+/// along their slope past its last step. The loop's gauges move in
+/// stairs of a few hundredths of a millimetre (a gauge point crossing the
+/// wear grid's nodes), far below a wheel gauge's noise; on the stairs
+/// themselves a likelihood in k would be ragged, with spurious narrow
+/// minima.
+pub(super) struct Curves {
+    /// The trajectory's last distance [m].
+    end: f64,
+    /// Per wheel and gauge, the coefficients in u = distance / `end` [m].
+    coef: [[Vec<f64>; 3]; 2],
+}
+
+impl Curves {
+    /// The curves of trajectory `steps` (two steps or more).
+    pub(super) fn of(steps: &[StepRecord]) -> Self {
+        let end = steps.last().map_or(1.0, |s| s.distance).max(1e-9);
+        let n = steps.len();
+        let degree = CURVE_DEGREE.min(n.saturating_sub(1)).max(1);
+        let a = nalgebra::DMatrix::from_fn(n, degree + 1, |i, j| {
+            (steps[i].distance / end).powi(j as i32)
+        });
+        let svd = a.svd(true, true);
+        let coef = std::array::from_fn(|side| {
+            std::array::from_fn(|g| {
+                let b = nalgebra::DVector::from_fn(n, |i, _| {
+                    let w = &steps[i].wheels[side];
+                    [w.sd, w.sh, w.qr][g]
+                });
+                svd.solve(&b, 1e-12)
+                    .map(|c| c.iter().copied().collect())
+                    .unwrap_or_else(|_| vec![b.mean()])
+            })
+        });
+        Self { end, coef }
+    }
+
+    /// Sd, Sh, qR [m] of wheel `side` at distance `x` [m].
+    pub(super) fn at(&self, side: usize, x: f64) -> [f64; 3] {
+        let u = x / self.end;
+        std::array::from_fn(|g| {
+            let c = &self.coef[side][g];
+            let poly = |u: f64| c.iter().rev().fold(0.0, |acc, &ci| acc * u + ci);
+            if u <= 1.0 {
+                poly(u)
+            } else {
+                let slope: f64 = c
+                    .iter()
+                    .enumerate()
+                    .skip(1)
+                    .map(|(j, ci)| j as f64 * ci)
+                    .sum();
+                poly(1.0) + slope * (u - 1.0)
+            }
+        })
+    }
+}
+
+/// The noise-weighted squared residuals of `obs` on wheel `side` of
+/// `steps` at factor `k`, summed.
+fn on_wheel(curves: &Curves, obs: &[Observation], noise: &GaugeNoise, k: f64, side: usize) -> f64 {
+    let sigma = [noise.sd, noise.sh, noise.qr];
+    obs.iter()
+        .map(|o| {
+            let p = curves.at(side, k * o.distance);
+            (0..3)
+                .map(|g| ((o.gauges[g] - p[g]) / sigma[g]).powi(2))
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// The wheel of `steps` (0 left, 1 right) that one wheelset's inspections
+/// `obs` fit best at factor `k`: all of a wheelset's inspections are of
+/// one wheel, as the history does not say which.
+pub(super) fn wheel_of(curves: &Curves, obs: &[Observation], noise: &GaugeNoise, k: f64) -> usize {
+    usize::from(on_wheel(curves, obs, noise, k, 1) < on_wheel(curves, obs, noise, k, 0))
+}
+
+/// The gauges Sd, Sh, qR [m] of wheel `side` of `curves` at factor `k`
+/// and distance `x` since reprofiling [m].
+pub(super) fn predicted(curves: &Curves, side: usize, k: f64, x: f64) -> [f64; 3] {
+    curves.at(side, k * x)
+}
+
+/// D(k): −2 log-likelihood of factor `k` for the wheelsets' inspections
+/// `lists` (one list a wheelset, each on its best wheel), up to a constant.
+fn deviance(curves: &Curves, lists: &[&[Observation]], noise: &GaugeNoise, k: f64) -> f64 {
+    lists
+        .iter()
+        .map(|obs| on_wheel(curves, obs, noise, k, 0).min(on_wheel(curves, obs, noise, k, 1)))
+        .sum()
+}
+
+/// The factor k on every wear rate that makes the trajectory `steps` (a
+/// group's, from the design wheel, at the law's own rates) fit the
+/// inspections `obs` of one wheelset (all of one wheel, the one they fit
+/// best) under measurement noise `noise`, with its 80 % interval (module doc).
+pub fn fit_factor(
+    steps: &[StepRecord],
+    obs: &[Observation],
+    noise: &GaugeNoise,
+) -> Result<FactorFit> {
+    fit_with_prior(steps, &[obs], noise, None)
+}
+
+/// A wheelset's own factor k_i, fitted to its own inspections `obs` on
+/// its group's trajectory `steps` with its group's factor `group` and the
+/// spread `tau` of the group's wheelsets about it (a log-normal prior:
+/// ln k_i ~ N(ln `group`, `tau`²)): the posterior's mode and 80 %
+/// interval, from D(k_i) + ((ln k_i − ln `group`) / `tau`)². The fewer its
+/// inspections, the nearer its group's factor it stays.
+pub fn fit_wheelset_factor(
+    steps: &[StepRecord],
+    obs: &[Observation],
+    noise: &GaugeNoise,
+    group: f64,
+    tau: f64,
+) -> Result<FactorFit> {
+    if !(group > 0.0 && tau > 0.0) {
+        return Err(Error::Simulation(format!(
+            "a wheelset's factor needs its group's factor and spread above 0 (got {group}, {tau})"
+        )));
+    }
+    fit_with_prior(steps, &[obs], noise, Some((group.ln(), tau)))
+}
+
+/// The standard error of a fit's ln k [-]: its 80 % interval's
+/// half-width on the log scale over 1.2816.
+fn log_se(f: &FactorFit) -> f64 {
+    (f.interval.1 / f.interval.0).ln() / 2.0 / Z_80
+}
+
+/// The spread τ of a group's wheelsets' own factors about the group's,
+/// on the log scale [-], from their fits without a prior (`fits`, each on
+/// its own inspections): DerSimonian and Laird's moment estimate (the
+/// weighted scatter of their ln k̂_i beyond what their own standard
+/// errors s_i explain, weights 1/s_i², s_i from each 80 % interval), 0
+/// where their own uncertainty explains it all. A wheelset whose few
+/// inspections say little (a wide interval) weighs little.
+pub fn wheelset_spread(fits: &[FactorFit]) -> f64 {
+    if fits.len() < 2 {
+        return 0.0;
+    }
+    let ln: Vec<f64> = fits.iter().map(|f| f.k.ln()).collect();
+    let w: Vec<f64> = fits.iter().map(|f| log_se(f).powi(-2)).collect();
+    let (sw, sw2) = (w.iter().sum::<f64>(), w.iter().map(|w| w * w).sum::<f64>());
+    let mean = ln.iter().zip(&w).map(|(y, w)| w * y).sum::<f64>() / sw;
+    let q: f64 = ln.iter().zip(&w).map(|(y, w)| w * (y - mean).powi(2)).sum();
+    let tau2 = (q - (fits.len() - 1) as f64) / (sw - sw2 / sw);
+    tau2.max(0.0).sqrt()
+}
+
+/// A group's factor from its wheelsets' inspections (`by_wheelset`, one
+/// list each, none empty) with their own fits and spread.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroupFit {
+    /// The group's factor: the centre of its wheelsets' log-normal
+    /// spread, with its 80 % interval, the residuals of all their
+    /// inspections at it, and their count.
+    pub fit: FactorFit,
+    /// The spread τ of the wheelsets' factors about it (log scale) [-].
+    pub spread: f64,
+    /// Each wheelset's fit to its own inspections alone, in their order.
+    pub own: Vec<FactorFit>,
+}
+
+/// The factor of a group whose wheelsets' inspections are `by_wheelset`
+/// on its trajectory `steps`: each wheelset's own fit; their spread τ
+/// ([`wheelset_spread`]); where τ > 0, the random-effects mean of their
+/// ln k̂_i, weights 1/(s_i² + τ²), its standard error 1/√Σweights giving
+/// the interval (DerSimonian and Laird), so that the wheelsets' own
+/// scatter widens it; where τ = 0, the pooled fit of all inspections
+/// ([`fit_factor`]), the likelihood of one factor shared by all.
+pub fn fit_group(
+    steps: &[StepRecord],
+    by_wheelset: &[Vec<Observation>],
+    noise: &GaugeNoise,
+) -> Result<GroupFit> {
+    let own: Vec<FactorFit> = by_wheelset
+        .iter()
+        .map(|obs| fit_factor(steps, obs, noise))
+        .collect::<Result<_>>()?;
+    let lists: Vec<&[Observation]> = by_wheelset.iter().map(Vec::as_slice).collect();
+    let spread = wheelset_spread(&own);
+    let fit = match spread > 0.0 {
+        false => fit_with_prior(steps, &lists, noise, None)?,
+        true => {
+            let w: Vec<f64> = own
+                .iter()
+                .map(|f| 1.0 / (log_se(f).powi(2) + spread * spread))
+                .collect();
+            let sw: f64 = w.iter().sum();
+            let mean = own.iter().zip(&w).map(|(f, w)| w * f.k.ln()).sum::<f64>() / sw;
+            let se = sw.sqrt().recip();
+            let k = mean.exp();
+            FactorFit {
+                k,
+                interval: ((mean - Z_80 * se).exp(), (mean + Z_80 * se).exp()),
+                rmse: rmse(&Curves::of(steps), &lists, noise, k),
+                count: lists.iter().map(|l| l.len()).sum(),
+            }
+        }
+    };
+    Ok(GroupFit { fit, spread, own })
+}
+
+/// The root-mean-square residuals of Sd, Sh, qR [m] of the wheelsets'
+/// inspections `lists` at factor `k`, each on its best wheel.
+fn rmse(curves: &Curves, lists: &[&[Observation]], noise: &GaugeNoise, k: f64) -> [f64; 3] {
+    let mut sum = [0.0; 3];
+    let mut n = 0;
+    for obs in lists {
+        let side = wheel_of(curves, obs, noise, k);
+        for o in *obs {
+            let p = predicted(curves, side, k, o.distance);
+            for g in 0..3 {
+                sum[g] += (o.gauges[g] - p[g]).powi(2);
+            }
+            n += 1;
+        }
+    }
+    sum.map(|s| (s / n.max(1) as f64).sqrt())
+}
+
+/// The fit of [`fit_factor`], with a normal prior on ln k (its centre and
+/// standard deviation) where `prior` gives one, else flat.
+fn fit_with_prior(
+    steps: &[StepRecord],
+    lists: &[&[Observation]],
+    noise: &GaugeNoise,
+    prior: Option<(f64, f64)>,
+) -> Result<FactorFit> {
+    let count: usize = lists.iter().map(|l| l.len()).sum();
+    if steps.len() < 2 || count == 0 {
+        return Err(Error::Simulation(format!(
+            "a factor fit needs a trajectory of two steps or more and an inspection ({} steps, {} inspections)",
+            steps.len(),
+            count
+        )));
+    }
+    let penalty = |ln_k: f64| prior.map_or(0.0, |(centre, tau)| ((ln_k - centre) / tau).powi(2));
+    let curves = Curves::of(steps);
+    let d = |ln_k: f64| deviance(&curves, lists, noise, ln_k.exp()) + penalty(ln_k);
+    let (lo, hi) = (FACTOR_RANGE.0.ln(), FACTOR_RANGE.1.ln());
+    let at = |i: usize| lo + (hi - lo) * i as f64 / (SEARCH_POINTS - 1) as f64;
+    let coarse: Vec<f64> = (0..SEARCH_POINTS).map(|i| d(at(i))).collect();
+    let best = (0..SEARCH_POINTS)
+        .min_by(|&a, &b| coarse[a].total_cmp(&coarse[b]))
+        .expect("search points");
+    let ln_k = golden_minimum(
+        &d,
+        at(best.saturating_sub(1)),
+        at((best + 1).min(SEARCH_POINTS - 1)),
+    );
+    let d_min = d(ln_k).min(coarse[best]);
+    let rise = |x: f64| d(x) - d_min - CHI2_1_80;
+    // The interval's ends: the first coarse point each way where the
+    // deviance has risen by the quantile, refined by bisection.
+    let below = (0..=best).rev().find(|&i| coarse[i] - d_min > CHI2_1_80);
+    let above = (best..SEARCH_POINTS).find(|&i| coarse[i] - d_min > CHI2_1_80);
+    let lower = below.map_or(lo, |i| bisect(&rise, at(i), ln_k));
+    let upper = above.map_or(hi, |i| bisect(&rise, ln_k, at(i)));
+    let k = ln_k.exp();
+    Ok(FactorFit {
+        k,
+        interval: (lower.exp(), upper.exp()),
+        rmse: rmse(&curves, lists, noise, k),
+        count,
+    })
+}
+
+/// The minimum of `f` on `[a, b]` by golden-section search.
+fn golden_minimum(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..60 {
+        if fc < fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// A root of `f` between `a` and `b` (where it changes sign), by bisection.
+fn bisect(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let fa = f(a);
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if (f(m) > 0.0) == (fa > 0.0) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}

@@ -1,0 +1,479 @@
+//! A fleet calibrated to its measurement history (issue 24): a synthetic
+//! history of the test fleet's wagons on R 150 m and R 300 m, made from
+//! the forecast's own group trajectories with known group factors, a
+//! known log-normal spread of the wheelsets' factors and gauge noise, over
+//! two reprofiling cycles; `calibrate` recovers them, its hold-out check
+//! beats the uncalibrated trajectory, and a forecast that reads the
+//! calibration runs each wheelset along its trajectory at its factor.
+
+use railwear::backend::CpuBackend;
+use railwear::fleet::calibration::{Calibration, GaugeNoise, calibrate};
+use railwear::fleet::forecast::{FleetForecast, ForecastParameters, forecast};
+use railwear::fleet::inputs::{CalibrationFile, Fleet, MeasurementHistory};
+use railwear::fleet::wear_loop::StepRecord;
+use std::path::Path;
+
+mod fleet_data;
+use fleet_data::{Draws, correlation, scratch, write_fleet};
+
+/// Wheelsets per group.
+const PER_GROUP: usize = 12;
+/// The groups' true factors: R 300 m, R 150 m.
+const TRUE_FACTORS: [f64; 2] = [0.8, 1.3];
+/// The true spread of the wheelsets' factors about their group's (log scale).
+const TRUE_SPREAD: f64 = 0.25;
+
+/// Limits far enough from the new wheel that Sd falls 1.5 mm in a cycle.
+const LIMITS: &str = "qr_min_mm = 6.5\nsh_max_mm = 31\ndiameter_allowance_mm = 20\n[[sd_min]]\ndiameter_from_mm = 0\nsd_mm = 31.0\n";
+
+/// The test fleet in `dir` with its limits above and `PER_GROUP` wagon
+/// wheelsets on each of R 300 m and R 150 m (axles 1 and 2: one group).
+fn fleet_in(dir: &Path) -> Fleet {
+    let file = write_fleet(dir);
+    std::fs::write(dir.join("limits.toml"), LIMITS).unwrap();
+    let mut rows = String::from(
+        "wheelset_id,vehicle_id,vehicle_type,axle_position,route,annual_km,diameter_mm,km_since_reprofiling,sd_mm,sh_mm,qr_mm\n",
+    );
+    for (route, tag) in [("r300", "A"), ("r150", "B")] {
+        for i in 0..PER_GROUP {
+            rows += &format!(
+                "{tag}{i:02},{tag}v{},wagon,{},{route},40000,1000,{},,,\n",
+                i / 2,
+                i % 2 + 1,
+                10 * i
+            );
+        }
+    }
+    std::fs::write(dir.join("wheelsets.csv"), rows).unwrap();
+    Fleet::from_file(&file).unwrap()
+}
+
+fn run(fleet: &Fleet) -> FleetForecast {
+    forecast(fleet, &ForecastParameters::default(), &CpuBackend, |_| {}).unwrap()
+}
+
+/// The left wheel's gauges of `steps` at distance `x` [m], linear between steps.
+fn truth(steps: &[StepRecord], x: f64) -> [f64; 3] {
+    let i = steps.windows(2).position(|w| x <= w[1].distance).unwrap();
+    let (a, b) = (&steps[i], &steps[i + 1]);
+    let u = (x - a.distance) / (b.distance - a.distance);
+    let g = |r: &StepRecord| [r.wheels[0].sd, r.wheels[0].sh, r.wheels[0].qr];
+    let (ga, gb) = (g(a), g(b));
+    std::array::from_fn(|j| ga[j] + u * (gb[j] - ga[j]))
+}
+
+/// Inspections per cycle.
+const PER_CYCLE: usize = 3;
+
+/// A history of every wheelset over two cycles of [`PER_CYCLE`]
+/// inspections each at set shares of its cycle, its factor drawn about
+/// its group's, written to `dir`/history.csv keeping the `keep`-th
+/// inspections of each wheelset (0 to 5); the true factors, in the fleet's order.
+fn history(dir: &Path, fleet: &Fleet, f: &FleetForecast, keep: fn(usize) -> bool) -> Vec<f64> {
+    let per_cycle = PER_CYCLE;
+    let noise = GaugeNoise::default();
+    let sigma = [noise.sd, noise.sh, noise.qr];
+    let mut draws = Draws(0x5eed_cafe_f00d_0001);
+    let mut rows = String::from("wheelset_id,date,km_since_reprofiling,sd_mm,sh_mm,qr_mm\n");
+    let mut factors = Vec::new();
+    for w in &f.wheelsets {
+        let ws = &fleet.wheelsets[w.wheelset];
+        let group = usize::from(fleet.routes[ws.route].name == "r150");
+        let k = TRUE_FACTORS[group] * (TRUE_SPREAD * draws.normal()).exp();
+        factors.push(k);
+        let steps = &f.trajectories[w.group_trajectory].steps;
+        // Inspections up to 95 % of the distance the trajectory reaches at k.
+        let end = 0.95 * steps.last().unwrap().distance / k;
+        let mut day = 0;
+        for cycle in 0..2 {
+            for j in 0..per_cycle {
+                let x = end * (j as f64 + 0.2 + 0.6 * draws.uniform()) / per_cycle as f64;
+                let g = truth(steps, k * x);
+                let m: [f64; 3] = std::array::from_fn(|i| (g[i] + sigma[i] * draws.normal()) * 1e3);
+                day += 40 + (draws.uniform() * 20.0) as i64;
+                let date = chrono::NaiveDate::from_ymd_opt(2020, 1, 1).unwrap()
+                    + chrono::Days::new(day as u64);
+                if !keep(cycle * per_cycle + j) {
+                    continue;
+                }
+                rows += &format!(
+                    "{},{date},{:.1},{:.2},{:.2},{:.2}\n",
+                    ws.id,
+                    x / 1e3,
+                    m[0],
+                    m[1],
+                    m[2]
+                );
+            }
+        }
+    }
+    std::fs::write(dir.join("history.csv"), rows).unwrap();
+    factors
+}
+
+/// The fleet, its forecast, the history, its true factors and the calibration.
+fn calibrated(
+    name: &str,
+    keep: fn(usize) -> bool,
+) -> (
+    Fleet,
+    FleetForecast,
+    MeasurementHistory,
+    Vec<f64>,
+    Calibration,
+) {
+    let dir = scratch("calibrate", name);
+    let fleet = fleet_in(&dir);
+    let f = run(&fleet);
+    let truth = history(&dir, &fleet, &f, keep);
+    let h = MeasurementHistory::read(&dir.join("history.csv"), &fleet).unwrap();
+    let c = calibrate(&fleet, &h, &f, &GaugeNoise::default()).unwrap();
+    (fleet, f, h, truth, c)
+}
+
+#[test]
+fn a_fleets_factors_are_recovered_from_its_history() {
+    let (fleet, f, h, truth, c) = calibrated("recovered", |_| true);
+    // Every trajectory ran to its Sd limit, far enough for every inspection.
+    for t in &f.trajectories {
+        let fc = t.forecast.as_ref().expect("a limit");
+        println!(
+            "{}: {} steps, {} at {:.0} km",
+            t.id,
+            t.steps.len(),
+            fc.description,
+            fc.distance / 1e3
+        );
+    }
+    assert_eq!(c.groups.len(), 2);
+    for (g, want) in c.groups.iter().zip(TRUE_FACTORS) {
+        // The group's factor is its wheelsets' geometric mean's, about its true one.
+        let own: Vec<f64> = c
+            .wheelsets
+            .iter()
+            .filter(|w| c.groups[w.group].id == g.id)
+            .map(|w| truth[w.wheelset].ln())
+            .collect();
+        let sample = (own.iter().sum::<f64>() / own.len() as f64).exp();
+        println!(
+            "{}: k {:.3} in {:.3}–{:.3} (true {want}, its wheelsets' mean {sample:.3}), tau {:.3}, rmse {:.2} / {:.2} / {:.2} mm, {} beyond",
+            g.id,
+            g.fit.k,
+            g.fit.interval.0,
+            g.fit.interval.1,
+            g.spread,
+            g.fit.rmse[0] * 1e3,
+            g.fit.rmse[1] * 1e3,
+            g.fit.rmse[2] * 1e3,
+            g.beyond
+        );
+        assert_eq!(g.fit.count, 6 * PER_GROUP);
+        assert!(
+            (g.fit.k / sample - 1.0).abs() < 0.10,
+            "{}: {} against {sample}",
+            g.id,
+            g.fit.k
+        );
+        assert!(
+            (g.fit.k / want - 1.0).abs() < 0.15,
+            "{}: {} against {want}",
+            g.id,
+            g.fit.k
+        );
+        assert!(
+            g.spread > 0.5 * TRUE_SPREAD && g.spread < 2.0 * TRUE_SPREAD,
+            "tau {}",
+            g.spread
+        );
+    }
+    // Every wheelset's own factor follows its true one (log scale).
+    let est: Vec<f64> = c.wheelsets.iter().map(|w| w.fit.k.ln()).collect();
+    let tru: Vec<f64> = c.wheelsets.iter().map(|w| truth[w.wheelset].ln()).collect();
+    let rho = correlation(&est, &tru);
+    println!("per-wheelset factors: rho {rho:.3} over {}", est.len());
+    assert_eq!(c.wheelsets.len(), 2 * PER_GROUP);
+    assert!(rho >= 0.8, "rho {rho}");
+    // The hold-out check: the last inspection of each, calibrated against uncalibrated.
+    let (cal, unc) = c.hold_out_rmse(&h).unwrap();
+    println!(
+        "hold-out RMSE Sd/Sh/qR: calibrated {:.3} / {:.3} / {:.3} mm, uncalibrated {:.3} / {:.3} / {:.3} mm",
+        cal[0] * 1e3,
+        cal[1] * 1e3,
+        cal[2] * 1e3,
+        unc[0] * 1e3,
+        unc[1] * 1e3,
+        unc[2] * 1e3
+    );
+    assert_eq!(c.held_out.len(), 2 * PER_GROUP);
+    assert!(
+        cal[0] < unc[0] && cal[2] < unc[2],
+        "{cal:?} against {unc:?}"
+    );
+    // The held-out prediction is the measurement within its noise (3 sigma, RMSE).
+    assert!(cal[0] < 3.0 * GaugeNoise::default().sd, "{cal:?}");
+    // Coverage: 65–95 % of the held-out gauges inside their P10–P90 band (80 % expected).
+    let (inside, n) = c.hold_out_coverage(&h).unwrap();
+    let share = inside as f64 / n as f64;
+    println!(
+        "hold-out coverage: {inside} of {n} gauges inside their P10–P90 band ({:.0} %)",
+        share * 100.0
+    );
+    assert_eq!(n, 3 * 2 * PER_GROUP);
+    assert!((0.65..=0.95).contains(&share), "{inside} of {n}");
+    // The calibration file reads back as written.
+    let file = c.file(&fleet, &h);
+    let text = file.to_toml();
+    assert_eq!(CalibrationFile::parse(&text, "c.toml").unwrap(), file);
+}
+
+#[test]
+fn fewer_inspections_give_every_wheelset_a_wider_interval() {
+    let (_, _, _, _, many) = calibrated("many", |_| true);
+    // The same history, but for the middle inspection of each cycle.
+    let (_, _, _, _, few) = calibrated("few", |i| i % PER_CYCLE == 1);
+    let width = |c: &Calibration| -> f64 {
+        c.wheelsets
+            .iter()
+            .map(|w| (w.fit.interval.1 / w.fit.interval.0).ln())
+            .sum::<f64>()
+            / c.wheelsets.len() as f64
+    };
+    println!(
+        "mean ln(P90/P10): 6 inspections {:.3}, 2 inspections {:.3}",
+        width(&many),
+        width(&few)
+    );
+    assert!(width(&few) > width(&many));
+    // Wheelset by wheelset, its own fit and its posterior about its group's.
+    let ratio = |i: (f64, f64)| i.1 / i.0;
+    for (a, b) in many.wheelsets.iter().zip(&few.wheelsets) {
+        assert!(
+            ratio(b.own.interval) > ratio(a.own.interval),
+            "{}",
+            a.wheelset
+        );
+        assert!(
+            ratio(b.fit.interval) > ratio(a.fit.interval),
+            "{}",
+            a.wheelset
+        );
+    }
+    // (A group's interval is its wheelsets' random-effects mean's: its
+    // width follows the spread estimated, which may come out smaller from
+    // fewer inspections; docs/models/calibration.md.)
+    for (a, b) in many.groups.iter().zip(&few.groups) {
+        println!(
+            "{}: P90/P10 {:.3} (tau {:.3}) with 6 inspections a wheelset, {:.3} (tau {:.3}) with 2",
+            a.id,
+            ratio(a.fit.interval),
+            a.spread,
+            ratio(b.fit.interval),
+            b.spread
+        );
+    }
+}
+
+#[test]
+fn a_calibrated_forecast_runs_each_wheelset_at_its_factor() {
+    let dir = scratch("calibrate", "forecast");
+    let mut fleet = fleet_in(&dir);
+    let plain = run(&fleet);
+    // Factor 1 everywhere: today's forecast, bit for bit.
+    let one = "format = \"railwear calibration 1\"\nfleet = \"test fleet\"\nmeasurements = \"h.csv\"\n\
+               [noise]\nsd_mm = 0.2\nsh_mm = 0.2\nqr_mm = 0.3\n\
+               [[groups]]\ntrajectory = \"wagon/r150/axle1\"\nfactor = 1.0\nfactor_p10 = 1.0\nfactor_p90 = 1.0\nspread = 0.0\ninspections = 1\nwheelsets = 1\n";
+    fleet.apply_calibration(one, "one.toml").unwrap();
+    assert_eq!(run(&fleet).wheelsets, plain.wheelsets);
+    // The R 150 m group twice as fast, and B03 four times: their events come at a half and a quarter of the distance.
+    let two = format!(
+        "{}[[wheelsets]]\nid = \"B03\"\nfactor = 4.0\nfactor_p10 = 3.5\nfactor_p90 = 4.5\ninspections = 5\n",
+        one.replace(
+            "factor = 1.0\nfactor_p10 = 1.0\nfactor_p90 = 1.0",
+            "factor = 2.0\nfactor_p10 = 1.8\nfactor_p90 = 2.2"
+        )
+    );
+    fleet.apply_calibration(&two, "two.toml").unwrap();
+    let fast = run(&fleet);
+    let mut checked = 0;
+    for (p, q) in plain.wheelsets.iter().zip(&fast.wheelsets) {
+        let ws = &fleet.wheelsets[p.wheelset];
+        let on_r150 = fleet.routes[ws.route].name == "r150";
+        let k = match (on_r150, ws.id.as_str()) {
+            (false, _) => 1.0,
+            (_, "B03") => 4.0,
+            _ => 2.0,
+        };
+        assert_eq!(ws.wear_factor.k, k);
+        if on_r150 && ws.id != "B03" {
+            let f = ws.wear_factor;
+            // A wheelset without its own entry: its group's, its interval widened by the spread (0 here).
+            // (symmetric on the log scale: the group's uncertainty and the spread added there).
+            let width = (f.p90 / f.p10).ln();
+            assert!((width - (2.2f64 / 1.8).ln()).abs() < 1e-12, "{f:?}");
+            assert!((f.p10 * f.p90 / 4.0 - 1.0).abs() < 1e-12, "{f:?}");
+        }
+        let (a, b) = (p.next.as_ref().unwrap(), q.next.as_ref().unwrap());
+        // Its position is k times its distance since reprofiling, on the same trajectory.
+        assert_eq!(q.position, k * p.position);
+        let rel = |x: f64, y: f64| (x / y - 1.0).abs();
+        // From x along, at k: (c − k·x)/k to its limit at c, where it had c − x.
+        let x = ws.since_reprofiling;
+        let want = (a.distance_from_start + x) / k - x;
+        assert!(rel(b.distance_from_start, want) < 1e-12, "{}", ws.id);
+        assert!(rel(b.years, want / ws.annual_distance) < 1e-12, "{}", ws.id);
+        assert_eq!((b.limit, b.side), (a.limit, a.side));
+        if k > 1.0 {
+            assert!(q.events.len() > p.events.len(), "{}", ws.id);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, PER_GROUP);
+    // The calibration file is one of the run's inputs.
+    assert!(fleet.input_hashes().iter().any(|(n, _)| n == "two.toml"));
+    assert!(!fleet.input_hashes().iter().any(|(n, _)| n == "one.toml"));
+}
+
+#[test]
+fn a_calibration_of_another_fleet_is_refused() {
+    let dir = scratch("calibrate", "refused");
+    let mut fleet = fleet_in(&dir);
+    let base = "format = \"railwear calibration 1\"\nfleet = \"x\"\nmeasurements = \"h.csv\"\n\
+               [noise]\nsd_mm = 0.2\nsh_mm = 0.2\nqr_mm = 0.3\n";
+    let group = |id: &str, k: &str| {
+        format!(
+            "{base}[[groups]]\ntrajectory = \"{id}\"\n{k}\nspread = 0.1\ninspections = 1\nwheelsets = 1\n"
+        )
+    };
+    for (text, field, says) in [
+        (
+            group(
+                "wagon/r999/axle1",
+                "factor = 1.0\nfactor_p10 = 0.9\nfactor_p90 = 1.1",
+            ),
+            "groups.trajectory",
+            "wagon/r150/axle1",
+        ),
+        (
+            group(
+                "wagon/r150/axle1",
+                "factor = 1.0\nfactor_p10 = 1.1\nfactor_p90 = 1.2",
+            ),
+            "groups `wagon/r150/axle1`.factor",
+            "P10 ≤ factor ≤ P90",
+        ),
+        (
+            format!(
+                "{base}[[wheelsets]]\nid = \"Z9\"\nfactor = 1.0\nfactor_p10 = 0.9\nfactor_p90 = 1.1\ninspections = 2\n"
+            ),
+            "wheelsets.id",
+            "`Z9` is not in fleet",
+        ),
+        (
+            base.replace("calibration 1", "calibration 0"),
+            "format",
+            "railwear calibration 1",
+        ),
+    ] {
+        let e = fleet
+            .apply_calibration(&text, "bad.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("bad.toml") && e.contains(field) && e.contains(says),
+            "{e}"
+        );
+    }
+    assert!(fleet.wheelsets.iter().all(|w| w.wear_factor.k == 1.0));
+    assert!(fleet.calibration.is_none());
+}
+
+/// `railwear` run with `args`; its standard output, or a panic with its error.
+fn cli(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args(args)
+        .env("XDG_CACHE_HOME", std::env::temp_dir())
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn the_calibrate_command_writes_its_report_and_a_forecast_reads_it() {
+    use railwear::export::calibration::{FACTORS, HELD_OUT};
+    let dir = scratch("calibrate", "cli");
+    let fleet = fleet_in(&dir);
+    let f = run(&fleet);
+    history(&dir, &fleet, &f, |_| true);
+    let (fleet_file, hist) = (dir.join("fleet.toml"), dir.join("history.csv"));
+    let out = dir.join("out");
+    let args = |extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = [
+            "calibrate",
+            "--fleet",
+            fleet_file.to_str().unwrap(),
+            "--measurements",
+            hist.to_str().unwrap(),
+            "--output-dir",
+            out.to_str().unwrap(),
+            "--backend",
+            "cpu",
+            "--no-cache",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let run_cli = |a: Vec<String>| cli(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let o = run_cli(args(&[]));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        stdout.contains("## Hold-out check") && stdout.contains("wagon/r150/axle1"),
+        "{stdout}"
+    );
+    // The report's tables: a row per group and per wheelset, one per held-out inspection.
+    let factors = fleet_data::read_table(&out.join("calibration.parquet"), &FACTORS);
+    assert_eq!(factors.len(), 2 + 2 * PER_GROUP);
+    let held = fleet_data::read_table(&out.join("calibration_holdout.parquet"), &HELD_OUT);
+    assert_eq!(held.len(), 2 * PER_GROUP);
+    // The calibration file is the library's, and a forecast reads it.
+    let text = std::fs::read_to_string(out.join("calibration.toml")).unwrap();
+    let file = CalibrationFile::parse(&text, "calibration.toml").unwrap();
+    let h = MeasurementHistory::read(&hist, &fleet).unwrap();
+    let c = calibrate(&fleet, &h, &f, &GaugeNoise::default()).unwrap();
+    assert_eq!(file.groups, c.file(&fleet, &h).groups);
+    let forecast_out = dir.join("forecast");
+    let calibration = out.join("calibration.toml");
+    let o = cli(&[
+        "forecast",
+        "--fleet",
+        fleet_file.to_str().unwrap(),
+        "--calibration",
+        calibration.to_str().unwrap(),
+        "--output-dir",
+        forecast_out.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--no-cache",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(forecast_out.join("wheelsets.parquet").exists());
+    // A bad history is refused with its row and column, and nothing is written.
+    std::fs::write(&hist, "wheelset_id,date,km_since_reprofiling,sd_mm,sh_mm,qr_mm\nB01,2024-01-01,-5,32.1,28.0,10.5\n").unwrap();
+    let out_bad = dir.join("bad");
+    let mut a = args(&[]);
+    let i = a.iter().position(|s| s == out.to_str().unwrap()).unwrap();
+    a[i] = out_bad.to_str().unwrap().to_string();
+    let o = run_cli(a);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("history.csv")
+            && err.contains("km_since_reprofiling")
+            && err.contains("line 2"),
+        "{err}"
+    );
+    assert!(!out_bad.exists());
+}
