@@ -168,3 +168,28 @@ fn the_annual_distances_spread_moves_the_dates_only() {
         }
     }
 }
+
+#[test]
+fn the_plan_bands_figure_is_the_table() {
+    use railwear::plot::{SeriesKind, plan_bands};
+    let fleet = test_fleet("figure");
+    let f = run(&fleet, band(32, 0.2));
+    let b = f.bands.as_ref().unwrap();
+    let table = railwear::export::bands::months(b);
+    assert_eq!(table.len(), b.months.len());
+    let fig = plan_bands(&fleet, &table);
+    let p = &fig.panels[0];
+    assert_eq!(p.categories.as_ref().unwrap().len(), b.months.len());
+    assert!(matches!(p.series[0].kind, SeriesKind::Bars { .. }));
+    for (i, m) in b.months.iter().enumerate() {
+        assert_eq!(p.series[0].points[i], (i as f64, m.mean));
+        assert_eq!(p.series[1].points[i].1, m.reprofilings[0]);
+        assert_eq!(p.series[2].points[i].1, m.reprofilings[2]);
+        assert!(
+            m.reprofilings[0] <= m.mean.ceil() && m.mean.floor() <= m.reprofilings[2],
+            "{m:?}"
+        );
+    }
+    let wheelsets = railwear::export::bands::wheelsets(&fleet, b);
+    assert_eq!(wheelsets.len(), fleet.wheelsets.len());
+}

@@ -477,3 +477,42 @@ fn the_calibrate_command_writes_its_report_and_a_forecast_reads_it() {
     );
     assert!(!out_bad.exists());
 }
+
+#[test]
+fn the_calibration_figure_holds_the_inspections_and_the_stretched_trajectory() {
+    use railwear::plot::{SeriesKind, calibration, render};
+    let (fleet, f, h, _, c) = calibrated("figure", |_| true);
+    for (g, group) in c.groups.iter().enumerate() {
+        let t = &f.trajectories[group.trajectory];
+        let fig = calibration(&fleet, &h, &c, t, g, None);
+        assert_eq!(fig.panels.len(), 3);
+        let end = t.steps.last().unwrap().distance / 1e3;
+        for p in &fig.panels {
+            // Every inspection of the group's wheelsets, as points.
+            assert_eq!(p.series[0].kind, SeriesKind::Points);
+            assert_eq!(p.series[0].points.len(), 6 * PER_GROUP);
+            // The calibrated trajectory ends at its end over k; P10 and P90 of k, then the law's at k = 1.
+            let last = |s: usize| p.series[s].points.last().unwrap().0;
+            assert!((last(1) - end / group.fit.k).abs() < 1e-9 * end);
+            assert!(
+                last(2) > last(1) && last(1) > last(3),
+                "{} {} {}",
+                last(2),
+                last(1),
+                last(3)
+            );
+            assert!((last(4) - end).abs() < 1e-9 * end);
+            assert_eq!(p.levels.len(), 1);
+        }
+        // It draws (SVG) without error.
+        assert!(render::svg(&fig).unwrap().contains("<svg"));
+    }
+    // One wheelset's: its own six inspections, at its posterior factor.
+    let w = &c.wheelsets[3];
+    let t = &f.trajectories[c.groups[w.group].trajectory];
+    let fig = calibration(&fleet, &h, &c, t, w.group, Some(w.wheelset));
+    assert_eq!(fig.panels[0].series[0].points.len(), 6);
+    let end = t.steps.last().unwrap().distance / 1e3;
+    let last = fig.panels[0].series[1].points.last().unwrap().0;
+    assert!((last - end / w.fit.k).abs() < 1e-9 * end);
+}

@@ -51,6 +51,14 @@ pub struct CalibrateArgs {
     noise_qr_mm: f64,
     #[command(flatten)]
     cache: CacheArgs,
+    /// Also plot every calibrated group's gauges against km with its
+    /// inspections, its calibrated trajectory and its P10–P90, in
+    /// OUTPUT_DIR/plots (SVG and PNG).
+    #[arg(long)]
+    plots: bool,
+    /// Plot this wheelset too (its own inspections, factor and band); repeatable.
+    #[arg(long = "plot-wheelset", value_name = "ID", requires = "plots")]
+    plot_wheelsets: Vec<String>,
     /// No progress and no report on standard output; errors only.
     #[arg(long)]
     quiet: bool,
@@ -61,6 +69,22 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     // Everything is read and checked before anything runs or is written.
     let fleet = load_fleet(args.fleet.as_ref())?;
     let history = MeasurementHistory::read(&args.measurements, &fleet)?;
+    let plotted: Vec<usize> = args
+        .plot_wheelsets
+        .iter()
+        .map(|id| {
+            fleet
+                .wheelsets
+                .iter()
+                .position(|w| &w.id == id)
+                .ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "--plot-wheelset {id}: not in fleet `{}`'s wheelset list",
+                        fleet.name
+                    )
+                })
+        })
+        .collect::<anyhow::Result<_>>()?;
     let noise = noise(&args)?;
     let backend = select(args.backend)?;
     let mut params = ForecastParameters {
@@ -76,6 +100,10 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     // The fleet's trajectories (from the cache where a forecast kept them), then the fits.
     let forecast = run_forecast(&fleet, &params, backend.as_ref(), show)?;
     let c = calibrate(&fleet, &history, &forecast, &noise)?;
+    let figures = match args.plots {
+        true => figures(&fleet, &history, &forecast, &c, &plotted)?,
+        false => Vec::new(),
+    };
     // The report and the calibration file.
     std::fs::create_dir_all(&args.output_dir)
         .with_context(|| format!("creating {}", args.output_dir.display()))?;
@@ -103,6 +131,12 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| args.output_dir.join("calibration.toml"));
     railwear::files::write_atomically(&file, c.file(&fleet, &history).to_toml().as_bytes())?;
+    if !figures.is_empty() {
+        written.extend(super::plot::write_standard(
+            &figures,
+            &args.output_dir.join("plots"),
+        )?);
+    }
     if !args.quiet {
         print!("{report}");
         println!(
@@ -139,4 +173,34 @@ fn noise(args: &CalibrateArgs) -> anyhow::Result<GaugeNoise> {
         sh: args.noise_sh_mm * 1e-3,
         qr: args.noise_qr_mm * 1e-3,
     })
+}
+
+/// The calibration's figures: every group's, then each wheelset's of
+/// `plotted` (a wheelset without inspections is plotted on its group's factor).
+fn figures(
+    fleet: &railwear::fleet::inputs::Fleet,
+    history: &MeasurementHistory,
+    forecast: &railwear::fleet::forecast::FleetForecast,
+    c: &railwear::fleet::calibration::Calibration,
+    plotted: &[usize],
+) -> anyhow::Result<Vec<railwear::plot::Figure>> {
+    use railwear::plot::calibration;
+    let mut figures = Vec::new();
+    for (g, group) in c.groups.iter().enumerate() {
+        let t = &forecast.trajectories[group.trajectory];
+        figures.push(calibration(fleet, history, c, t, g, None));
+    }
+    for &w in plotted {
+        let trajectory = forecast.wheelsets[w].group_trajectory;
+        let Some(g) = c.groups.iter().position(|g| g.trajectory == trajectory) else {
+            anyhow::bail!(
+                "--plot-wheelset {}: its group `{}` has no inspections to plot",
+                fleet.wheelsets[w].id,
+                forecast.trajectories[trajectory].id
+            );
+        };
+        let t = &forecast.trajectories[trajectory];
+        figures.push(calibration(fleet, history, c, t, g, Some(w)));
+    }
+    Ok(figures)
 }

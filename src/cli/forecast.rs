@@ -264,11 +264,13 @@ pub fn run(args: ForecastArgs) -> anyhow::Result<()> {
             if args.plots {
                 // The plots take the tables whole (docs/guide/plots.md).
                 let tables = railwear::export::forecast::tables(&fleet, &result)?;
-                written.extend(super::plot::standard(
-                    &fleet,
-                    &tables,
-                    &args.output_dir.join("plots"),
-                )?);
+                let dir = args.output_dir.join("plots");
+                written.extend(super::plot::standard(&fleet, &tables, &dir)?);
+                if let Some(b) = &result.bands {
+                    let figure =
+                        railwear::plot::plan_bands(&fleet, &railwear::export::bands::months(b));
+                    written.extend(super::plot::write_standard(&[figure], &dir)?);
+                }
             }
             written
         }

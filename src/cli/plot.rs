@@ -55,8 +55,15 @@ pub fn standard(
         rails: &tables[4],
         rail_profiles: &tables[5],
     };
-    let figs = figures(fleet, &t, &[], &[])?;
-    Ok(write(&figs, dir, &[PlotFormat::Svg, PlotFormat::Png])?)
+    write_standard(&figures(fleet, &t, &[], &[])?, dir)
+}
+
+/// Writes `figures` into `dir` as SVG and PNG, as the standard plots are.
+pub fn write_standard(
+    figures: &[railwear::plot::Figure],
+    dir: &Path,
+) -> anyhow::Result<Vec<PathBuf>> {
+    Ok(write(figures, dir, &[PlotFormat::Svg, PlotFormat::Png])?)
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<()> {

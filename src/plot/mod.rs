@@ -3,10 +3,17 @@
 //! Sh, qR and the diameter against distance with the limits drawn, per
 //! trajectory or wheelset; the worn wheel profiles step by step over the
 //! design; reprofilings and replacements per month from the plan; rail
-//! side wear per curve, and each curve's worn rails over the new ones. Each [`Figure`] holds its data; [`render`] draws it
-//! as SVG or PNG (plotters, with the DejaVu Sans font built in).
+//! side wear per curve, and each curve's worn rails over the new ones;
+//! the plan's reprofilings per month with their band (`plan_bands`). A
+//! calibration's figures (`calibration.rs`) show a group's or a
+//! wheelset's measured gauges over its calibrated trajectory and band.
+//! Each [`Figure`] holds its data; [`render`] draws it as SVG or PNG
+//! (plotters, with the DejaVu Sans font built in).
 
+mod calibration;
 pub mod render;
+
+pub use calibration::calibration;
 
 use crate::error::{Error, Result};
 use crate::export::{Table, Values};
@@ -17,6 +24,8 @@ use crate::fleet::inputs::Fleet;
 pub enum SeriesKind {
     /// A polyline through the points.
     Line,
+    /// A dot at each point: measurements.
+    Points,
     /// A bar from zero to each point, `width` wide in x units, shifted by `offset`.
     Bars {
         /// Bar width [x units].
@@ -309,6 +318,50 @@ pub fn plan_per_month(fleet: &Fleet, plan: &Table) -> Figure {
     Figure {
         name: "plan-per-month".into(),
         title: format!("maintenance plan of fleet `{}`", fleet.name),
+        panels: vec![p],
+        columns: 1,
+    }
+}
+
+/// The fleet's reprofilings per month with their P10–P90 over the draws,
+/// from `plan_bands` (`railwear forecast --bands`).
+pub fn plan_bands(fleet: &Fleet, bands: &Table) -> Figure {
+    let month = text(bands, "month");
+    let categories: Vec<String> = month
+        .iter()
+        .map(|m| m.clone().unwrap_or_default())
+        .collect();
+    let mut p = Panel::new(
+        "reprofilings per month: mean and P10–P90 over the draws",
+        "month",
+        "wheelsets [-]",
+    );
+    let at = |name: &str| -> Vec<(f64, f64)> {
+        float(bands, name)
+            .into_iter()
+            .enumerate()
+            .map(|(k, v)| (k as f64, v.unwrap_or(0.0)))
+            .collect()
+    };
+    p.series.push(Series {
+        label: "expected".into(),
+        points: at("reprofilings_mean"),
+        kind: SeriesKind::Bars {
+            width: 0.7,
+            offset: 0.0,
+        },
+    });
+    for (name, label) in [("reprofilings_p10", "P10"), ("reprofilings_p90", "P90")] {
+        p.series.push(Series {
+            label: label.into(),
+            points: at(name),
+            kind: SeriesKind::Line,
+        });
+    }
+    p.categories = Some(categories);
+    Figure {
+        name: "plan-bands".into(),
+        title: format!("maintenance plan of fleet `{}` with its band", fleet.name),
         panels: vec![p],
         columns: 1,
     }

@@ -174,6 +174,15 @@ fn draw_panel<DB: DrawingBackend>(
                 .map_err(&err)?
                 .label(&s.label)
                 .legend(legend),
+            SeriesKind::Points => chart
+                .draw_series(
+                    s.points
+                        .iter()
+                        .map(|&(x, y)| Circle::new((x, y), 3, colour.filled())),
+                )
+                .map_err(&err)?
+                .label(&s.label)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 3, colour.filled())),
             SeriesKind::Bars { width, offset } => chart
                 .draw_series(s.points.iter().map(|&(x, y)| {
                     let c = x + offset;
