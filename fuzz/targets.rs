@@ -17,13 +17,14 @@ use std::collections::BTreeMap;
 pub type Target = fn(&[u8]);
 
 /// The targets by name, as `cargo fuzz run NAME` knows them.
-pub const TARGETS: [(&str, Target); 6] = [
+pub const TARGETS: [(&str, Target); 7] = [
     ("profile_csv", profile_csv),
     ("vehicle_toml", vehicle_toml),
     ("route_toml", route_toml),
     ("fleet_toml", fleet_toml),
     ("wheelset_list", wheelset_list),
     ("measurement_history", measurement_history),
+    ("calibration_file", calibration_file),
 ];
 
 fn text(data: &[u8]) -> String {
@@ -127,5 +128,24 @@ pub fn measurement_history(data: &[u8]) {
             ),
             Err(e) => said(e),
         }
+    }
+}
+
+/// A calibration file applied to the fleet [`FLEET`] with [`MEASURED`]
+/// (its group `wagon/main/axle1`): refused, or every wheelset's factor
+/// finite, above 0, inside its P10–P90.
+pub fn calibration_file(data: &[u8]) {
+    let list = BTreeMap::from([("wheelsets.csv".to_string(), MEASURED.as_bytes().to_vec())]);
+    let mut fleet = Fleet::from_memory(&FLEET.replace("LIST", "wheelsets.csv"), "fleet.toml", list)
+        .expect("the fuzz fleet");
+    match fleet.apply_calibration(&text(data), "calibration.toml") {
+        Ok(()) => assert!(
+            fleet.wheelsets.iter().all(|w| {
+                let f = w.wear_factor;
+                f.k.is_finite() && f.k > 0.0 && f.p10 <= f.k && f.k <= f.p90 && f.shared.is_finite()
+            }),
+            "a wheelset with a factor out of its interval"
+        ),
+        Err(e) => said(e),
     }
 }
