@@ -249,3 +249,28 @@ fn bad_histories_are_refused_with_row_and_column() {
     .to_string();
     assert!(err.contains("no inspections"), "{err}");
 }
+
+#[test]
+fn the_demos_history_reads_over_several_cycles() {
+    let fleet = Fleet::demo().unwrap();
+    let h = MeasurementHistory::demo(&fleet).unwrap();
+    let mut by: std::collections::BTreeMap<usize, (usize, usize)> = Default::default();
+    for i in &h.inspections {
+        let e = by.entry(i.wheelset).or_default();
+        e.0 += 1;
+        e.1 = e.1.max(i.cycle);
+    }
+    println!(
+        "{} inspections of {} wheelsets",
+        h.inspections.len(),
+        by.len()
+    );
+    // Part of the fleet, each over two cycles or more (the current one
+    // where it has run far enough for an inspection), eight inspections or more.
+    assert!(by.len() > fleet.wheelsets.len() / 5 && by.len() < fleet.wheelsets.len() / 2);
+    assert!(
+        by.values()
+            .all(|&(n, last_cycle)| n >= 8 && last_cycle >= 1)
+    );
+    assert!(h.inspections.iter().all(|i| i.date <= fleet.start_date));
+}

@@ -23,9 +23,10 @@ pub struct CalibrateArgs {
     #[arg(long)]
     fleet: Option<PathBuf>,
     /// The measurement history: inspections of the fleet's wheelsets
-    /// (CSV or Parquet; docs/guide/fleet-inputs.md).
+    /// (CSV or Parquet; docs/guide/fleet-inputs.md); without it and
+    /// without --fleet, the built-in demo's (synthetic, from known factors).
     #[arg(long, value_name = "FILE")]
-    measurements: PathBuf,
+    measurements: Option<PathBuf>,
     /// The calibration file to write [default: OUTPUT_DIR/calibration.toml].
     #[arg(long, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -68,7 +69,13 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     // Everything is read and checked before anything runs or is written.
     let fleet = load_fleet(args.fleet.as_ref())?;
-    let history = MeasurementHistory::read(&args.measurements, &fleet)?;
+    let history = match (&args.measurements, &args.fleet) {
+        (Some(path), _) => MeasurementHistory::read(path, &fleet)?,
+        (None, None) => MeasurementHistory::demo(&fleet)?,
+        (None, Some(_)) => anyhow::bail!(
+            "--measurements FILE: needed with --fleet (the built-in history is the demo fleet's)"
+        ),
+    };
     let plotted: Vec<usize> = args
         .plot_wheelsets
         .iter()

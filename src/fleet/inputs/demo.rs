@@ -1,10 +1,14 @@
-//! The built-in demo fleet: its fleet file, its wheelset list and its
-//! measured profiles, embedded so that it runs from any folder.
+//! The built-in demo fleet: its fleet file, its wheelset list, its
+//! measured profiles and its (synthetic) measurement history, embedded so
+//! that it runs from any folder.
 
 /// The fleet file.
 pub const FLEET: &str = include_str!("../../../datasets/fleet/demo.toml");
 /// The wheelset list.
 pub const WHEELSETS: &str = include_str!("../../../datasets/fleet/wheelsets.csv");
+/// The measurement history `railwear calibrate` fits without arguments
+/// (scripts/make-demo-measurements.py: known factors, gauge noise).
+pub const MEASUREMENTS: &str = include_str!("../../../datasets/fleet/measurements.csv");
 /// The measured profiles the wheelset list names, by file name.
 pub const PROFILES: [(&str, &str); 8] = [
     (

@@ -167,6 +167,16 @@ impl MeasurementHistory {
         Self::read_from(&Source::Files(folder), &name, fleet)
     }
 
+    /// The built-in demo fleet's history ([`super::demo::MEASUREMENTS`]), of `fleet` (the demo).
+    pub fn demo(fleet: &Fleet) -> Result<Self> {
+        Self::from_memory(
+            "<built-in demo>/measurements.csv",
+            super::demo::MEASUREMENTS.as_bytes().to_vec(),
+            BTreeMap::new(),
+            fleet,
+        )
+    }
+
     /// The history `name` held in memory as `bytes` (its profile files
     /// among `files`), checked as [`Self::read`] checks a file.
     pub fn from_memory(
