@@ -441,7 +441,7 @@ fn calibration_line(fleet: &Fleet, file: &str) -> String {
     match k.is_empty() {
         true => format!("calibration {file}: no wheelset of this fleet calibrated\n"),
         false => format!(
-            "calibration {file}: {} of {} wheelsets at wear factors {lo:.2} to {hi:.2}, the rest at the law's rates\n",
+            "calibration {file}: {} of {} wheelsets at wear factors {lo:.2} to {hi:.2} (any others at the law's rates)\n",
             k.len(),
             fleet.wheelsets.len()
         ),

@@ -164,16 +164,18 @@ fn fit_all(
     held_out: Option<&[GroupCalibration]>,
 ) -> Result<(Vec<GroupCalibration>, Vec<WheelsetCalibration>)> {
     let holding = held_out.is_some();
-    let mut trajectories: Vec<usize> = Vec::new();
-    for (w, list) in by_wheelset.iter().enumerate() {
-        if !list.is_empty() && !trajectories.contains(&group_of[w]) {
-            trajectories.push(group_of[w]);
+    let trajectories: Vec<usize> = match held_out {
+        Some(full) => full.iter().map(|g| g.trajectory).collect(),
+        None => {
+            let mut t: Vec<usize> = (0..by_wheelset.len())
+                .filter(|&w| !by_wheelset[w].is_empty())
+                .map(|w| group_of[w])
+                .collect();
+            t.sort_unstable();
+            t.dedup();
+            t
         }
-    }
-    trajectories.sort_unstable();
-    if let Some(full) = held_out {
-        trajectories = full.iter().map(|g| g.trajectory).collect();
-    }
+    };
     let mut groups = Vec::new();
     let mut wheelsets = Vec::new();
     for (gi, &t) in trajectories.iter().enumerate() {
@@ -232,6 +234,11 @@ fn hold_out(
     full: &[GroupCalibration],
 ) -> Result<Vec<HeldOut>> {
     let (_, wheelsets) = fit_all(forecast, by_wheelset, group_of, noise, Some(full))?;
+    // Each group's smoothed curves, once.
+    let curves: Vec<Curves> = full
+        .iter()
+        .map(|g| Curves::of(&forecast.trajectories[g.trajectory].steps))
+        .collect();
     let mut out = Vec::new();
     for w in wheelsets {
         let list = &by_wheelset[w.wheelset];
@@ -240,24 +247,17 @@ fn hold_out(
         }
         let (inspection, o) = list[list.len() - 1];
         let earlier = only(&list[..list.len() - 1]);
-        let curves = Curves::of(&forecast.trajectories[full[w.group].trajectory].steps);
+        let curves = &curves[w.group];
         // Each prediction on the wheel its earlier inspections fit best at its factor.
-        let side = |k: f64| wheel_of(&curves, &earlier, noise, k);
-        let at = |k: f64| predicted(&curves, side(k), k, o.distance);
+        let side = |k: f64| wheel_of(curves, &earlier, noise, k);
+        let at = |k: f64| predicted(curves, side(k), k, o.distance);
         out.push(HeldOut {
             inspection,
             group: w.group,
             factor: w.fit.k,
             calibrated: at(w.fit.k),
             uncalibrated: at(1.0),
-            band: predictive_band(
-                &curves,
-                side(w.fit.k),
-                &w.fit,
-                noise,
-                o.distance,
-                inspection,
-            ),
+            band: predictive_band(curves, side(w.fit.k), &w.fit, noise, o.distance, inspection),
         });
     }
     Ok(out)

@@ -117,14 +117,15 @@ pub(super) fn bands(
             params.draws, params.prior_ln_sd
         )));
     }
-    // Each member's trajectories, as the projection takes them.
     let count = outcomes.first().map_or(1, |t| t.members.len() + 1);
-    let members: Vec<Vec<TrajectoryOutcome>> = (0..count)
-        .map(|m| match m {
-            0 => outcomes.to_vec(),
-            _ => outcomes.iter().map(|t| t.member(m)).collect(),
-        })
+    // Members 1…, without profiles (member 0 is `outcomes` itself).
+    let others: Vec<Vec<TrajectoryOutcome>> = (1..count)
+        .map(|m| outcomes.iter().map(|t| t.member(m)).collect())
         .collect();
+    let member = |m: usize| match m {
+        0 => outcomes,
+        _ => others[m - 1].as_slice(),
+    };
     let outcome_of = outcome_index(layout, run);
     let annual_ln_sd = (1.0 + fleet.annual_cv.powi(2)).ln().sqrt();
     let mut wheelsets = Vec::new();
@@ -148,7 +149,7 @@ pub(super) fn bands(
                 factor: scaled(f.k, ln_k),
                 annual: scaled(ws.annual_distance, annual_ln_sd * key(3, w as u64)),
             };
-            let p = project(fleet, &members[j % count], w, group, own, pace)?;
+            let p = project(fleet, member(j % count), w, group, own, pace)?;
             next.push(
                 p.next
                     .as_ref()
