@@ -8,7 +8,7 @@
 
 use railwear::backend::CpuBackend;
 use railwear::fleet::calibration::{
-    Calibration, GaugeNoise, Observation, calibrate, fit_wheelset_factor,
+    Calibration, GaugeCurves, GaugeNoise, Observation, calibrate, fit_wheelset_factor,
 };
 use railwear::fleet::forecast::{FleetForecast, ForecastParameters, forecast};
 use railwear::fleet::inputs::{CalibrationFile, Fleet, MeasurementHistory};
@@ -276,10 +276,10 @@ fn fewer_inspections_give_every_wheelset_a_wider_interval() {
             b.own
         );
         let g = &many.groups[a.group];
-        let steps = &f.trajectories[g.trajectory].steps;
+        let curves = GaugeCurves::of(&f.trajectories[g.trajectory].steps);
         let posterior = |h: &MeasurementHistory| {
             fit_wheelset_factor(
-                steps,
+                &curves,
                 &obs(h, a.wheelset),
                 &GaugeNoise::default(),
                 g.fit.k,
@@ -421,8 +421,32 @@ fn a_calibration_of_another_fleet_is_refused() {
             "{e}"
         );
     }
+    // A flange-friction factor the route cannot take (μ 0.4 × 3 > 1), or without its interval.
+    let k = "factor = 1.0\nfactor_p10 = 0.9\nfactor_p90 = 1.1";
+    for (extra, field, says) in [
+        (
+            "flange_mu_factor = 3.0\nflange_mu_factor_p10 = 2.5\nflange_mu_factor_p90 = 3.0\n",
+            "groups.flange_mu_factor",
+            "route `r150`",
+        ),
+        (
+            "flange_mu_factor = 0.7\n",
+            "groups `wagon/r150/axle1`.flange_mu_factor",
+            "flange_mu_factor_p10",
+        ),
+    ] {
+        let text = group("wagon/r150/axle1", k) + extra;
+        let e = fleet
+            .apply_calibration(&text, "bad.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("bad.toml") && e.contains(field) && e.contains(says),
+            "{e}"
+        );
+    }
     assert!(fleet.wheelsets.iter().all(|w| w.wear_factor.k == 1.0));
-    assert!(fleet.calibration.is_none());
+    assert!(fleet.calibration.is_none() && fleet.flange_mu_factors.is_empty());
 }
 
 /// `railwear` run with `args`; its standard output, or a panic with its error.
@@ -514,6 +538,26 @@ fn the_calibrate_command_writes_its_report_and_a_forecast_reads_it() {
         "{err}"
     );
     assert!(!out_bad.exists());
+    // Flange-friction factors the surrogate cannot stand on are refused
+    // before anything runs (on a good history again).
+    history(&dir, &fleet, &f, |_| true);
+    for (factors, says) in [
+        ("0.5", "two factors or more besides 1"),
+        ("0.5,3", "route `r"),
+        ("0.5,0.5", "given twice"),
+        ("0,0.5", "expected a factor from 0.1 to 3"),
+    ] {
+        let mut a = args(&["--flange-mu-factors", factors]);
+        let i = a.iter().position(|s| s == out.to_str().unwrap()).unwrap();
+        a[i] = out_bad.to_str().unwrap().to_string();
+        let o = run_cli(a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains("--flange-mu-factors") && err.contains(says),
+            "{factors}: {err}"
+        );
+        assert!(!out_bad.exists());
+    }
 }
 
 #[test]
@@ -654,4 +698,166 @@ fn the_demos_calibration_recovers_its_true_factors() {
     assert!((0..3).all(|g| cal[g] < unc[g]), "{cal:?} against {unc:?}");
     let share = inside as f64 / n as f64;
     assert!((0.65..=0.95).contains(&share), "{inside} of {n}");
+}
+
+/// The true factor on the test fleet's flange friction in
+/// [`a_groups_flange_friction_is_fitted_between_the_trajectories_run`].
+const TRUE_FLANGE_MU: f64 = 0.7;
+
+/// The factors besides 1 the flange-friction calibration runs at.
+const FLANGE_MU_FACTORS: [f64; 2] = [0.5, 0.85];
+
+/// A history made on trajectories at 0.7 times the routes' flange
+/// friction (each wheelset at its own wear-rate factor, as in the other
+/// tests), calibrated on the group trajectories at 1, 0.85 and 0.5 (the
+/// surrogate between them): on R 150 m, where the flange wheel's tread
+/// wears as well (Sh moves), its flange friction within 0.05 and its 80 %
+/// interval, the wear-rate factor within 10 % of its wheelsets' mean (at
+/// the route's own friction it comes out half); on R 300 m, where that
+/// tread does not wear, Sd and qR alone cannot tell the flange's friction
+/// from its wear rate: the interval holds the truth and spans over half
+/// the factors run. The surrogate at 0.7 within its error estimate of the
+/// trajectory run there and within the gauges' noise; the hold-out's Sh
+/// better than at the route's friction; the file carries the factor, and a
+/// forecast reading it runs each group on that friction (the trajectory
+/// run at 0.7, bit for bit).
+#[test]
+fn a_groups_flange_friction_is_fitted_between_the_trajectories_run() {
+    use railwear::fleet::calibration::FrictionSurrogate;
+    use railwear::fleet::forecast::TrajectoryOutcome;
+    let dir = scratch("calibrate", "flange-mu");
+    let fleet = fleet_in(&dir);
+    let noise = GaugeNoise::default();
+    // The truth: every group on its route's flange friction times 0.7.
+    let mut at_truth = fleet.clone();
+    for w in 0..fleet.wheelsets.len() {
+        at_truth
+            .flange_mu_factors
+            .insert(fleet.group_id(w), TRUE_FLANGE_MU);
+    }
+    let truth_f = run(&at_truth);
+    let truth = history(&dir, &fleet, &truth_f, |_| true);
+    let h = MeasurementHistory::read(&dir.join("history.csv"), &fleet).unwrap();
+    // The calibration's forecast: the groups at 1 and at the factors, one lockstep run.
+    let f = shared_forecast(
+        "calibrate",
+        &fleet,
+        ForecastParameters {
+            flange_mu_factors: FLANGE_MU_FACTORS.to_vec(),
+            ..ForecastParameters::default()
+        },
+    );
+    assert_eq!(f.trajectories.len(), 2 * 3);
+    let c = calibrate(&fleet, &h, &f, &noise).unwrap();
+    let plain = calibrate(&fleet, &h, &run(&fleet), &noise).unwrap();
+    let by_id =
+        |id: &str| -> &TrajectoryOutcome { f.trajectories.iter().find(|t| t.id == id).unwrap() };
+    for (gi, g) in c.groups.iter().enumerate() {
+        let s = g.flange_mu.as_ref().expect("a flange-friction fit");
+        let (sample, _) = group_mean(&c, gi, |w| truth[w]);
+        println!(
+            "{}: flange friction x{:.3} in {:.3}–{:.3} (true {TRUE_FLANGE_MU}); k {:.3} in {:.3}–{:.3} (its wheelsets' mean {sample:.3}; at the route's own friction {:.3})",
+            g.id,
+            s.factor,
+            s.interval.0,
+            s.interval.1,
+            g.fit.k,
+            g.fit.interval.0,
+            g.fit.interval.1,
+            plain.groups[gi].fit.k
+        );
+        assert_eq!(s.tried, [0.5, 0.85, 1.0]);
+        assert!(
+            s.interval.0 <= TRUE_FLANGE_MU && TRUE_FLANGE_MU <= s.interval.1,
+            "{s:?}"
+        );
+        assert!(
+            (g.fit.k / sample - 1.0).abs() < 0.10,
+            "{} against {sample}",
+            g.fit.k
+        );
+        match g.id.as_str() {
+            "wagon/r150/axle1" => {
+                assert!((s.factor - TRUE_FLANGE_MU).abs() < 0.05, "{s:?}");
+                assert!(s.interval.1 - s.interval.0 < 0.1, "{s:?}");
+            }
+            _ => assert!(s.interval.1 - s.interval.0 > 0.25, "{s:?}"),
+        }
+        // The surrogate at the truth against the trajectory run there, over its life.
+        let mut points = vec![(1.0, GaugeCurves::of(&by_id(&g.id).steps))];
+        for x in FLANGE_MU_FACTORS {
+            let t = by_id(&format!("{}/flange-mu-x{x:.2}", g.id));
+            points.push((x, GaugeCurves::of(&t.steps)));
+        }
+        let (surrogate, error) = FrictionSurrogate::new(points).unwrap().at(TRUE_FLANGE_MU);
+        let real = truth_f.trajectories.iter().find(|t| t.id == g.id).unwrap();
+        let mut worst = [0.0f64; 3];
+        let mut said = [0.0f64; 3];
+        for (x, v) in GaugeCurves::of(&real.steps).steps() {
+            let (p, e) = (surrogate.at(x), error.at(x));
+            for i in 0..3 {
+                worst[i] = worst[i].max((p[i] - v[i]).abs());
+                said[i] = said[i].max(e[i]);
+            }
+        }
+        println!(
+            "  surrogate at x{TRUE_FLANGE_MU} against the trajectory run there: largest Sd/Sh/qR difference {:.3} / {:.3} / {:.3} mm (its error estimate up to {:.3} / {:.3} / {:.3} mm)",
+            worst[0] * 1e3,
+            worst[1] * 1e3,
+            worst[2] * 1e3,
+            said[0] * 1e3,
+            said[1] * 1e3,
+            said[2] * 1e3
+        );
+        let sigma = [noise.sd, noise.sh, noise.qr];
+        for i in 0..3 {
+            assert!(
+                worst[i] <= said[i] && worst[i] < sigma[i],
+                "{worst:?} {said:?}"
+            );
+        }
+    }
+    let (cal, unc) = c.hold_out_rmse(&h).unwrap();
+    let (cal_plain, _) = plain.hold_out_rmse(&h).unwrap();
+    println!(
+        "hold-out RMSE Sd/Sh/qR [mm]: with flange friction {:.3} / {:.3} / {:.3}, at the route's own {:.3} / {:.3} / {:.3}, uncalibrated {:.3} / {:.3} / {:.3}",
+        cal[0] * 1e3,
+        cal[1] * 1e3,
+        cal[2] * 1e3,
+        cal_plain[0] * 1e3,
+        cal_plain[1] * 1e3,
+        cal_plain[2] * 1e3,
+        unc[0] * 1e3,
+        unc[1] * 1e3,
+        unc[2] * 1e3
+    );
+    assert!(
+        cal[1] < cal_plain[1] && cal[0] <= cal_plain[0],
+        "{cal:?} against {cal_plain:?}"
+    );
+    // The file carries each group's factor; a forecast reading a file at
+    // the true factor runs each group on that friction.
+    let mut file = c.file(&fleet, &h);
+    let mut calibrated = fleet.clone();
+    calibrated
+        .apply_calibration(&file.to_toml(), "c.toml")
+        .unwrap();
+    for g in &c.groups {
+        assert_eq!(
+            calibrated.flange_mu_factors[&g.id],
+            g.flange_mu.as_ref().unwrap().factor
+        );
+    }
+    for g in &mut file.groups {
+        g.flange_mu_factor = Some(TRUE_FLANGE_MU);
+        g.flange_mu_factor_p10 = Some(TRUE_FLANGE_MU);
+        g.flange_mu_factor_p90 = Some(TRUE_FLANGE_MU);
+    }
+    calibrated
+        .apply_calibration(&file.to_toml(), "c.toml")
+        .unwrap();
+    let again = run(&calibrated);
+    for (a, b) in again.trajectories.iter().zip(&truth_f.trajectories) {
+        assert_eq!((&a.id, &a.steps), (&b.id, &b.steps));
+    }
 }

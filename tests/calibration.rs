@@ -7,7 +7,7 @@
 
 use railwear::backend::CpuBackend;
 use railwear::contact::geometry::Track;
-use railwear::fleet::calibration::{FactorFit, GaugeNoise, Observation, fit_factor};
+use railwear::fleet::calibration::{FactorFit, GaugeCurves, GaugeNoise, Observation, fit_factor};
 use railwear::fleet::limits::Limits;
 use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{LoopParameters, StepRecord, WearLoop};
@@ -100,13 +100,14 @@ fn history(steps: &[StepRecord], k: f64, n: usize, seed: u64, regular: bool) -> 
 #[test]
 fn a_groups_factor_is_recovered_from_noisy_inspections() {
     let steps = trajectory();
+    let curves = GaugeCurves::of(&steps);
     assert!(steps.len() >= 6, "{} steps", steps.len());
     let noise = GaugeNoise::default();
     let k = 1.35;
     let mut inside = 0;
     let mut within = 0;
     for seed in 1..=100 {
-        let fit = fit_factor(&steps, &history(&steps, k, 60, seed, false), &noise).unwrap();
+        let fit = fit_factor(&curves, &history(&steps, k, 60, seed, false), &noise).unwrap();
         assert!(
             (fit.k / k - 1.0).abs() < 0.2,
             "seed {seed}: {:.3} against {k}",
@@ -137,11 +138,12 @@ fn a_groups_factor_is_recovered_from_noisy_inspections() {
 #[test]
 fn fewer_inspections_give_a_wider_interval() {
     let steps = trajectory();
+    let curves = GaugeCurves::of(&steps);
     let noise = GaugeNoise::default();
     for seed in 1..=5 {
         let all = history(&steps, 0.8, 40, seed, false);
         let width = |obs: &[Observation]| {
-            let f = fit_factor(&steps, obs, &noise).unwrap();
+            let f = fit_factor(&curves, obs, &noise).unwrap();
             (f.interval.1 / f.interval.0).ln()
         };
         let (few, many) = (width(&all[..6]), width(&all));
@@ -166,6 +168,7 @@ fn fewer_inspections_give_a_wider_interval() {
 fn wheelset_factors_follow_their_own_wheels_about_the_groups() {
     use railwear::fleet::calibration::{fit_wheelset_factor, wheelset_spread};
     let steps = trajectory();
+    let curves = GaugeCurves::of(&steps);
     let noise = GaugeNoise::default();
     let (group, tau) = (1.2, 0.2);
     let mut draws = Draws(0x5eed);
@@ -178,17 +181,17 @@ fn wheelset_factors_follow_their_own_wheels_about_the_groups() {
         .map(|(i, &k)| history(&steps, k, 6, 100 + i as u64, true))
         .collect();
     let all: Vec<Observation> = histories.iter().flatten().copied().collect();
-    let g = fit_factor(&steps, &all, &noise).unwrap();
+    let g = fit_factor(&curves, &all, &noise).unwrap();
     assert!((g.k / group - 1.0).abs() < 0.10, "group {:.3}", g.k);
     let own: Vec<_> = histories
         .iter()
-        .map(|h| fit_factor(&steps, h, &noise).unwrap())
+        .map(|h| fit_factor(&curves, h, &noise).unwrap())
         .collect();
     let spread = wheelset_spread(&own);
     assert!((0.1..=0.3).contains(&spread), "spread {spread:.3}");
     let fitted: Vec<_> = histories
         .iter()
-        .map(|h| fit_wheelset_factor(&steps, h, &noise, g.k, spread).unwrap())
+        .map(|h| fit_wheelset_factor(&curves, h, &noise, g.k, spread).unwrap())
         .collect();
     let ln = |v: &mut dyn Iterator<Item = f64>| v.map(f64::ln).collect::<Vec<_>>();
     let (a, b) = (
@@ -205,8 +208,8 @@ fn wheelset_factors_follow_their_own_wheels_about_the_groups() {
     };
     let (mut pulls_two, mut pulls_six) = (Vec::new(), Vec::new());
     for (i, (six, own_six)) in fitted.iter().zip(&own).enumerate() {
-        let two = fit_wheelset_factor(&steps, &histories[i][..2], &noise, g.k, spread).unwrap();
-        let own_two = fit_factor(&steps, &histories[i][..2], &noise).unwrap();
+        let two = fit_wheelset_factor(&curves, &histories[i][..2], &noise, g.k, spread).unwrap();
+        let own_two = fit_factor(&curves, &histories[i][..2], &noise).unwrap();
         let (lo, hi) = (g.k.min(own_six.k), g.k.max(own_six.k));
         assert!(
             six.k >= lo * 0.99 && six.k <= hi * 1.01,

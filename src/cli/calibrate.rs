@@ -8,7 +8,7 @@ use railwear::backend::{BackendChoice, select};
 use railwear::export::{Format, RunMetadata, write_table};
 use railwear::fleet::calibration::{GaugeNoise, calibrate};
 use railwear::fleet::forecast::ForecastParameters;
-use railwear::fleet::inputs::MeasurementHistory;
+use railwear::fleet::inputs::{Fleet, MeasurementHistory};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -52,6 +52,14 @@ pub struct CalibrateArgs {
     noise_qr_mm: f64,
     #[command(flatten)]
     cache: CacheArgs,
+    /// Also fit each group's flange friction: its trajectory is run again
+    /// at each of these factors on its route's flange friction (its own,
+    /// 1, is always among them) in the same lockstep batches, and the
+    /// factor between them that fits its inspections best is fitted with
+    /// its 80 % interval; the forecast then runs the group on that
+    /// friction. Two or more, comma-separated, e.g. 0.5,0.75.
+    #[arg(long, value_name = "F,F,…", value_delimiter = ',')]
+    flange_mu_factors: Vec<f64>,
     /// Also plot every calibrated group's gauges against km with its
     /// inspections, its calibrated trajectory and its P10–P90, in
     /// OUTPUT_DIR/plots (SVG and PNG).
@@ -93,9 +101,11 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         })
         .collect::<anyhow::Result<_>>()?;
     let noise = noise(&args)?;
+    let flange_mu_factors = flange_mu_factors(&fleet, &args.flange_mu_factors)?;
     let backend = select(args.backend)?;
     let mut params = ForecastParameters {
         cache: args.cache.cache(),
+        flange_mu_factors,
         ..ForecastParameters::default()
     };
     params.loop_params = args.numerics.apply(params.loop_params)?;
@@ -164,6 +174,47 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
 }
 
 /// The gauges' noise of the options, each checked [m].
+/// The shape trajectories' factors on the routes' flange friction: each
+/// allowed on every route of the fleet, none repeated, those equal to a
+/// 1 left out, since the group's own trajectory is that one; refused on a
+/// fleet whose calibration already moved its flange friction.
+fn flange_mu_factors(fleet: &Fleet, asked: &[f64]) -> anyhow::Result<Vec<f64>> {
+    if !asked.is_empty() && !fleet.flange_mu_factors.is_empty() {
+        anyhow::bail!(
+            "--flange-mu-factors: fleet `{}` already runs on a calibration's flange friction ({}); calibrate it without that calibration",
+            fleet.name,
+            fleet
+                .calibration
+                .as_deref()
+                .unwrap_or("its calibration file")
+        );
+    }
+    let mut out: Vec<f64> = Vec::new();
+    for &f in asked {
+        let used: Vec<usize> = (0..fleet.routes.len())
+            .filter(|&r| fleet.wheelsets.iter().any(|w| w.route == r))
+            .collect();
+        for r in used {
+            if let Err(m) = fleet.check_flange_mu_factor(r, f) {
+                anyhow::bail!("--flange-mu-factors: {m}");
+            }
+        }
+        if out.contains(&f) {
+            anyhow::bail!("--flange-mu-factors: {f} is given twice; expected distinct factors");
+        }
+        if f != 1.0 {
+            out.push(f);
+        }
+    }
+    if out.len() == 1 {
+        anyhow::bail!(
+            "--flange-mu-factors: {}; expected two factors or more besides 1 (the surrogate's quadratic and its error need three trajectories)",
+            out[0]
+        );
+    }
+    Ok(out)
+}
+
 fn noise(args: &CalibrateArgs) -> anyhow::Result<GaugeNoise> {
     for (flag, v) in [
         ("--noise-sd-mm", args.noise_sd_mm),

@@ -455,7 +455,8 @@ fn band_summary(f: &FleetForecast) -> String {
     out
 }
 
-/// The wheelsets' wear factors from the calibration `file`.
+/// The wheelsets' wear factors from the calibration `file`, and the
+/// groups' flange friction where it fitted one.
 fn calibration_line(fleet: &Fleet, file: &str) -> String {
     let k: Vec<f64> = fleet
         .wheelsets
@@ -466,14 +467,18 @@ fn calibration_line(fleet: &Fleet, file: &str) -> String {
     let (lo, hi) = k
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), &k| (a.min(k), b.max(k)));
-    match k.is_empty() {
+    let mut line = match k.is_empty() {
         true => format!("calibration {file}: no wheelset of this fleet calibrated\n"),
         false => format!(
             "calibration {file}: {} of {} wheelsets at wear factors {lo:.2} to {hi:.2} (any others at the law's rates)\n",
             k.len(),
             fleet.wheelsets.len()
         ),
+    };
+    for (group, f) in &fleet.flange_mu_factors {
+        line += &format!("  {group}: on its route's flange friction x{f:.3}\n");
     }
+    line
 }
 
 /// `cells` four to a line, each line's trailing spaces cut.

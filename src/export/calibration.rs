@@ -71,6 +71,24 @@ pub static FACTORS: TableSchema = TableSchema {
             true,
             "a group's inspections beyond its trajectory's last step at the factor, read along that step (empty on a wheelset's row)",
         ),
+        col(
+            "flange_mu_factor",
+            Float,
+            true,
+            "a group's fitted factor on its route's flange friction (`calibrate --flange-mu-factors`; empty without one and on a wheelset's row)",
+        ),
+        col(
+            "flange_mu_factor_p10",
+            Float,
+            true,
+            "its 80 % interval's lower end",
+        ),
+        col(
+            "flange_mu_factor_p90",
+            Float,
+            true,
+            "its 80 % interval's upper end",
+        ),
     ],
 };
 
@@ -161,6 +179,7 @@ pub fn factors(fleet: &Fleet, c: &Calibration) -> Table {
         let group = &c.groups[g];
         let [sd, sh, qr] = mm(fit.rmse);
         let is_group = ws.is_none();
+        let shape = group.flange_mu.as_ref().filter(|_| is_group);
         t.push(vec![
             if is_group { "group" } else { "wheelset" }.into(),
             group.id.as_str().into(),
@@ -175,6 +194,9 @@ pub fn factors(fleet: &Fleet, c: &Calibration) -> Table {
             sh.into(),
             qr.into(),
             is_group.then_some(group.beyond).into(),
+            shape.map(|f| f.factor).into(),
+            shape.map(|f| f.interval.0).into(),
+            shape.map(|f| f.interval.1).into(),
         ]);
     };
     for (g, group) in c.groups.iter().enumerate() {
@@ -256,6 +278,29 @@ pub fn markdown(fleet: &Fleet, history: &MeasurementHistory, c: &Calibration) ->
             g.spread,
             g.beyond
         );
+    }
+    let shaped: Vec<_> = c
+        .groups
+        .iter()
+        .filter_map(|g| g.flange_mu.as_ref().map(|f| (g, f)))
+        .collect();
+    if !shaped.is_empty() {
+        out += "\n## Flange friction\n\n\
+                The factor on each group's route flange friction, fitted on trajectories \
+                run at the factors listed (interpolated between them; every wheelset at its \
+                own wear-rate factor); the group's and its wheelsets' k above are fitted at it.\n\n\
+                | trajectory | flange friction factor | P10 | P90 | factors run |\n|---|---|---|---|---|\n";
+        for (g, f) in shaped {
+            let tried: Vec<String> = f.tried.iter().map(|t| format!("{t:.2}")).collect();
+            out += &format!(
+                "| `{}` | {:.3} | {:.3} | {:.3} | {} |\n",
+                g.id,
+                f.factor,
+                f.interval.0,
+                f.interval.1,
+                tried.join(", ")
+            );
+        }
     }
     out += "\n## Hold-out check\n\n";
     match c.hold_out_rmse(history) {

@@ -764,6 +764,7 @@ fn evolution_rows(
         Start::Design => "design".to_string(),
         Start::Measured { file, .. } => file.clone(),
         Start::Class { sd, .. } => format!("class {}", profile_name(Some(*sd))),
+        Start::Shape { factor, .. } => format!("design, flange friction x{factor:.2}"),
     };
     let first = t.forecast.as_ref();
     for r in &t.steps {

@@ -235,6 +235,27 @@ impl Route {
         })
     }
 
+    /// The highest flange friction coefficient of its sections [-].
+    pub fn highest_flange_mu(&self) -> f64 {
+        self.sections
+            .iter()
+            .map(|s| s.friction.flange)
+            .fold(0.0, f64::max)
+    }
+
+    /// This route with every section's flange friction times `factor`
+    /// (a calibration's flange-friction factor, checked beforehand to keep
+    /// every coefficient at most 1); itself, unchanged, at 1.
+    pub fn with_flange_mu_factor(&self, factor: f64) -> Self {
+        let mut r = self.clone();
+        if factor != 1.0 {
+            for s in &mut r.sections {
+                s.friction.flange *= factor;
+            }
+        }
+        r
+    }
+
     /// A built-in route by name, or a route file by path.
     pub fn load(name_or_path: &str) -> Result<Self> {
         if let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {

@@ -1,7 +1,8 @@
 //! A calibration's figure: a group's (or one wheelset's) measured Sd, Sh
 //! and qR against the distance since reprofiling, over the group's
-//! trajectory at its calibrated factor, at the law's own rates, and at
-//! the P10 and P90 of the factor, with the limits drawn.
+//! trajectory at its calibrated factor (smoothed as the fit has it, at
+//! its fitted flange friction where it has one), at the law's own rates,
+//! and at the P10 and P90 of the factor, with the limits drawn.
 
 use super::{Figure, Level, Panel, Series, SeriesKind, file_stem};
 use crate::fleet::calibration::{Calibration, measured_wheel};
@@ -42,13 +43,22 @@ pub fn calibration(
                 )
             }
         };
-    let side = measured_wheel(&t.steps);
+    // The fits' curves (smoothed; at the group's flange friction where
+    // fitted) stretched by each factor; the law's own rates on the
+    // trajectory's own steps.
     let curve = |factor: f64, gauge: usize| -> Vec<(f64, f64)> {
+        g.curves
+            .steps()
+            .map(|(x, v)| (x / factor / 1e3, v[gauge] * 1e3))
+            .collect()
+    };
+    let side = measured_wheel(&t.steps);
+    let unscaled = |gauge: usize| -> Vec<(f64, f64)> {
         t.steps
             .iter()
             .map(|s| {
                 let w = &s.wheels[side];
-                (s.distance / factor / 1e3, [w.sd, w.sh, w.qr][gauge] * 1e3)
+                (s.distance / 1e3, [w.sd, w.sh, w.qr][gauge] * 1e3)
             })
             .collect()
     };
@@ -87,11 +97,13 @@ pub fn calibration(
                     .collect(),
                 kind: SeriesKind::Points,
             });
+            let friction = g.flange_mu.as_ref().map_or(String::new(), |f| {
+                format!(", flange friction x{:.2}", f.factor)
+            });
             for (label, factor) in [
-                (format!("calibrated, k = {k:.3}"), k),
+                (format!("calibrated, k = {k:.3}{friction}"), k),
                 (format!("P10 of k ({p10:.3})"), p10),
                 (format!("P90 of k ({p90:.3})"), p90),
-                ("the law's rates, k = 1".to_string(), 1.0),
             ] {
                 p.series.push(Series {
                     label,
@@ -99,6 +111,11 @@ pub fn calibration(
                     kind: SeriesKind::Line,
                 });
             }
+            p.series.push(Series {
+                label: "the law's rates, k = 1".to_string(),
+                points: unscaled(gauge),
+                kind: SeriesKind::Line,
+            });
             p.levels.push(Level {
                 label: format!("{} {:.1} mm", levels[gauge].0, levels[gauge].1 * 1e3),
                 y: levels[gauge].1 * 1e3,

@@ -39,7 +39,8 @@ mod fit;
 mod study;
 
 pub use fit::{
-    CHI2_1_80, FACTOR_RANGE, FactorFit, GaugeNoise, GroupFit, Observation, fit_factor, fit_group,
-    fit_wheelset_factor, measured_wheel, wheelset_spread,
+    CHI2_1_80, FACTOR_RANGE, FactorFit, FrictionFit, FrictionSurrogate, GaugeCurves, GaugeNoise,
+    GroupFit, Observation, fit_factor, fit_flange_mu_factor, fit_group, fit_wheelset_factor,
+    measured_wheel, wheelset_spread,
 };
 pub use study::{Calibration, GroupCalibration, HeldOut, WheelsetCalibration, calibrate};

@@ -11,11 +11,12 @@
 //! cycles began at the design profile as well).
 
 use super::fit::{
-    Curves, FactorFit, GaugeNoise, GroupFit, Observation, fit_group, fit_wheelset_factor, predicted,
+    FactorFit, FrictionFit, FrictionSurrogate, GaugeCurves, GaugeNoise, GroupFit, Observation,
+    fit_flange_mu_factor, fit_group, fit_wheelset_factor, predicted,
 };
 use crate::error::{Error, Result};
 use crate::fleet::draws::normal;
-use crate::fleet::forecast::FleetForecast;
+use crate::fleet::forecast::{FleetForecast, Start};
 use crate::fleet::inputs::{
     CALIBRATION_FORMAT, CalibrationFile, Fleet, GroupEntry, MeasurementHistory, NoiseEntry,
     WheelsetEntry, Z_80,
@@ -37,6 +38,13 @@ pub struct GroupCalibration {
     /// Inspections beyond the trajectory's last step at the fitted factor
     /// (read along that step: the trajectory stopped before them).
     pub beyond: usize,
+    /// Its factor on its route's flange friction, where the forecast ran
+    /// the group at several ([`FrictionSurrogate`]); its factor k and the
+    /// wheelsets' are then fitted on the surrogate at this factor.
+    pub flange_mu: Option<FrictionFit>,
+    /// The gauge curves its fits stand on: its trajectory's, or its
+    /// surrogate's at its fitted flange friction.
+    pub curves: GaugeCurves,
 }
 
 /// A wheelset's calibration.
@@ -91,13 +99,22 @@ pub fn calibrate(
     forecast: &FleetForecast,
     noise: &GaugeNoise,
 ) -> Result<Calibration> {
-    // Each wheelset's inspections, and the group trajectory it stands on.
+    // Each wheelset's inspections, the group trajectory it stands on, and
+    // the group's flange-friction surrogate where the forecast ran one.
     let by_wheelset = observations(fleet, history);
     let group_of = group_trajectories(fleet, forecast)?;
+    let surrogates = surrogates(fleet, forecast)?;
+    let fits = Fits {
+        forecast,
+        by_wheelset: &by_wheelset,
+        group_of: &group_of,
+        surrogates: &surrogates,
+        noise,
+    };
     // Every group with inspections, fitted to all of them.
-    let (groups, wheelsets) = fit_all(forecast, &by_wheelset, &group_of, noise, None)?;
+    let (groups, wheelsets) = fits.all(None)?;
     // The hold-out: the same fits without each wheelset's last inspection.
-    let held_out = hold_out(forecast, &by_wheelset, &group_of, noise, &groups)?;
+    let held_out = fits.hold_out(&groups)?;
     Ok(Calibration {
         noise: *noise,
         groups,
@@ -143,6 +160,34 @@ fn group_trajectories(fleet: &Fleet, forecast: &FleetForecast) -> Result<Vec<usi
         .collect()
 }
 
+/// Per forecast trajectory, the flange-friction surrogate of a group the
+/// forecast ran at other factors on its route's flange friction
+/// ([`Start::Shape`]): its own trajectory (at the factor the fleet's
+/// calibration gave it, else 1) and those.
+fn surrogates(fleet: &Fleet, forecast: &FleetForecast) -> Result<Vec<Option<FrictionSurrogate>>> {
+    let mut points: Vec<Vec<(f64, GaugeCurves)>> = vec![Vec::new(); forecast.trajectories.len()];
+    for t in &forecast.trajectories {
+        if let Start::Shape { group, factor } = t.start {
+            points[group].push((factor, GaugeCurves::of(&t.steps)));
+        }
+    }
+    points
+        .into_iter()
+        .enumerate()
+        .map(|(g, mut p)| {
+            if p.is_empty() {
+                return Ok(None);
+            }
+            let id = &forecast.trajectories[g].id;
+            let own = fleet.flange_mu_factors.get(id).copied().unwrap_or(1.0);
+            if !p.iter().any(|q| q.0 == own) {
+                p.push((own, GaugeCurves::of(&forecast.trajectories[g].steps)));
+            }
+            FrictionSurrogate::new(p).map(Some)
+        })
+        .collect()
+}
+
 /// The observations a fit takes: each wheelset's, less its last where
 /// `held_out` is set and it has earlier ones.
 fn kept(list: &[(usize, Observation)], held_out: bool) -> &[(usize, Observation)] {
@@ -152,111 +197,129 @@ fn kept(list: &[(usize, Observation)], held_out: bool) -> &[(usize, Observation)
     }
 }
 
-/// The groups' and wheelsets' fits on the observations `by_wheelset`
-/// (their last ones held out where `held_out` names the groups of the
-/// full fit, whose order the held-out fit keeps).
-fn fit_all(
-    forecast: &FleetForecast,
-    by_wheelset: &[Vec<(usize, Observation)>],
-    group_of: &[usize],
-    noise: &GaugeNoise,
-    held_out: Option<&[GroupCalibration]>,
-) -> Result<(Vec<GroupCalibration>, Vec<WheelsetCalibration>)> {
-    let holding = held_out.is_some();
-    let trajectories: Vec<usize> = match held_out {
-        Some(full) => full.iter().map(|g| g.trajectory).collect(),
-        None => {
-            let mut t: Vec<usize> = (0..by_wheelset.len())
-                .filter(|&w| !by_wheelset[w].is_empty())
-                .map(|w| group_of[w])
+/// What the fits stand on: the forecast's trajectories, each wheelset's
+/// inspections (index into the history, observation; date order) and
+/// group trajectory, the groups' flange-friction surrogates, the noise.
+struct Fits<'a> {
+    forecast: &'a FleetForecast,
+    by_wheelset: &'a [Vec<(usize, Observation)>],
+    group_of: &'a [usize],
+    surrogates: &'a [Option<FrictionSurrogate>],
+    noise: &'a GaugeNoise,
+}
+
+impl Fits<'_> {
+    /// The groups' and wheelsets' fits on the observations (their last ones held out where `held_out` names the
+    /// groups of the full fit, whose order the held-out fit keeps).
+    fn all(
+        &self,
+        held_out: Option<&[GroupCalibration]>,
+    ) -> Result<(Vec<GroupCalibration>, Vec<WheelsetCalibration>)> {
+        let Self {
+            forecast,
+            by_wheelset,
+            group_of,
+            surrogates,
+            noise,
+        } = *self;
+        let holding = held_out.is_some();
+        let trajectories: Vec<usize> = match held_out {
+            Some(full) => full.iter().map(|g| g.trajectory).collect(),
+            None => {
+                let mut t: Vec<usize> = (0..by_wheelset.len())
+                    .filter(|&w| !by_wheelset[w].is_empty())
+                    .map(|w| group_of[w])
+                    .collect();
+                t.sort_unstable();
+                t.dedup();
+                t
+            }
+        };
+        let mut groups = Vec::new();
+        let mut wheelsets = Vec::new();
+        for (gi, &t) in trajectories.iter().enumerate() {
+            let members: Vec<usize> = (0..by_wheelset.len())
+                .filter(|&w| group_of[w] == t && !kept(&by_wheelset[w], holding).is_empty())
                 .collect();
-            t.sort_unstable();
-            t.dedup();
-            t
-        }
-    };
-    let mut groups = Vec::new();
-    let mut wheelsets = Vec::new();
-    for (gi, &t) in trajectories.iter().enumerate() {
-        let steps = &forecast.trajectories[t].steps;
-        let members: Vec<usize> = (0..by_wheelset.len())
-            .filter(|&w| group_of[w] == t && !kept(&by_wheelset[w], holding).is_empty())
-            .collect();
-        let lists: Vec<Vec<Observation>> = members
-            .iter()
-            .map(|&w| only(kept(&by_wheelset[w], holding)))
-            .collect();
-        let GroupFit { fit, spread, own } = fit_group(steps, &lists, noise)?;
-        for ((&w, own), obs) in members.iter().zip(own).zip(&lists) {
-            let posterior = match spread > 0.0 {
-                true => fit_wheelset_factor(steps, obs, noise, fit.k, spread)?,
-                // No spread beyond the fits' own: every wheelset is its group.
-                false => fit,
+            let lists: Vec<Vec<Observation>> = members
+                .iter()
+                .map(|&w| only(kept(&by_wheelset[w], holding)))
+                .collect();
+            // The group's flange friction first, where it has a surrogate; its
+            // wear-rate factors on the curves there.
+            let flange_mu = match &surrogates[t] {
+                Some(s) => Some(fit_flange_mu_factor(s, &lists, noise)?),
+                None => None,
             };
-            wheelsets.push(WheelsetCalibration {
-                wheelset: w,
-                group: gi,
-                own,
-                fit: posterior,
+            let curves = match (&surrogates[t], &flange_mu) {
+                (Some(s), Some(f)) => s.at(f.factor).0,
+                _ => GaugeCurves::of(&forecast.trajectories[t].steps),
+            };
+            let GroupFit { fit, spread, own } = fit_group(&curves, &lists, noise)?;
+            for ((&w, own), obs) in members.iter().zip(own).zip(&lists) {
+                let posterior = match spread > 0.0 {
+                    true => fit_wheelset_factor(&curves, obs, noise, fit.k, spread)?,
+                    // No spread beyond the fits' own: every wheelset is its group.
+                    false => fit,
+                };
+                wheelsets.push(WheelsetCalibration {
+                    wheelset: w,
+                    group: gi,
+                    own,
+                    fit: posterior,
+                });
+            }
+            let end = curves.end();
+            groups.push(GroupCalibration {
+                trajectory: t,
+                id: forecast.trajectories[t].id.clone(),
+                beyond: lists
+                    .iter()
+                    .flatten()
+                    .filter(|o| fit.k * o.distance > end)
+                    .count(),
+                fit,
+                spread,
+                wheelsets: members.len(),
+                flange_mu,
+                curves,
             });
         }
-        let end = steps.last().map_or(0.0, |s| s.distance);
-        groups.push(GroupCalibration {
-            trajectory: t,
-            id: forecast.trajectories[t].id.clone(),
-            beyond: lists
-                .iter()
-                .flatten()
-                .filter(|o| fit.k * o.distance > end)
-                .count(),
-            fit,
-            spread,
-            wheelsets: members.len(),
-        });
+        wheelsets.sort_by_key(|w| w.wheelset);
+        Ok((groups, wheelsets))
     }
-    wheelsets.sort_by_key(|w| w.wheelset);
-    Ok((groups, wheelsets))
+
+    /// Each wheelset's last inspection predicted from the fits without it
+    /// (the groups refitted without every wheelset's last, their flange
+    /// friction too, its own factor from its earlier ones), at that factor
+    /// and uncalibrated: at factor 1 on the group's trajectory.
+    fn hold_out(&self, full: &[GroupCalibration]) -> Result<Vec<HeldOut>> {
+        let (groups, wheelsets) = self.all(Some(full))?;
+        let mut out = Vec::new();
+        for w in wheelsets {
+            let list = &self.by_wheelset[w.wheelset];
+            if list.len() < 2 {
+                continue;
+            }
+            let (inspection, o) = list[list.len() - 1];
+            let uncalibrated =
+                GaugeCurves::of(&self.forecast.trajectories[full[w.group].trajectory].steps);
+            let curves = &groups[w.group].curves;
+            out.push(HeldOut {
+                inspection,
+                group: w.group,
+                factor: w.fit.k,
+                calibrated: predicted(curves, w.fit.k, o.distance),
+                uncalibrated: predicted(&uncalibrated, 1.0, o.distance),
+                band: predictive_band(curves, &w.fit, self.noise, o.distance, inspection),
+            });
+        }
+        Ok(out)
+    }
 }
 
 fn only(list: &[(usize, Observation)]) -> Vec<Observation> {
     list.iter().map(|(_, o)| *o).collect()
-}
-
-/// Each wheelset's last inspection predicted from the fits without it
-/// (the groups refitted without every wheelset's last, its own factor
-/// from its earlier ones), at that factor and at factor 1.
-fn hold_out(
-    forecast: &FleetForecast,
-    by_wheelset: &[Vec<(usize, Observation)>],
-    group_of: &[usize],
-    noise: &GaugeNoise,
-    full: &[GroupCalibration],
-) -> Result<Vec<HeldOut>> {
-    let (_, wheelsets) = fit_all(forecast, by_wheelset, group_of, noise, Some(full))?;
-    // Each group's smoothed curves, once.
-    let curves: Vec<Curves> = full
-        .iter()
-        .map(|g| Curves::of(&forecast.trajectories[g.trajectory].steps))
-        .collect();
-    let mut out = Vec::new();
-    for w in wheelsets {
-        let list = &by_wheelset[w.wheelset];
-        if list.len() < 2 {
-            continue;
-        }
-        let (inspection, o) = list[list.len() - 1];
-        let curves = &curves[w.group];
-        let at = |k: f64| predicted(curves, k, o.distance);
-        out.push(HeldOut {
-            inspection,
-            group: w.group,
-            factor: w.fit.k,
-            calibrated: at(w.fit.k),
-            uncalibrated: at(1.0),
-            band: predictive_band(curves, &w.fit, noise, o.distance, inspection),
-        });
-    }
-    Ok(out)
 }
 
 /// Draws of a held-out inspection's predictive band.
@@ -269,7 +332,7 @@ const BAND_SEED: u64 = 24;
 /// `x`: the factor drawn log-normal about `fit`'s (its spread from its
 /// 80 % interval), the gauge's noise added; the draws seeded by `id`.
 fn predictive_band(
-    curves: &Curves,
+    curves: &GaugeCurves,
     fit: &FactorFit,
     noise: &GaugeNoise,
     x: f64,
@@ -358,6 +421,9 @@ impl Calibration {
                     spread: g.spread,
                     inspections: g.fit.count,
                     wheelsets: g.wheelsets,
+                    flange_mu_factor: g.flange_mu.as_ref().map(|f| f.factor),
+                    flange_mu_factor_p10: g.flange_mu.as_ref().map(|f| f.interval.0),
+                    flange_mu_factor_p90: g.flange_mu.as_ref().map(|f| f.interval.1),
                 })
                 .collect(),
             wheelsets: self

@@ -1,8 +1,9 @@
 //! The plan of a forecast: one trajectory per group of wheelsets that
 //! share the physics (vehicle type × route × mirrored axle position), then
-//! one per measured profile, then (economic reprofiling) one per flange
-//! class a group's reprofilings cut; who rides on each and how far each
-//! must run; which of them a shard advances.
+//! one per measured profile, then (a calibration's surrogate) one per
+//! group and flange-friction factor asked for, then (economic
+//! reprofiling) one per flange class a group's reprofilings cut; who
+//! rides on each and how far each must run; which of them a shard advances.
 
 use super::{ForecastParameters, Start, standard_track};
 use crate::error::Result;
@@ -18,6 +19,9 @@ pub(super) struct Plan {
     pub(super) route: usize,
     pub(super) axle_position: usize,
     pub(super) start: Start,
+    /// The factor on its route's flange friction [-]: its group's from the
+    /// fleet's calibration (1 without one), or a shape trajectory's own.
+    pub(super) flange_mu_factor: f64,
 }
 
 /// The id of group `group`'s trajectory from its flange class of Sd `sd`
@@ -26,17 +30,35 @@ pub(super) fn class_id(group: &str, sd: f64) -> String {
     format!("{group}/{}", super::profile_name(Some(sd)))
 }
 
+/// The id of group `group`'s trajectory at `factor` times its route's
+/// flange friction: `TYPE/ROUTE/axleP/flange-mu-x0.50`.
+pub(super) fn shape_id(group: &str, factor: f64) -> String {
+    format!("{group}/flange-mu-x{factor:.2}")
+}
+
 /// The loop parameters of plan `p`: the run's, with the fleet's law,
-/// limits, the route's flange friction and the plan's axle position.
+/// limits, the route's flange friction (times the plan's factor) and the
+/// plan's axle position.
 fn plan_parameters(fleet: &Fleet, params: &ForecastParameters, p: &Plan) -> LoopParameters {
     LoopParameters {
         law: fleet.law,
         limits: fleet.limits.clone(),
-        flange_mu: fleet.routes[p.route].scenario.flange_mu,
+        flange_mu: fleet.routes[p.route]
+            .scenario
+            .flange_mu
+            .map(|mu| mu * p.flange_mu_factor),
         axle_position: Some(p.axle_position),
         until_limit: true,
         ..params.loop_params.clone()
     }
+}
+
+/// The route plan `p` runs on: its fleet route's, the flange friction
+/// times the plan's factor.
+fn plan_route(fleet: &Fleet, p: &Plan) -> crate::fleet::route::Route {
+    fleet.routes[p.route]
+        .route
+        .with_flange_mu_factor(p.flange_mu_factor)
 }
 
 /// The trajectories of a fleet and who rides on them.
@@ -57,8 +79,9 @@ pub(super) struct Layout {
 impl Layout {
     /// One trajectory per (type, route, mirrored axle position) with
     /// wheelsets, in the order of the wheelsets' first appearance, then one
-    /// per measured profile in the wheelsets' order.
-    pub(super) fn of(fleet: &Fleet) -> Self {
+    /// per measured profile in the wheelsets' order, then per group one at
+    /// each of `shapes` times its route's flange friction ([`Start::Shape`]).
+    pub(super) fn of(fleet: &Fleet, shapes: &[f64]) -> Self {
         let mut plans: Vec<Plan> = Vec::new();
         let mut group_of = vec![0usize; fleet.wheelsets.len()];
         for (w, ws) in fleet.wheelsets.iter().enumerate() {
@@ -68,6 +91,7 @@ impl Layout {
                 Some(k) => k,
                 None => {
                     plans.push(Plan {
+                        flange_mu_factor: fleet.flange_mu_factors.get(&id).copied().unwrap_or(1.0),
                         id,
                         vehicle_type: ws.vehicle_type,
                         route: ws.route,
@@ -97,6 +121,20 @@ impl Layout {
                             format!("{} + {}", files[0], files[1])
                         },
                     },
+                    flange_mu_factor: g.flange_mu_factor,
+                });
+            }
+        }
+        for g in 0..groups {
+            for &factor in shapes {
+                let p = &plans[g];
+                plans.push(Plan {
+                    id: shape_id(&p.id, factor),
+                    vehicle_type: p.vehicle_type,
+                    route: p.route,
+                    axle_position: p.axle_position,
+                    start: Start::Shape { group: g, factor },
+                    flange_mu_factor: factor,
                 });
             }
         }
@@ -125,6 +163,7 @@ impl Layout {
                 route: p.route,
                 axle_position: p.axle_position,
                 start: Start::Class { group: g, sd },
+                flange_mu_factor: p.flange_mu_factor,
             };
             self.class_of[g][c] = Some(self.plans.len());
             added.push(self.plans.len());
@@ -137,7 +176,7 @@ impl Layout {
     fn unit(&self, k: usize) -> usize {
         match &self.plans[k].start {
             Start::Measured { wheelset, .. } => self.group_of[*wheelset],
-            Start::Class { group, .. } => *group,
+            Start::Class { group, .. } | Start::Shape { group, .. } => *group,
             Start::Design => k,
         }
     }
@@ -166,7 +205,7 @@ impl Layout {
             .map(|p| {
                 WearLoop::new(
                     &fleet.vehicle_types[p.vehicle_type].vehicle,
-                    &fleet.routes[p.route].route,
+                    &plan_route(fleet, p),
                     track.clone(),
                     plan_parameters(fleet, params, p),
                 )
@@ -188,7 +227,7 @@ impl Layout {
             .map(|&k| {
                 let p = &self.plans[k];
                 let lp = plan_parameters(fleet, params, p);
-                let route = &fleet.routes[p.route].route;
+                let route = &plan_route(fleet, p);
                 (1..members.count)
                     .map(|m| {
                         WearLoop::new(
@@ -226,7 +265,9 @@ impl Layout {
         (0..self.group_of.len())
             .filter(|&w| match &self.plans[k].start {
                 Start::Design => self.group_of[w] == k,
-                Start::Class { group, .. } => self.group_of[w] == *group,
+                Start::Class { group, .. } | Start::Shape { group, .. } => {
+                    self.group_of[w] == *group
+                }
                 Start::Measured { .. } => self.own_of[w] == Some(k),
             })
             .collect()
@@ -242,6 +283,7 @@ impl Layout {
         let groups = self.groups;
         let (mut t, group) = match &self.plans[k].start {
             Start::Design => (wl.trajectory()?, Some(k)),
+            Start::Shape { group, .. } => (wl.trajectory()?, Some(*group)),
             Start::Measured { wheelset, .. } => match &fleet.wheelsets[*wheelset].measured {
                 Measured::Profile { profiles, .. } => {
                     (wl.trajectory_from((**profiles).clone())?, None)

@@ -92,6 +92,11 @@ pub struct ForecastParameters {
     pub members: Members,
     /// Draw the wheelsets' P10/P50/P90 bands ([`bands`]).
     pub bands: Option<bands::BandParameters>,
+    /// Per group, one more trajectory from the design at each of these
+    /// factors on its route's flange friction [-], in the same lockstep
+    /// batches (`TYPE/ROUTE/axleP/flange-mu-x0.50`): the points of a
+    /// calibration's flange-friction surrogate. No wheelset rides on them.
+    pub flange_mu_factors: Vec<f64>,
 }
 
 /// Where a trajectory starts.
@@ -113,6 +118,15 @@ pub enum Start {
         group: usize,
         /// Its flange thickness Sd [m].
         sd: f64,
+    },
+    /// The design, on the group's route with its flange friction times
+    /// `factor`: a point of a calibration's surrogate
+    /// ([`ForecastParameters::flange_mu_factors`]); no wheelset rides on it.
+    Shape {
+        /// Index of its group's trajectory in the forecast's plans.
+        group: usize,
+        /// The factor on the route's flange friction [-].
+        factor: f64,
     },
 }
 
@@ -436,7 +450,7 @@ pub fn forecast(
     mut on_progress: impl FnMut(&Progress),
 ) -> Result<FleetForecast> {
     // The plan: the trajectories, who rides on them, which this run advances.
-    let mut layout = Layout::of(fleet);
+    let mut layout = Layout::of(fleet, &params.flange_mu_factors);
     let mut loops = layout.loops(fleet, params)?;
     let run = layout.run(&loops, params.shard);
     let first = run_round(
@@ -683,7 +697,7 @@ fn run_description(
 /// exports them (groups, then measured starts, then every flange class
 /// each group's reprofilings may cut, by group: those run).
 pub fn trajectory_ids(fleet: &Fleet) -> Vec<String> {
-    let layout = Layout::of(fleet);
+    let layout = Layout::of(fleet, &[]);
     let classes: Vec<String> = layout.plans[..layout.groups]
         .iter()
         .flat_map(|p| {

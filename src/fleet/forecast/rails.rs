@@ -130,7 +130,7 @@ pub fn rails_from_shares(
     params: &ForecastParameters,
     shares: &[RailShare],
 ) -> Result<Vec<RouteRail>> {
-    let layout = Layout::of(fleet);
+    let layout = Layout::of(fleet, &[]);
     let loops = layout.loops(fleet, params)?;
     mix_rails(fleet, &layout, &loops, shares)
 }

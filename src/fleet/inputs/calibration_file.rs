@@ -109,6 +109,17 @@ pub struct GroupEntry {
     pub inspections: usize,
     /// Wheelsets they are of.
     pub wheelsets: usize,
+    /// The factor on its route's flange friction that fits best, where the
+    /// calibration fitted one (`railwear calibrate --flange-mu-factors`) [-]:
+    /// the forecast runs the group's trajectories on that friction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flange_mu_factor: Option<f64>,
+    /// Its 80 % interval's lower end [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flange_mu_factor_p10: Option<f64>,
+    /// Its upper end [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flange_mu_factor_p90: Option<f64>,
 }
 
 /// A wheelset's own factor (its group's, updated by its own inspections).
@@ -174,6 +185,24 @@ impl CalibrationFile {
                     format!("{}; expected 0 to 3 (on the log scale)", g.spread),
                 ));
             }
+            match (
+                g.flange_mu_factor,
+                g.flange_mu_factor_p10,
+                g.flange_mu_factor_p90,
+            ) {
+                (None, None, None) => {}
+                (Some(f), Some(p10), Some(p90)) => {
+                    check_factor(file, &field("flange_mu_factor"), p10, f, p90)?
+                }
+                _ => {
+                    return Err(input_error(
+                        file,
+                        0,
+                        &field("flange_mu_factor"),
+                        "expected flange_mu_factor with flange_mu_factor_p10 and flange_mu_factor_p90, or none of them".into(),
+                    ));
+                }
+            }
         }
         for w in &c.wheelsets {
             let field = format!("wheelsets `{}`.factor", w.id);
@@ -207,6 +236,7 @@ impl Fleet {
     pub fn apply_calibration(&mut self, text: &str, file: &str) -> Result<()> {
         let c = CalibrationFile::parse(text, file)?;
         let mut factors = vec![None; self.wheelsets.len()];
+        let mut flange_mu_factors = std::collections::BTreeMap::new();
         let groups: Vec<String> = (0..self.wheelsets.len())
             .map(|w| self.group_id(w))
             .collect();
@@ -223,6 +253,13 @@ impl Fleet {
                         distinct(&groups).join(", ")
                     ),
                 ));
+            }
+            if let Some(f) = g.flange_mu_factor {
+                let w = groups.iter().position(|id| *id == g.trajectory);
+                let route = self.wheelsets[w.expect("a group of the fleet")].route;
+                self.check_flange_mu_factor(route, f)
+                    .map_err(|m| input_error(file, 0, "groups.flange_mu_factor", m))?;
+                flange_mu_factors.insert(g.trajectory.clone(), f);
             }
             // A wheelset of the group without inspections of its own.
             let shared = (g.factor_p90 / g.factor_p10).ln() / (2.0 * Z_80);
@@ -263,6 +300,7 @@ impl Fleet {
         for (ws, f) in self.wheelsets.iter_mut().zip(factors) {
             ws.wear_factor = f.unwrap_or_default();
         }
+        self.flange_mu_factors = flange_mu_factors;
         if let Some(old) = self.calibration.take() {
             self.inputs.retain(|i| i.name != old);
         }

@@ -105,6 +105,7 @@ impl Fleet {
             wheelsets,
             inputs,
             calibration: None,
+            flange_mu_factors: Default::default(),
             annual_cv,
         };
         if let Some(name) = &f.calibration {

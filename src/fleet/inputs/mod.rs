@@ -124,6 +124,11 @@ pub struct InputFile {
     pub sha256: String,
 }
 
+/// The factors a calibration may put on a route's flange friction [-]:
+/// from a tenth (a well-lubricated flange of a dry route) to three times
+/// (a dry flange of a lubricated one).
+pub const FLANGE_MU_FACTOR_RANGE: (f64, f64) = (0.1, 3.0);
+
 /// A fleet, validated and ready to forecast.
 #[derive(Debug, Clone)]
 pub struct Fleet {
@@ -149,6 +154,11 @@ pub struct Fleet {
     pub inputs: Vec<InputFile>,
     /// The calibration file its wheelsets' wear factors come from, if any.
     pub calibration: Option<String>,
+    /// Per trajectory group (its id, [`Fleet::group_id`]), the factor on
+    /// its route's flange friction a calibration fitted ([`calibration
+    /// file`](CalibrationFile)'s `flange_mu_factor`) [-]; a group not
+    /// listed runs on its route's own.
+    pub flange_mu_factors: std::collections::BTreeMap<String, f64>,
     /// The coefficient of variation of a wheelset's annual distance from
     /// year to year [-] (the forecast's bands; 0: as listed).
     pub annual_cv: f64,
@@ -245,6 +255,35 @@ impl Fleet {
         let ws = &self.wheelsets[w];
         let n = self.vehicle_types[ws.vehicle_type].vehicle.wheelsets.len();
         ws.axle_position.min(n + 1 - ws.axle_position)
+    }
+
+    /// Whether `factor` may scale route `route`'s flange friction (a
+    /// calibration's flange-friction factor): within
+    /// [`FLANGE_MU_FACTOR_RANGE`], and every flange coefficient of the
+    /// route (its scenario's where it sets one) times it at most 1; else why not.
+    pub fn check_flange_mu_factor(
+        &self,
+        route: usize,
+        factor: f64,
+    ) -> std::result::Result<(), String> {
+        let (lo, hi) = FLANGE_MU_FACTOR_RANGE;
+        if !(factor.is_finite() && (lo..=hi).contains(&factor)) {
+            return Err(format!("{factor}; expected a factor from {lo} to {hi}"));
+        }
+        let r = &self.routes[route];
+        let mu = r
+            .scenario
+            .flange_mu
+            .unwrap_or_else(|| r.route.highest_flange_mu());
+        if factor * mu > 1.0 {
+            return Err(format!(
+                "{factor} puts route `{}`'s flange friction {mu} at {:.3}; expected a factor up to {:.3} (a coefficient at most 1)",
+                r.name,
+                factor * mu,
+                1.0 / mu
+            ));
+        }
+        Ok(())
     }
 
     /// Every input file and its SHA-256, as the exports' metadata lists them.
