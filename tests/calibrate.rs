@@ -382,6 +382,7 @@ fn a_calibration_of_another_fleet_is_refused() {
             "{base}[[groups]]\ntrajectory = \"{id}\"\n{k}\nspread = 0.1\ninspections = 1\nwheelsets = 1\n"
         )
     };
+    let k = "factor = 1.0\nfactor_p10 = 0.9\nfactor_p90 = 1.1";
     for (text, field, says) in [
         (
             group(
@@ -411,31 +412,19 @@ fn a_calibration_of_another_fleet_is_refused() {
             "format",
             "railwear calibration 1",
         ),
-    ] {
-        let e = fleet
-            .apply_calibration(&text, "bad.toml")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("bad.toml") && e.contains(field) && e.contains(says),
-            "{e}"
-        );
-    }
-    // A flange-friction factor the route cannot take (μ 0.4 × 3 > 1), or without its interval.
-    let k = "factor = 1.0\nfactor_p10 = 0.9\nfactor_p90 = 1.1";
-    for (extra, field, says) in [
+        // A flange-friction factor the route cannot take (μ 0.4 × 3 > 1), or without its interval.
         (
-            "flange_mu_factor = 3.0\nflange_mu_factor_p10 = 2.5\nflange_mu_factor_p90 = 3.0\n",
+            group("wagon/r150/axle1", k)
+                + "flange_mu_factor = 3.0\nflange_mu_factor_p10 = 2.5\nflange_mu_factor_p90 = 3.0\n",
             "groups.flange_mu_factor",
             "route `r150`",
         ),
         (
-            "flange_mu_factor = 0.7\n",
+            group("wagon/r150/axle1", k) + "flange_mu_factor = 0.7\n",
             "groups `wagon/r150/axle1`.flange_mu_factor",
             "flange_mu_factor_p10",
         ),
     ] {
-        let text = group("wagon/r150/axle1", k) + extra;
         let e = fleet
             .apply_calibration(&text, "bad.toml")
             .unwrap_err()

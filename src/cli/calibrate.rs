@@ -173,11 +173,10 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The gauges' noise of the options, each checked [m].
 /// The shape trajectories' factors on the routes' flange friction: each
-/// allowed on every route of the fleet, none repeated, those equal to a
-/// 1 left out, since the group's own trajectory is that one; refused on a
-/// fleet whose calibration already moved its flange friction.
+/// allowed on every route of the fleet's wheelsets, none repeated, 1 left
+/// out (the group's own trajectory is that one), two or more; refused on
+/// a fleet whose calibration already moved its flange friction.
 fn flange_mu_factors(fleet: &Fleet, asked: &[f64]) -> anyhow::Result<Vec<f64>> {
     if !asked.is_empty() && !fleet.flange_mu_factors.is_empty() {
         anyhow::bail!(
@@ -189,12 +188,12 @@ fn flange_mu_factors(fleet: &Fleet, asked: &[f64]) -> anyhow::Result<Vec<f64>> {
                 .unwrap_or("its calibration file")
         );
     }
+    let used: Vec<usize> = (0..fleet.routes.len())
+        .filter(|&r| fleet.wheelsets.iter().any(|w| w.route == r))
+        .collect();
     let mut out: Vec<f64> = Vec::new();
     for &f in asked {
-        let used: Vec<usize> = (0..fleet.routes.len())
-            .filter(|&r| fleet.wheelsets.iter().any(|w| w.route == r))
-            .collect();
-        for r in used {
+        for &r in &used {
             if let Err(m) = fleet.check_flange_mu_factor(r, f) {
                 anyhow::bail!("--flange-mu-factors: {m}");
             }
@@ -208,13 +207,14 @@ fn flange_mu_factors(fleet: &Fleet, asked: &[f64]) -> anyhow::Result<Vec<f64>> {
     }
     if out.len() == 1 {
         anyhow::bail!(
-            "--flange-mu-factors: {}; expected two factors or more besides 1 (the surrogate's quadratic and its error need three trajectories)",
+            "--flange-mu-factors: {}; expected two factors or more besides 1 (the surrogate's error estimate needs three trajectories)",
             out[0]
         );
     }
     Ok(out)
 }
 
+/// The gauges' noise of the options, each checked [m].
 fn noise(args: &CalibrateArgs) -> anyhow::Result<GaugeNoise> {
     for (flag, v) in [
         ("--noise-sd-mm", args.noise_sd_mm),

@@ -435,7 +435,7 @@ fn fit_with_prior(
     let penalty = |ln_k: f64| prior.map_or(0.0, |(centre, tau)| ((ln_k - centre) / tau).powi(2));
     let d = |ln_k: f64| deviance(curves, lists, noise, ln_k.exp()) + penalty(ln_k);
     let (lo, hi) = (FACTOR_RANGE.0.ln(), FACTOR_RANGE.1.ln());
-    let (ln_k, _, interval) = minimum_and_interval(&d, (lo, hi), SEARCH_POINTS);
+    let (ln_k, interval) = minimum_and_interval(&d, (lo, hi), SEARCH_POINTS);
     let k = ln_k.exp();
     Ok(FactorFit {
         k,
@@ -617,7 +617,7 @@ pub fn fit_flange_mu_factor(
             .map(|obs| least_deviance(&curves, obs, noise))
             .sum::<f64>()
     };
-    let (factor, _, interval) = minimum_and_interval(&d, surrogate.range(), SHAPE_POINTS);
+    let (factor, interval) = minimum_and_interval(&d, surrogate.range(), SHAPE_POINTS);
     let (_, error) = surrogate.at(factor);
     let largest = |g: usize| error.steps().map(|(_, e)| e[g]).fold(0.0, f64::max);
     Ok(FrictionFit {
@@ -629,7 +629,7 @@ pub fn fit_flange_mu_factor(
 }
 
 /// The minimum of `d` on `range` (a coarse search over `points` even
-/// steps, refined by golden section), its value, and the interval about
+/// steps, refined by golden section) and the interval about
 /// it where `d` has risen less than [`CHI2_1_80`] (each end the first
 /// coarse point beyond, refined by bisection; the range's end where `d`
 /// does not rise so far).
@@ -637,7 +637,7 @@ fn minimum_and_interval(
     d: &dyn Fn(f64) -> f64,
     (lo, hi): (f64, f64),
     points: usize,
-) -> (f64, f64, (f64, f64)) {
+) -> (f64, (f64, f64)) {
     let at = |i: usize| lo + (hi - lo) * i as f64 / (points - 1) as f64;
     let coarse: Vec<f64> = (0..points).map(|i| d(at(i))).collect();
     let best = (0..points)
@@ -654,7 +654,7 @@ fn minimum_and_interval(
     let above = (best..points).find(|&i| coarse[i] - d_min > CHI2_1_80);
     let lower = below.map_or(lo, |i| bisect(&rise, at(i), x));
     let upper = above.map_or(hi, |i| bisect(&rise, x, at(i)));
-    (x, d_min, (lower, upper))
+    (x, (lower, upper))
 }
 
 /// The minimum of `f` on `[a, b]` by golden-section search.

@@ -209,8 +209,9 @@ struct Fits<'a> {
 }
 
 impl Fits<'_> {
-    /// The groups' and wheelsets' fits on the observations (their last ones held out where `held_out` names the
-    /// groups of the full fit, whose order the held-out fit keeps).
+    /// The groups' and wheelsets' fits on the observations (their last
+    /// ones held out where `held_out` names the groups of the full fit,
+    /// whose order the held-out fit keeps).
     fn all(
         &self,
         held_out: Option<&[GroupCalibration]>,
@@ -295,6 +296,11 @@ impl Fits<'_> {
     /// and uncalibrated: at factor 1 on the group's trajectory.
     fn hold_out(&self, full: &[GroupCalibration]) -> Result<Vec<HeldOut>> {
         let (groups, wheelsets) = self.all(Some(full))?;
+        // Each group's own trajectory's curves, once: the uncalibrated prediction.
+        let uncalibrated: Vec<GaugeCurves> = full
+            .iter()
+            .map(|g| GaugeCurves::of(&self.forecast.trajectories[g.trajectory].steps))
+            .collect();
         let mut out = Vec::new();
         for w in wheelsets {
             let list = &self.by_wheelset[w.wheelset];
@@ -302,15 +308,13 @@ impl Fits<'_> {
                 continue;
             }
             let (inspection, o) = list[list.len() - 1];
-            let uncalibrated =
-                GaugeCurves::of(&self.forecast.trajectories[full[w.group].trajectory].steps);
             let curves = &groups[w.group].curves;
             out.push(HeldOut {
                 inspection,
                 group: w.group,
                 factor: w.fit.k,
                 calibrated: predicted(curves, w.fit.k, o.distance),
-                uncalibrated: predicted(&uncalibrated, 1.0, o.distance),
+                uncalibrated: predicted(&uncalibrated[w.group], 1.0, o.distance),
                 band: predictive_band(curves, &w.fit, self.noise, o.distance, inspection),
             });
         }
