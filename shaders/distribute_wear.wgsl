@@ -1,5 +1,6 @@
 // The wear distribution, one invocation per wear sample: its conformal
-// band from the gaps beside the contact point, then its strips laid onto
+// band from the gaps beside the contact point (a sample on Hertz's
+// ellipse; a non-Hertzian patch's strips are laid as they are), then its strips laid onto
 // the wheel's and the rail's grid of its pass (src/wear/distribute.rs has
 // the model: rigid-approach shares, the band's stretch, the cells' overlap).
 // Its CPU twin is `kernels::distribute_wear::cpu::distribute_wear`. Deliberate
@@ -136,7 +137,7 @@ fn strip(p: WearPlacement, centre: f32, band: vec2<f32>, direction: f32, surface
     if u < 0.0 {
         stretch = below;
     }
-    let y = centre + u * stretch;
+    let y = centre + direction * p.offset * cosine + u * stretch;
     // The local contact angle from the surface's slope, or the centre's where the profile ends.
     var tangent = tan(p.contact_angle);
     let up = height(surface, y + params.slope_step);
@@ -165,8 +166,8 @@ fn add_patch(p: WearPlacement, base: u32, g: GridRecord, centre: f32, band: vec2
         var m = strip_mass[p.strips + j];
         if m > 0.0 {
             let s = strip(p, centre, band, direction, surface, sign, j);
-            // Without any positive share the strips keep their own masses.
-            if weighted > 0.0 {
+            // Without any positive share (or on a patch's own strips) the strips keep their own masses.
+            if weighted > 0.0 && p.strip_layout == LAYOUT_ELLIPSE {
                 m = m * s.share * total / weighted;
             }
             deposit(base, g, s.y - 0.5 * s.width, s.y + 0.5 * s.width, m * per_mass);
@@ -183,7 +184,11 @@ fn distribute_wear(@builtin(global_invocation_id) id: vec3<u32>) {
     let side = p.side;
     let wheel = params.wheel_heights[side];
     let rail = params.rail_heights[side];
-    let band = vec2<f32>(-reach(wheel, rail, p, -1.0), reach(wheel, rail, p, 1.0));
+    // A non-Hertzian patch's strips have no band (nor stretch): a zero band keeps them.
+    var band = vec2<f32>(0.0, 0.0);
+    if p.strip_layout == LAYOUT_ELLIPSE {
+        band = vec2<f32>(-reach(wheel, rail, p, -1.0), reach(wheel, rail, p, 1.0));
+    }
     // The strips run towards +y of the profile on the left wheel, −y on the right.
     let direction = select(-1.0, 1.0, side == 0u);
     let base = p.pass_index * params.cells_per_pass;

@@ -608,20 +608,46 @@ fn pass_kernel_matches_the_cpu() {
 /// and both rails' grids within 1e-3 of its grid's peak cell (measured:
 /// 2e-5), each grid's total within 1e-4 (the cells keep what the strips
 /// bring to 1e-11; the strips' places are f32); two GPU runs bit-identical.
+/// The same with the samples on Hertz's ellipses and on the profiles'
+/// non-Hertzian patches (`--wear-patches auto`: about half of them).
 #[test]
 fn wear_distribution_matches_the_cpu() {
-    use railwear::kernels::distribute_wear::{WearBatch, WearSurfaces};
+    use railwear::fleet::wear_loop::{WearPatches, reshape_samples};
     use railwear::pass::standard::StandardPass;
     use railwear::profile::s1002::s1002;
-    use railwear::wear::distribute::{GRID_STEP, Heights, LateralGrid};
     let Some(gpu) = gpu() else { return };
     let standard = StandardPass::new().unwrap();
     let result = standard.setup().unwrap().run(&standard.params).unwrap();
-    let (wheel, track) = (s1002(), &standard.track);
+    let wheel = s1002();
+    let track = &standard.track;
+    for model in [WearPatches::Hertz, WearPatches::Auto] {
+        let mut passes = vec![result.clone()];
+        reshape_samples(
+            &[wheel.clone(), wheel.clone()],
+            [&track.left, &track.right],
+            &mut passes,
+            model,
+            standard.params.wear_grid,
+            WearLaw::Brr,
+        );
+        eprintln!("{model:?}:");
+        distribution_matches_the_cpu(&gpu, &passes[0], &wheel, track);
+    }
+}
+
+/// [`wear_distribution_matches_the_cpu`] on the samples of `result`.
+fn distribution_matches_the_cpu(
+    gpu: &GpuBackend,
+    result: &railwear::pass::PassResult,
+    wheel: &railwear::profile::Profile,
+    track: &railwear::contact::geometry::Track,
+) {
+    use railwear::kernels::distribute_wear::{WearBatch, WearSurfaces};
+    use railwear::wear::distribute::{GRID_STEP, Heights, LateralGrid};
     let surfaces = WearSurfaces {
-        wheel_heights: [Heights::new(&wheel), Heights::new(&wheel)],
+        wheel_heights: [Heights::new(wheel), Heights::new(wheel)],
         rail_heights: [Heights::new(&track.left), Heights::new(&track.right)],
-        wheel_grid: LateralGrid::covering(&wheel, GRID_STEP),
+        wheel_grid: LateralGrid::covering(wheel, GRID_STEP),
         rail_grids: [
             LateralGrid::covering(&track.left, GRID_STEP),
             LateralGrid::covering(&track.right, GRID_STEP),

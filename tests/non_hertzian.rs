@@ -4,8 +4,10 @@
 
 use railwear::contact::geometry::ContactPoint;
 use railwear::contact::half_space;
-use railwear::contact::hertz::{Elastic, contact_modulus, hertz};
-use railwear::contact::non_hertzian::{PlaneGap, VirtualPenetration, patch_for_force};
+use railwear::contact::hertz::{Elastic, HertzPatch, contact_modulus, hertz};
+use railwear::contact::non_hertzian::{
+    NonHertzianPatch, PlaneGap, VirtualPenetration, patch_for_force,
+};
 use railwear::profile::{Profile, ProfileKind};
 
 /// A circular-arc profile of lateral radius `radius` [m], convex, in its frame.
@@ -37,6 +39,25 @@ fn point(rolling_radius: f64, wheel_lat: f64, rail_lat: f64) -> ContactPoint {
         curv_rail_lat: 1.0 / rail_lat,
         gap: 0.0,
     }
+}
+
+/// The toroidal pair of [`a_toroidal_pair_gives_hertz`] under `n` [N]:
+/// Hertz's patch and the non-Hertzian one.
+fn toroidal(n: f64) -> (HertzPatch, NonHertzianPatch) {
+    let (r0, rw, rr) = (0.46, 0.5, 0.3);
+    let e_star = contact_modulus(Elastic::STEEL, Elastic::STEEL);
+    let (big_a, big_b) = (0.5 / r0, 0.5 * (1.0 / rw + 1.0 / rr));
+    let h = hertz(big_a, big_b, n, e_star).unwrap();
+    let gap = PlaneGap::new(
+        &arc(ProfileKind::Wheel, rw),
+        &arc(ProfileKind::Rail, rr),
+        &point(r0, rw, rr),
+        None,
+    )
+    .unwrap();
+    let eps = VirtualPenetration::of(big_a, big_b).unwrap();
+    let patch = patch_for_force(&gap, eps, n, e_star, h.approach).unwrap();
+    (h, patch)
 }
 
 /// A toroidal pair — a wheel of rolling radius 460 mm and lateral radius
@@ -236,19 +257,8 @@ fn fastsim_on_the_patch_of_a_toroidal_pair_is_fastsim_on_its_ellipse() {
     use railwear::contact::fastsim::{
         FastsimParameters, TractionBound, fastsim_field, fastsim_on_patch,
     };
-    let (r0, rw, rr, n, mu) = (0.46, 0.5, 0.3, 100e3, 0.3);
-    let e_star = contact_modulus(Elastic::STEEL, Elastic::STEEL);
-    let (big_a, big_b) = (0.5 / r0, 0.5 * (1.0 / rw + 1.0 / rr));
-    let h = hertz(big_a, big_b, n, e_star).unwrap();
-    let gap = PlaneGap::new(
-        &arc(ProfileKind::Wheel, rw),
-        &arc(ProfileKind::Rail, rr),
-        &point(r0, rw, rr),
-        None,
-    )
-    .unwrap();
-    let eps = VirtualPenetration::of(big_a, big_b).unwrap();
-    let patch = patch_for_force(&gap, eps, n, e_star, h.approach).unwrap();
+    let (n, mu) = (100e3, 0.3);
+    let (h, patch) = toroidal(n);
     let (g, nu) = (Elastic::STEEL.shear_modulus(), Elastic::STEEL.poisson);
     let sq = (h.a * h.b).sqrt();
     for bound in [TractionBound::Parabolic, TractionBound::Elliptic] {
@@ -304,5 +314,280 @@ fn fastsim_on_the_patch_of_a_toroidal_pair_is_fastsim_on_its_ellipse() {
                 }
             }
         }
+    }
+}
+
+/// The wheel's touching point of the S1002 on 60E1 at 1:40, 1 435 mm
+/// gauge, 1 360 mm flange backs, at wheelset shift `y` [m], with its second point.
+fn s1002_point(y: f64) -> (Profile, Profile, ContactPoint, Option<ContactPoint>) {
+    use railwear::contact::Side;
+    use railwear::contact::geometry::{ContactSearch, SearchParameters, Track, Wheelset};
+    use railwear::profile::rail::RailHead;
+    let ws = Wheelset::symmetric(railwear::profile::s1002::s1002(), 1.36, 0.46);
+    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+    let search = ContactSearch::new(&ws, &track, SearchParameters::default()).unwrap();
+    let c = *search.solve(y).unwrap().side(Side::Left);
+    (ws.left.clone(), track.left.clone(), c.primary, c.secondary)
+}
+
+/// The force law tabulated at √2 steps of the approach (what the wear
+/// loop uses) gives the patch that bisection on Kik & Piotrowski's
+/// displacement condition gives, from a third to three times the force
+/// it was tabulated at, on the S1002/60E1 tread (1 mm of shift) and flange
+/// root (5 mm): area and half-width within 1 % (or a strip), approach
+/// within 0.5 %.
+#[test]
+fn the_tabulated_force_law_gives_the_bisected_patch() {
+    use railwear::contact::non_hertzian::{PatchLaw, STRIP_WIDTH};
+    use railwear::contact::patches::curvatures;
+    let e_star = contact_modulus(Elastic::STEEL, Elastic::STEEL);
+    for y_mm in [1.0, 5.0] {
+        let (wheel, rail, p, second) = s1002_point(y_mm * 1e-3);
+        let gap = PlaneGap::new(&wheel, &rail, &p, second.as_ref()).unwrap();
+        let (big_a, big_b) = curvatures(&p);
+        let eps = VirtualPenetration::of(big_a, big_b).unwrap();
+        let reference = hertz(big_a, big_b, 100e3, e_star).unwrap().approach;
+        let law = PatchLaw::new(gap.clone(), eps, e_star, reference).unwrap();
+        for n in [33e3, 100e3, 300e3] {
+            let tabulated = law.patch(n).unwrap();
+            let bisected = patch_for_force(&gap, eps, n, e_star, reference).unwrap();
+            let what = format!(
+                "{y_mm} mm, {:.0} kN: {:.1} vs {:.1} mm², half-width {:.2} vs {:.2} mm, δ {:.2} vs {:.2} µm",
+                n / 1e3,
+                tabulated.area() * 1e6,
+                bisected.area() * 1e6,
+                tabulated.half_width() * 1e3,
+                bisected.half_width() * 1e3,
+                tabulated.approach * 1e6,
+                bisected.approach * 1e6
+            );
+            println!("{what}");
+            assert!(
+                (tabulated.area() / bisected.area() - 1.0).abs() < 0.01,
+                "{what}"
+            );
+            assert!(
+                (tabulated.half_width() - bisected.half_width()).abs()
+                    < (0.01 * bisected.half_width()).max(STRIP_WIDTH),
+                "{what}"
+            );
+            assert!(
+                (tabulated.approach / bisected.approach - 1.0).abs() < 0.005,
+                "{what}"
+            );
+            assert!((tabulated.normal_force / n - 1.0).abs() < 1e-12, "{what}");
+        }
+    }
+}
+
+/// The wear loop's choice of patch: the toroidal pair's patch and the
+/// S1002/60E1 tread at 4 mm of shift count as elliptic (within 10 % of
+/// Hertz's ellipse in area, half-width and centre); the tread at 1 mm
+/// (exact area twice Hertz's) and the flange root at 5 mm do not.
+#[test]
+fn the_flange_root_and_a_conformal_tread_depart_from_the_ellipse() {
+    use railwear::contact::patches::curvatures;
+    use railwear::fleet::wear_loop::departs;
+    let e_star = contact_modulus(Elastic::STEEL, Elastic::STEEL);
+    let n = 100e3;
+    let (h, torus) = toroidal(n);
+    assert!(!departs(&torus, h.a, h.b), "{torus:?}");
+    for (y_mm, far) in [(1.0, true), (4.0, false), (5.0, true)] {
+        let (wheel, rail, p, second) = s1002_point(y_mm * 1e-3);
+        let gap = PlaneGap::new(&wheel, &rail, &p, second.as_ref()).unwrap();
+        let (big_a, big_b) = curvatures(&p);
+        let h = hertz(big_a, big_b, n, e_star).unwrap();
+        let eps = VirtualPenetration::of(big_a, big_b).unwrap();
+        let kp = patch_for_force(&gap, eps, n, e_star, h.approach).unwrap();
+        println!(
+            "{y_mm} mm: patch {:.1} mm², half-width {:.2} mm, centre {:+.2} mm; Hertz {:.1} mm², b {:.2} mm",
+            kp.area() * 1e6,
+            kp.half_width() * 1e3,
+            kp.centre() * 1e3,
+            std::f64::consts::PI * h.a * h.b * 1e6,
+            h.b * 1e3
+        );
+        assert_eq!(departs(&kp, h.a, h.b), far, "{y_mm} mm");
+    }
+}
+
+/// The wear strips of the toroidal pair's non-Hertzian patch (FASTSIM on
+/// its own strips, binned onto 20 across its span) are those of FASTSIM on
+/// Hertz's ellipse: the span ±b within 2 % about the contact point, the
+/// worn mass per metre within 3 % by BRR and by USFD, and the strips'
+/// mass centroid within 3 % of b of the ellipse's, with lateral creepage
+/// and spin (an asymmetric distribution).
+#[test]
+fn patch_strips_of_a_toroidal_pair_are_the_ellipses() {
+    use railwear::contact::CreepInput;
+    use railwear::contact::fastsim::FastsimParameters;
+    use railwear::contact::kalker::KalkerCoefficients;
+    use railwear::wear::law::WearLaw;
+    use railwear::wear::strips::{patch_strip_wear, strip_wear};
+    let n = 100e3;
+    let (h, patch) = toroidal(n);
+    let input = CreepInput {
+        a: h.a,
+        b: h.b,
+        fn_: n,
+        mu: 0.3,
+        cksi: 1e-3,
+        ceta: -2e-3,
+        cphi: 0.5,
+        g: Elastic::STEEL.shear_modulus(),
+        nu: Elastic::STEEL.poisson,
+    };
+    let grid = FastsimParameters {
+        nx: 20,
+        ny: 20,
+        ..FastsimParameters::default()
+    };
+    let kalker = KalkerCoefficients::new(h.a, h.b, input.nu);
+    let centroid = |mass: &[f64], offset: f64, half: f64| {
+        let k = mass.len() as f64;
+        let total: f64 = mass.iter().sum();
+        mass.iter()
+            .enumerate()
+            .map(|(j, m)| m * (offset - half + (j as f64 + 0.5) * 2.0 * half / k))
+            .sum::<f64>()
+            / total
+    };
+    for law in [WearLaw::Brr, WearLaw::Usfd] {
+        let (mut p0, mut m0) = (vec![0.0; 20], vec![0.0; 20]);
+        strip_wear(&input, &kalker, &grid, &law, 20.0, &mut p0, &mut m0);
+        let (mut p1, mut m1) = (vec![0.0; 20], vec![0.0; 20]);
+        let span = patch_strip_wear(&patch, &input, &grid, &law, 20.0, &mut p1, &mut m1);
+        let (total0, total1) = (m0.iter().sum::<f64>(), m1.iter().sum::<f64>());
+        let (c0, c1) = (
+            centroid(&m0, 0.0, h.b),
+            centroid(&m1, span.offset, span.half_width),
+        );
+        let what = format!(
+            "{law:?}: span {:+.3} ± {:.3} mm vs ±{:.3}; mass {total1:.3e} vs {total0:.3e} kg/m; centroid {:+.3} vs {:+.3} mm",
+            span.offset * 1e3,
+            span.half_width * 1e3,
+            h.b * 1e3,
+            c1 * 1e3,
+            c0 * 1e3
+        );
+        println!("{what}");
+        assert!(span.offset.abs() < 0.02 * h.b, "{what}");
+        assert!((span.half_width / h.b - 1.0).abs() < 0.02, "{what}");
+        assert!((total1 / total0 - 1.0).abs() < 0.03, "{what}");
+        assert!((c1 - c0).abs() < 0.03 * h.b, "{what}");
+        assert!(
+            (c0.abs()) > 0.02 * h.b,
+            "{what}: the case is not asymmetric"
+        );
+    }
+}
+
+/// The standard pass (the laden two-axle wagon through an R 300 m curve)
+/// with its wear samples on the patches the profiles make: under `auto`
+/// the samples whose non-Hertzian patch departs from the ellipse move
+/// onto it, the others keep theirs. The moved samples' worn mass (the
+/// same creepages and force on a patch of another shape) stays within
+/// 10 % of their ellipses' (measured +4.7 %, the pass +3.3 %), though not
+/// sample by sample: spin's work grows with the patch's width, and a
+/// conformal tread's patch (exact area twice Hertz's) wears up to 14
+/// times its ellipse at the small creepages of a tread. On the CPU
+/// distribution every moved strip's area lands on the wheel grid (the
+/// total area is the strips' mass over ρ 2π r, to 1e-9) and on the rail,
+/// and within the patch's span on the profile.
+#[test]
+fn the_standard_pass_wears_on_its_patches() {
+    use railwear::backend::{Backend, CpuBackend};
+    use railwear::fleet::wear_loop::{WearPatches, reshape_samples};
+    use railwear::kernels::distribute_wear::{WearBatch, WearSurfaces};
+    use railwear::pass::StripLayout;
+    use railwear::pass::standard::StandardPass;
+    use railwear::profile::s1002::s1002;
+    use railwear::wear::distribute::{GRID_STEP, Heights, LateralGrid, wheel_area_per_metre};
+    use railwear::wear::law::{STEEL_DENSITY, WearLaw};
+    let standard = StandardPass::new().unwrap();
+    let ellipse = standard.setup().unwrap().run(&standard.params).unwrap();
+    let wheel = s1002();
+    let wheels = [wheel.clone(), wheel.clone()];
+    let track = &standard.track;
+    let mut passes = vec![ellipse.clone()];
+    reshape_samples(
+        &wheels,
+        [&track.left, &track.right],
+        &mut passes,
+        WearPatches::Auto,
+        standard.params.wear_grid,
+        WearLaw::Brr,
+    );
+    let moved: Vec<_> = ellipse
+        .wear_samples
+        .iter()
+        .zip(&passes[0].wear_samples)
+        .filter(|(_, p)| matches!(p.layout, StripLayout::Patch { .. }))
+        .collect();
+    let mass = |s: &railwear::pass::WearSample| s.strip_mass.iter().sum::<f64>();
+    let (m_ellipse, m_patch): (f64, f64) = moved
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (e, p)| (a + mass(e), b + mass(p)));
+    let largest = moved
+        .iter()
+        .map(|(e, p)| mass(p) / mass(e))
+        .fold(0.0, f64::max);
+    let total: (f64, f64) = (
+        ellipse.wear_samples.iter().map(mass).sum(),
+        passes[0].wear_samples.iter().map(mass).sum(),
+    );
+    println!(
+        "{} of {} samples on non-Hertzian patches; their mass {:.3e} vs {:.3e} kg/m on the ellipse (largest ratio of a sample {:.1}); the pass's {:.3e} vs {:.3e}",
+        moved.len(),
+        ellipse.wear_samples.len(),
+        m_patch,
+        m_ellipse,
+        largest,
+        total.1,
+        total.0
+    );
+    assert!(!moved.is_empty() && moved.len() < ellipse.wear_samples.len());
+    assert!((m_patch / m_ellipse - 1.0).abs() < 0.10);
+    assert!((total.1 / total.0 - 1.0).abs() < 0.10);
+    // Each moved sample alone on the CPU distribution.
+    let surfaces = WearSurfaces {
+        wheel_heights: [Heights::new(&wheel), Heights::new(&wheel)],
+        rail_heights: [Heights::new(&track.left), Heights::new(&track.right)],
+        wheel_grid: LateralGrid::covering(&wheel, GRID_STEP),
+        rail_grids: [
+            LateralGrid::covering(&track.left, GRID_STEP),
+            LateralGrid::covering(&track.right, GRID_STEP),
+        ],
+    };
+    for (_, p) in moved.iter().step_by(moved.len().div_ceil(40)) {
+        let batch = WearBatch {
+            surfaces: &surfaces,
+            passes: vec![(vec![*p], 1.0)],
+        };
+        let grids = CpuBackend.distribute_wear(&batch).unwrap();
+        let w = &grids[0].wheels[p.side as usize];
+        let expected = wheel_area_per_metre(mass(p), p.rolling_radius);
+        assert!((w.total() / expected - 1.0).abs() < 1e-9);
+        let rail = &grids[0].rails[p.side as usize];
+        assert!((rail.total() / (mass(p) / STEEL_DENSITY) - 1.0).abs() < 1e-9);
+        let StripLayout::Patch { offset } = p.layout else {
+            unreachable!()
+        };
+        // The span on the profile: the lateral axis is the track's, the right wheel's profile y reversed.
+        let direction = if p.side as usize == 0 { 1.0 } else { -1.0 };
+        let cos = p.contact_angle.cos().abs();
+        let (lo, hi) = {
+            let a = p.y_wheel + direction * (offset - p.b) * cos;
+            let b = p.y_wheel + direction * (offset + p.b) * cos;
+            (a.min(b) - GRID_STEP, a.max(b) + GRID_STEP)
+        };
+        let outside: f64 = w
+            .area
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !(lo..=hi).contains(&w.grid.y(*i)))
+            .map(|(_, a)| a)
+            .sum();
+        assert!(outside <= 1e-12 * w.total(), "{outside:e} outside the span");
     }
 }

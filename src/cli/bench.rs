@@ -1,9 +1,10 @@
 //! `railwear bench`: throughput of a named workload on a backend.
 
+use super::settings::PatchesName;
 use clap::{Args, ValueEnum};
 use railwear::backend::gpu::GpuBackend;
 use railwear::backend::{Backend as _, CpuBackend, FastsimBatch, PassBatch};
-use railwear::fleet::wear_loop::{Members, Settings};
+use railwear::fleet::wear_loop::{Members, Settings, WearPatches, reshape_samples};
 use railwear::pass::PassResult;
 use railwear::pass::standard::StandardPass;
 use std::time::Instant;
@@ -42,6 +43,10 @@ pub struct BenchArgs {
     /// Members of every trajectory (forecast, wear).
     #[arg(long, default_value_t = 1)]
     members: usize,
+    /// Where the wear samples' strips lie (forecast, wear; standard-pass:
+    /// the host's stage timed after the passes, per pass, unless `hertz`).
+    #[arg(long, value_enum, default_value = "hertz")]
+    wear_patches: PatchesName,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -131,7 +136,10 @@ fn wear(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
     );
     let mut times = Vec::new();
     for settings in args.settings.list() {
-        let params = settings.applied(LoopParameters::default());
+        let params = LoopParameters {
+            patches: args.wear_patches.patches(),
+            ..settings.applied(LoopParameters::default())
+        };
         let loops = members.loops(&vehicle, &route, &track, &params)?;
         let start = Instant::now();
         let evolutions = pool.install(|| run_members(&loops, &CpuBackend, |_, _, _| Ok(())))?;
@@ -176,6 +184,7 @@ fn forecast(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
         };
         params.loop_params = settings.applied(params.loop_params);
         params.loop_params.fastsim_reuse = super::settings::fastsim_reuse(args.fastsim_reuse)?;
+        params.loop_params.patches = args.wear_patches.patches();
         println!("settings {}", settings.name());
         let s = forecast_on(args, pool, &fleet, &params)?;
         times.push((settings, s));
@@ -301,6 +310,28 @@ fn standard_pass(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<(
             println!("  fastsim_wear_samples_per_s {:.4e}", samples as f64 / s);
             anyhow::Ok(rate)
         };
+    // The wear loop's host stage on one pass's samples, as a step runs it on its passes.
+    let model = args.wear_patches.patches();
+    if model != WearPatches::Hertz {
+        let wheel = railwear::profile::s1002::s1002();
+        let mut one = vec![pool.install(|| setup.run(&standard.params))?];
+        let start = Instant::now();
+        pool.install(|| {
+            reshape_samples(
+                &[wheel.clone(), wheel.clone()],
+                [&standard.track.left, &standard.track.right],
+                &mut one,
+                model,
+                standard.params.wear_grid,
+                standard.params.wear_law,
+            )
+        });
+        println!(
+            "wear_patches_per_pass_s {:.3} ({model:?}, cpu, {} threads)",
+            start.elapsed().as_secs_f64(),
+            pool.current_num_threads()
+        );
+    }
     let mut rates = [None, None];
     if args.backend != Backend::Gpu {
         let name = format!("cpu (rayon, {} threads)", pool.current_num_threads());

@@ -2,7 +2,7 @@
 //! `wear`, `forecast`, `compare` and `bench`: a preset and the flags that override it.
 
 use clap::{Args, ValueEnum};
-use railwear::fleet::wear_loop::{LoopParameters, ProfileUpdate, Settings};
+use railwear::fleet::wear_loop::{LoopParameters, ProfileUpdate, Settings, WearPatches};
 
 /// A preset's name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -23,6 +23,29 @@ pub enum UpdateName {
     Euler,
     /// The trapezoidal rule, its end rate on a predicted profile (fast).
     Trapezoid,
+}
+
+/// The normal model of the wear samples' patches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PatchesName {
+    /// Hertz's ellipse everywhere, stretched over the conformal band.
+    Hertz,
+    /// Kik & Piotrowski's non-Hertzian patch where it departs from Hertz's
+    /// ellipse by more than 10 % (area, half-width or centre), else Hertz's.
+    Auto,
+    /// The non-Hertzian patch everywhere.
+    NonHertzian,
+}
+
+impl PatchesName {
+    /// The wear loop's choice.
+    pub fn patches(self) -> WearPatches {
+        match self {
+            PatchesName::Hertz => WearPatches::Hertz,
+            PatchesName::Auto => WearPatches::Auto,
+            PatchesName::NonHertzian => WearPatches::NonHertzian,
+        }
+    }
 }
 
 impl SettingsName {
@@ -66,6 +89,12 @@ pub struct LoopSettingsArgs {
     /// the trajectory is the one at 1 with its distances divided by k.
     #[arg(long, default_value_t = 1.0)]
     wear_scale: f64,
+    /// Where the wear samples' strips lie: on Hertz's ellipse, or on the
+    /// non-Hertzian patch of the profiles where it departs from the
+    /// ellipse (`auto`) or wherever there is one (docs/models/wear.md); the
+    /// dynamics keep Hertz's ellipse either way.
+    #[arg(long, value_enum, default_value = "hertz")]
+    wear_patches: PatchesName,
 }
 
 impl LoopSettingsArgs {
@@ -95,6 +124,7 @@ impl LoopSettingsArgs {
         }
         p.fastsim_reuse = fastsim_reuse(self.fastsim_reuse)?;
         p.wear_scale = self.wear_scale;
+        p.patches = self.wear_patches.patches();
         Ok(p)
     }
 }

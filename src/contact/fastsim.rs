@@ -518,7 +518,7 @@ pub fn fastsim_on_patch(
         return CreepForces::default();
     };
     let nx = params.nx.max(1);
-    let dy = super::non_hertzian::STRIP_WIDTH;
+    let dy = patch.width;
     let shape = |h: f64, x: f64| match params.bound {
         TractionBound::Parabolic => (h * h - x * x).max(0.0),
         TractionBound::Elliptic => (h * h - x * x).max(0.0).sqrt(),

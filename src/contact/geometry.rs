@@ -12,6 +12,7 @@
 use super::Side;
 use crate::error::{Error, Result, check_range};
 use crate::profile::measure::DATUM_FROM_FLANGE_BACK;
+use crate::profile::spline::CurvePoint;
 use crate::profile::{Profile, ProfileKind};
 
 /// Depth below the top of rail at which the track gauge is measured [m] (EN 13848-1).
@@ -128,6 +129,44 @@ impl ContactPoint {
             curv_rail_long: l(self.curv_rail_long, other.curv_rail_long),
             curv_rail_lat: l(self.curv_rail_lat, other.curv_rail_lat),
             gap: l(self.gap, other.gap),
+        }
+    }
+}
+
+impl ContactPoint {
+    /// The point whose wheel and rail positions are `y_wheel` and `y_rail`
+    /// [m] (profile frames) at rolling radius `rolling_radius` [m], its
+    /// angle and curvatures from the two profiles there, as the contact
+    /// search gives them (its track position and gap zero); `None` where a
+    /// position lies outside its profile.
+    pub fn on_profiles(
+        wheel: &Profile,
+        rail: &Profile,
+        y_wheel: f64,
+        y_rail: f64,
+        rolling_radius: f64,
+    ) -> Option<Self> {
+        let w = wheel.spline().at_y(y_wheel)?;
+        let r = rail.spline().at_y(y_rail)?;
+        Some(Self::of_curves(&w, &r, y_rail, rolling_radius))
+    }
+
+    /// The point of the wheel's curve point `w` and the rail's `r` at
+    /// `y_rail` [m], rolling radius `rolling_radius` [m]; track position and gap zero.
+    fn of_curves(w: &CurvePoint, r: &CurvePoint, y_rail: f64, rolling_radius: f64) -> Self {
+        // Wheel surface slope towards the field side is −dF/dy (the wheel's z is radial).
+        let wheel_angle = (-w.dz).atan2(w.dy);
+        Self {
+            y_wheel: w.y,
+            y_rail,
+            y_track: 0.0,
+            rolling_radius,
+            contact_angle: r.dz.atan2(r.dy),
+            curv_wheel_long: wheel_angle.cos() / rolling_radius,
+            curv_wheel_lat: -w.curvature(),
+            curv_rail_long: 0.0,
+            curv_rail_lat: -r.curvature(),
+            gap: 0.0,
         }
     }
 }
@@ -400,20 +439,10 @@ impl<'a> SideGeometry<'a> {
             .spline()
             .at_y(y_rail)
             .expect("contact lies on the rail");
-        let rolling_radius = self.radius + w.z;
-        // Wheel surface slope towards the field side is −dF/dy (the wheel's z is radial).
-        let wheel_angle = (-w.dz).atan2(w.dy);
         ContactPoint {
-            y_wheel: w.y,
-            y_rail,
             y_track: ty,
-            rolling_radius,
-            contact_angle: r.dz.atan2(r.dy),
-            curv_wheel_long: wheel_angle.cos() / rolling_radius,
-            curv_wheel_lat: -w.curvature(),
-            curv_rail_long: 0.0,
-            curv_rail_lat: -r.curvature(),
             gap,
+            ..ContactPoint::of_curves(&w, &r, y_rail, self.radius + w.z)
         }
     }
 

@@ -90,8 +90,9 @@ fn turned(profile: &Profile, y0: f64, up: f64) -> Option<Turned> {
     let angle = slope.atan();
     let (s, c) = angle.sin_cos();
     // Sample finely enough that consecutive tangent positions are at most a
-    // tenth of a strip apart on the steepest flank.
-    let step = 0.1 * STRIP_WIDTH * c.abs().max(0.05);
+    // quarter of a strip apart on the steepest flank (linear between them:
+    // on a 0.3 m radius 3e-10 m off the curve, 1e-5 of an approach).
+    let step = 0.25 * STRIP_WIDTH * c.abs().max(0.05);
     let n = (REACH / step).ceil() as usize;
     let mut curve = Vec::with_capacity(2 * n + 1);
     let mut height = Vec::with_capacity(2 * n + 1);
@@ -183,7 +184,8 @@ impl PlaneGap {
             return;
         };
         self.ridge = Some(self.gap[ridge]);
-        if k > c {
+        // A ridge at the point itself (a signed zero above the gaps beside it) cuts nothing.
+        if ridge > c {
             self.gap.truncate(ridge);
             self.radius.truncate(ridge);
         } else if ridge < c {
@@ -233,21 +235,40 @@ impl VirtualPenetration {
     /// `approach` [m] on `gap`: the share whose patch has, at its lateral
     /// edges, the surface displacement (1 − ε_y) of that at its deepest
     /// point, as Hertz's has (on a quadric gap the share stays Hertz's);
-    /// twelve halved steps from `self`, within 0.05…0.95.
+    /// the fixed point of that condition by secant steps from `self` (the
+    /// first a halved step; a halved step wherever a secant would leave
+    /// 0.05…0.95 or cannot be taken), to 1e-4, at most twelve patches.
     pub fn consistent(self, gap: &PlaneGap, approach: f64) -> Self {
-        let mut lateral = self.lateral;
-        for _ in 0..12 {
-            let Some(region) = Region::of(gap, lateral, self.longitudinal, approach) else {
-                break;
-            };
+        // The share the patch at `lateral` asks for.
+        let asked = |lateral: f64| -> Option<f64> {
+            let region = Region::of(gap, lateral, self.longitudinal, approach)?;
             let centre = region.displacement(region.deepest);
             let edge =
                 0.5 * (region.displacement(region.edges.0) + region.displacement(region.edges.1));
-            let next = (1.0 - edge / centre).clamp(0.05, 0.95);
-            if (next - lateral).abs() < 1e-4 {
+            Some((1.0 - edge / centre).clamp(0.05, 0.95))
+        };
+        let mut lateral = self.lateral;
+        let mut last: Option<(f64, f64)> = None;
+        for _ in 0..12 {
+            let Some(next) = asked(lateral) else { break };
+            let residual = next - lateral;
+            if residual.abs() < 1e-4 {
                 break;
             }
-            lateral = 0.5 * (lateral + next);
+            let halved = 0.5 * (lateral + next);
+            let step = match last {
+                Some((l0, r0)) if (residual - r0).abs() > 1e-12 => {
+                    let secant = lateral - residual * (lateral - l0) / (residual - r0);
+                    if (0.05..=0.95).contains(&secant) {
+                        secant
+                    } else {
+                        halved
+                    }
+                }
+                _ => halved,
+            };
+            last = Some((lateral, residual));
+            lateral = step;
         }
         Self { lateral, ..self }
     }
@@ -273,12 +294,14 @@ pub struct PatchStrip {
     pub half_length: f64,
 }
 
-/// A non-Hertzian patch: its strips (contiguous, `STRIP_WIDTH` wide) and
+/// A non-Hertzian patch: its strips (contiguous, `width` wide) and
 /// pressure `p(x, t) = P √(X(t)² − x²)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NonHertzianPatch {
     /// The strips, by increasing t.
     pub strips: Vec<PatchStrip>,
+    /// Width of every strip [m] (`STRIP_WIDTH` as solved).
+    pub width: f64,
     /// Elastic approach along the contact normal [m].
     pub approach: f64,
     /// Normal force [N].
@@ -290,7 +313,7 @@ pub struct NonHertzianPatch {
 impl NonHertzianPatch {
     /// Area [m²].
     pub fn area(&self) -> f64 {
-        self.strips.iter().map(|s| 2.0 * s.half_length).sum::<f64>() * STRIP_WIDTH
+        self.strips.iter().map(|s| 2.0 * s.half_length).sum::<f64>() * self.width
     }
 
     /// Largest half-length in the rolling direction [m].
@@ -304,7 +327,7 @@ impl NonHertzianPatch {
     /// Half the lateral extent along the contact plane [m].
     pub fn half_width(&self) -> f64 {
         match (self.strips.first(), self.strips.last()) {
-            (Some(a), Some(b)) => 0.5 * (b.t - a.t + STRIP_WIDTH),
+            (Some(a), Some(b)) => 0.5 * (b.t - a.t + self.width),
             _ => 0.0,
         }
     }
@@ -328,22 +351,24 @@ impl NonHertzianPatch {
 /// ∫∫ 1/√(x² + y²) over the rectangle [x1, x2] × [y1, y2] (Love's
 /// closed form of the Boussinesq kernel's integral).
 pub(crate) fn kernel_integral(x1: f64, x2: f64, y1: f64, y2: f64) -> f64 {
-    // x ln(y + ρ) + y ln(x + ρ), with ln(v + ρ) = ln(u²/(ρ − v)) for v < 0
-    // (no cancellation), 0 on the axes.
-    let f = |x: f64, y: f64| {
-        let r = (x * x + y * y).sqrt();
-        let term = |u: f64, v: f64| {
-            if u == 0.0 {
-                0.0
-            } else if v >= 0.0 {
-                u * (v + r).ln()
-            } else {
-                u * (u * u / (r - v)).ln()
-            }
-        };
-        term(x, y) + term(y, x)
+    love_corner(x2, y2) - love_corner(x1, y2) - love_corner(x2, y1) + love_corner(x1, y1)
+}
+
+/// The primitive of the Boussinesq kernel at the corner (x, y):
+/// x ln(y + ρ) + y ln(x + ρ), with ln(v + ρ) = ln(u²/(ρ − v)) for v < 0
+/// (no cancellation), 0 on the axes.
+fn love_corner(x: f64, y: f64) -> f64 {
+    let r = (x * x + y * y).sqrt();
+    let term = |u: f64, v: f64| {
+        if u == 0.0 {
+            0.0
+        } else if v >= 0.0 {
+            u * (v + r).ln()
+        } else {
+            u * (u * u / (r - v)).ln()
+        }
     };
-    f(x2, y2) - f(x1, y2) - f(x2, y1) + f(x1, y1)
+    term(x, y) + term(y, x)
 }
 
 /// The patch at elastic approach `approach` [m] on `gap` with the virtual
@@ -366,6 +391,7 @@ pub fn patch_at(
     let scale = PI * e_star * approach / displacement;
     Some(NonHertzianPatch {
         strips,
+        width: STRIP_WIDTH,
         approach,
         normal_force: scale * load_per_scale,
         scale,
@@ -434,27 +460,39 @@ impl Region {
     fn displacement(&self, t0: f64) -> f64 {
         let mut displacement = 0.0;
         for s in &self.strips {
-            let dx = 2.0 * s.half_length / ELEMENTS as f64;
+            let h = s.half_length;
+            let dx = 2.0 * h / ELEMENTS as f64;
             let (y1, y2) = (s.t - t0 - 0.5 * STRIP_WIDTH, s.t - t0 + 0.5 * STRIP_WIDTH);
-            for i in 0..ELEMENTS {
-                let x1 = -s.half_length + i as f64 * dx;
+            // Neighbouring elements share their corners: each primitive
+            // once. The point lies on the strip's axis of symmetry (x = 0)
+            // and the pressure is even in x: the elements of x > 0 mirror
+            // those of x < 0, so the half x ≤ 0 counts twice.
+            let corner = |i: usize| {
+                let x = -h + i as f64 * dx;
+                (
+                    x,
+                    love_corner(x, y1),
+                    love_corner(x, y2),
+                    half_ellipse_area(h, x),
+                )
+            };
+            let mut last = corner(0);
+            for i in 0..ELEMENTS / 2 {
+                let next = corner(i + 1);
                 // The pressure's mean over the element (exact for the half-ellipse's area).
-                let p = element_mean(s.half_length, x1, x1 + dx);
-                displacement += p * kernel_integral(x1, x1 + dx, y1, y2);
+                let p = (next.3 - last.3) / (next.0 - last.0);
+                displacement += 2.0 * p * (next.2 - last.2 - next.1 + last.1);
+                last = next;
             }
         }
         displacement
     }
 }
 
-/// Mean of √(X² − x²) over [x1, x2] ⊂ [−X, X].
-fn element_mean(half: f64, x1: f64, x2: f64) -> f64 {
-    // ∫ √(X² − x²) dx = ½ (x √(X² − x²) + X² asin(x/X)).
-    let f = |x: f64| {
-        let u = (x / half).clamp(-1.0, 1.0);
-        0.5 * (x * (half * half - x * x).max(0.0).sqrt() + half * half * u.asin())
-    };
-    (f(x2) - f(x1)) / (x2 - x1)
+/// ∫ √(X² − x²) dx from 0 to x, for x in [−X, X]: ½ (x √(X² − x²) + X² asin(x/X)).
+fn half_ellipse_area(half: f64, x: f64) -> f64 {
+    let u = (x / half).clamp(-1.0, 1.0);
+    0.5 * (x * (half * half - x * x).max(0.0).sqrt() + half * half * u.asin())
 }
 
 /// The x ≥ 0 where the non-decreasing `f` (0 at 0) reaches `target`: the
@@ -502,4 +540,143 @@ pub fn patch_for_force(
     p.scale *= k;
     p.normal_force = normal;
     Ok(p)
+}
+
+/// Approaches of a [`PatchLaw`]'s table, as powers of √2 times its
+/// reference approach: 0.35 to 2.8 times it (forces about 0.2 to 5 times).
+const LAW_POWERS: std::ops::RangeInclusive<i32> = -3..=3;
+
+/// One point's non-Hertzian force law, tabulated: the normal force at
+/// approaches 0.35…2.8 times a reference (patches at `√2` steps), so that the
+/// patch for any force in a pass costs one region and no displacement
+/// integral. The approach for a force comes from the table, linear in
+/// log force against log approach (a power law between neighbours, exact
+/// for Hertz's δ ∝ N^⅔; beyond the table its end segment's power); the
+/// patch at that approach is then scaled onto the force exactly.
+#[derive(Debug, Clone)]
+pub struct PatchLaw {
+    gap: PlaneGap,
+    eps: VirtualPenetration,
+    /// (ln approach, ln force) by increasing approach.
+    table: Vec<(f64, f64)>,
+}
+
+impl PatchLaw {
+    /// The law on `gap` with the shares `eps` made consistent at
+    /// `reference` [m] (see [`VirtualPenetration::consistent`]), for
+    /// contact modulus `e_star` [Pa]; `None` where fewer than two of the
+    /// table's approaches give a patch.
+    pub fn new(
+        gap: PlaneGap,
+        eps: VirtualPenetration,
+        e_star: f64,
+        reference: f64,
+    ) -> Option<Self> {
+        let eps = eps.consistent(&gap, reference);
+        let table: Vec<(f64, f64)> = LAW_POWERS
+            .filter_map(|k| {
+                let d = reference * 2f64.powf(0.5 * f64::from(k));
+                let p = patch_at(&gap, eps, d, e_star)?;
+                (p.normal_force > 0.0).then(|| (d.ln(), p.normal_force.ln()))
+            })
+            .collect();
+        // The force grows with the approach; a table that does not is no law.
+        let rising = table.windows(2).all(|w| w[1].1 > w[0].1);
+        (table.len() >= 2 && rising).then_some(Self { gap, eps, table })
+    }
+
+    /// The approach [m] that carries `normal` [N], from the table.
+    pub fn approach(&self, normal: f64) -> f64 {
+        let f = normal.ln();
+        let k = self
+            .table
+            .partition_point(|p| p.1 < f)
+            .clamp(1, self.table.len() - 1);
+        let ((d0, f0), (d1, f1)) = (self.table[k - 1], self.table[k]);
+        (d0 + (f - f0) * (d1 - d0) / (f1 - f0)).exp()
+    }
+
+    /// The patch carrying `normal` [N]: at the table's approach, its
+    /// pressure scaled onto the force; `None` where no strip interpenetrates.
+    pub fn patch(&self, normal: f64) -> Option<NonHertzianPatch> {
+        let approach = self.approach(normal);
+        let region = Region::of(&self.gap, self.eps.lateral, self.eps.longitudinal, approach)?;
+        let load_per_scale: f64 = region
+            .strips
+            .iter()
+            .map(|s| 0.5 * PI * s.half_length.powi(2))
+            .sum::<f64>()
+            * STRIP_WIDTH;
+        (load_per_scale > 0.0).then(|| NonHertzianPatch {
+            strips: region.strips,
+            width: STRIP_WIDTH,
+            approach,
+            normal_force: normal,
+            scale: normal / load_per_scale,
+        })
+    }
+}
+
+impl NonHertzianPatch {
+    /// The patch on `n` equal strips across the same span, each holding the
+    /// area of the strips it covers (its half-length their overlap-weighted
+    /// mean), the pressure's scale set again to carry the same normal
+    /// force: the patch at the resolution of a FASTSIM grid of `n` strips.
+    pub fn coarsened(&self, n: usize) -> Self {
+        let (Some(first), Some(_)) = (self.strips.first(), self.strips.last()) else {
+            return self.clone();
+        };
+        let n = n.max(1);
+        let lo = first.t - 0.5 * self.width;
+        let width = 2.0 * self.half_width() / n as f64;
+        let mut half = vec![0.0; n];
+        for s in &self.strips {
+            let (a, b) = (s.t - 0.5 * self.width - lo, s.t + 0.5 * self.width - lo);
+            let first = ((a / width).floor().max(0.0) as usize).min(n - 1);
+            for (j, h) in half.iter_mut().enumerate().skip(first) {
+                let (c, d) = (j as f64 * width, (j + 1) as f64 * width);
+                if c >= b {
+                    break;
+                }
+                let overlap = b.min(d) - a.max(c);
+                if overlap > 0.0 {
+                    *h += s.half_length * overlap / width;
+                }
+            }
+        }
+        let strips: Vec<PatchStrip> = half
+            .iter()
+            .enumerate()
+            .map(|(j, &h)| PatchStrip {
+                t: lo + (j as f64 + 0.5) * width,
+                half_length: h,
+            })
+            .collect();
+        let load_per_scale: f64 = strips
+            .iter()
+            .map(|s| 0.5 * PI * s.half_length.powi(2))
+            .sum::<f64>()
+            * width;
+        Self {
+            strips,
+            width,
+            approach: self.approach,
+            normal_force: self.normal_force,
+            scale: self.normal_force / load_per_scale.max(f64::MIN_POSITIVE),
+        }
+    }
+
+    /// The patch seen with its lateral axis reversed (t → −t): a right
+    /// wheel's patch in a frame whose lateral axis points to its flange.
+    pub fn mirrored(&self) -> Self {
+        Self {
+            strips: self
+                .strips
+                .iter()
+                .rev()
+                .map(|s| PatchStrip { t: -s.t, ..*s })
+                .collect(),
+            ..self.clone()
+        }
+    }
 }

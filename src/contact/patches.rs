@@ -48,7 +48,7 @@ pub struct PatchSummary {
 }
 
 /// Hertz's curvature coefficients (A, B) [1/m] of a point.
-fn curvatures(p: &ContactPoint) -> (f64, f64) {
+pub fn curvatures(p: &ContactPoint) -> (f64, f64) {
     let big_a = 0.5 * (p.curv_wheel_long + p.curv_rail_long);
     let big_b = (0.5 * (p.curv_wheel_lat + p.curv_rail_lat)).max(MIN_CURVATURE_RATIO * big_a);
     (big_a, big_b)

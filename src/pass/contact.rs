@@ -7,8 +7,9 @@
 use crate::contact::Side;
 use crate::contact::creep::CreepMethod;
 use crate::contact::geometry::ContactPoint;
-use crate::contact::hertz::{Elastic, MIN_CURVATURE_RATIO, contact_modulus, hertz};
+use crate::contact::hertz::{Elastic, contact_modulus, hertz};
 use crate::contact::kalker::KalkerCoefficients;
+use crate::contact::patches::curvatures;
 use crate::contact::table::{ContactTable, row_position};
 use crate::contact::{CreepForces, CreepInput};
 use crate::error::Result;
@@ -30,9 +31,7 @@ pub struct PatchGeometry {
 
 impl PatchGeometry {
     fn new(point: ContactPoint, e_star: f64, nu: f64) -> Result<Self> {
-        let big_a = 0.5 * (point.curv_wheel_long + point.curv_rail_long);
-        let big_b =
-            (0.5 * (point.curv_wheel_lat + point.curv_rail_lat)).max(MIN_CURVATURE_RATIO * big_a);
+        let (big_a, big_b) = curvatures(&point);
         let h = hertz(big_a, big_b, 1.0, e_star)?;
         Ok(Self {
             point,

@@ -48,7 +48,7 @@ use crate::wear::law::WearLaw;
 use crate::wear::strips::strip_wear;
 use contact::{ContactModel, PatchForces};
 use model::{Model, Rk4};
-pub use results::{PassResult, StripReuse, TimeSample, WearSample};
+pub use results::{PassResult, StripLayout, StripReuse, TimeSample, WearSample};
 
 /// Most time steps one pass may take (about a minute of computing).
 const MAX_STEPS: usize = 20_000_000;
@@ -534,6 +534,7 @@ impl<'a> PassSetup<'a> {
                             rolling_radius: point.rolling_radius,
                             approach: p.patch.approach1 * p.normal.powf(2.0 / 3.0),
                             b: p.b,
+                            layout: StripLayout::Ellipse,
                             strip_power: Vec::new(),
                             strip_mass: Vec::new(),
                             t_gamma: p.t_gamma * weight,

@@ -23,6 +23,21 @@ pub(crate) const UNLOADED: f64 = 0.1;
 /// Length of the sliding mean of Y/Q for the derailment check [m] (EN 14363).
 pub(crate) const YQ_WINDOW: f64 = 2.0;
 
+/// How a wear sample's strips lie across its patch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StripLayout {
+    /// Hertz's ellipse: the strips span −b…b from the contact point, and
+    /// the distribution stretches them over the conformal band where the
+    /// surfaces stay close beyond it (`crate::wear::distribute`).
+    Ellipse,
+    /// A non-Hertzian patch's own strips: they span `offset` ± b along the
+    /// contact plane [m] and are laid as they are.
+    Patch {
+        /// Centre of the span from the contact point [m].
+        offset: f64,
+    },
+}
+
 /// FASTSIM's frictional power across one patch at one place (across a
 /// jump of the touching point, a patch's share at each of the two points).
 #[derive(Debug, Clone, PartialEq)]
@@ -35,9 +50,9 @@ pub struct WearSample {
     pub side: Side,
     /// 0 for the touching patch, 1 for a second one.
     pub patch: usize,
-    /// Patch centre on the wheel profile [m] (wheel frame).
+    /// Contact point on the wheel profile [m] (wheel frame).
     pub y_wheel: f64,
-    /// Patch centre on the rail profile [m] (rail frame).
+    /// Contact point on the rail profile [m] (rail frame).
     pub y_rail: f64,
     /// Contact angle [rad].
     pub contact_angle: f64,
@@ -45,8 +60,12 @@ pub struct WearSample {
     pub rolling_radius: f64,
     /// Elastic approach of the patch's Hertz contact [m].
     pub approach: f64,
-    /// Lateral semi-axis [m]: the strips span −b…b across the patch.
+    /// Half-width of the strips' span [m]: the ellipse's lateral semi-axis
+    /// (the strips span −b…b from the contact point), or the span of a
+    /// non-Hertzian patch's strips about its offset ([`StripLayout`]).
     pub b: f64,
+    /// How the strips lie across the patch.
+    pub layout: StripLayout,
     /// Frictional power of each strip across the patch [W] (empty until a
     /// backend solves it where the pass deferred its wear), from −b to +b
     /// along the contact plane's lateral axis, the profile tangent turned to

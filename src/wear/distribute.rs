@@ -199,17 +199,20 @@ pub(crate) const MAX_TAN_ANGLE: f64 = 5.671_281_819_617_709;
 /// Where a patch lies on a profile, for [`ProfileWear::add_patch`].
 #[derive(Debug, Clone, Copy)]
 pub struct Placement<'a> {
-    /// Patch centre on the profile [m].
+    /// The contact point on the profile [m].
     pub y_centre: f64,
-    /// Patch semi-axis across the rolling direction, in the contact plane [m].
+    /// Centre of the strips' span from the contact point, in the contact plane [m].
+    pub offset: f64,
+    /// Half-width of the strips' span across the rolling direction, in the contact plane [m].
     pub b: f64,
     /// Contact angle at the centre [rad].
     pub angle: f64,
     /// The strips' profile direction: +1 towards +y of the profile frame, −1 towards −y.
     pub direction: f64,
-    /// The conformal band: lateral offsets from the centre, lo ≤ 0 ≤ hi [m]
-    /// (see [`conformal_band`]).
-    pub band: (f64, f64),
+    /// The conformal band of an ellipse's strips: lateral offsets from
+    /// the centre, lo ≤ 0 ≤ hi [m] (see [`conformal_band`]); `None` for a
+    /// non-Hertzian patch's own strips, laid as they are.
+    pub band: Option<(f64, f64)>,
     /// The profile's heights and the sign that turns their slope into the
     /// tangent of the local contact angle: −1 for a wheel (its z is
     /// radial, outwards), +1 for a rail.
@@ -305,7 +308,9 @@ impl ProfileWear {
 
     /// Lays the strips of one patch onto the grid, each adding `area_of(M_j)`
     /// [m²] for its mass `M_j` (strip `j` of `mass.len()` across `−b…b`; see
-    /// [`Placement`]). Where the band reaches beyond the Hertz patch, each
+    /// [`Placement`]). A non-Hertzian patch's strips are laid as they are,
+    /// each at its place along the plane. Where an ellipse's band reaches
+    /// beyond the Hertz patch, each
     /// half of the patch is stretched over its side of the band, and the
     /// strips' shares follow a rigid approach of the bodies along the
     /// centre's normal, the wear that keeps a conformal pair conformal: a
@@ -318,7 +323,10 @@ impl ProfileWear {
         let cos_abs = at.angle.cos().abs();
         let tan_centre = at.angle.tan();
         let half = at.b * cos_abs;
-        let (below, above) = ((-at.band.0).max(half) / half, at.band.1.max(half) / half);
+        let (below, above) = match at.band {
+            Some((lo, hi)) => ((-lo).max(half) / half, hi.max(half) / half),
+            None => (1.0, 1.0),
+        };
         let (surface, sign) = at.surface;
         let (c0, s0) = (at.angle.cos(), at.angle.sin());
         // (centre, width, mass, rigid-approach share) of each strip on the profile.
@@ -330,7 +338,7 @@ impl ProfileWear {
                 let t = -at.b + (j as f64 + 0.5) * 2.0 * at.b / n;
                 let u = at.direction * t * cos_abs;
                 let stretch = if u < 0.0 { below } else { above };
-                let y = at.y_centre + u * stretch;
+                let y = at.y_centre + at.direction * at.offset * cos_abs + u * stretch;
                 let tan = surface.slope(y).map_or(tan_centre, |d| {
                     (sign * d).clamp(-MAX_TAN_ANGLE, MAX_TAN_ANGLE)
                 });
@@ -340,8 +348,8 @@ impl ProfileWear {
         let total: f64 = strips.iter().map(|s| s.2).sum();
         let weighted: f64 = strips.iter().map(|s| s.2 * s.3).sum();
         for (y, width, m, share) in strips {
-            // Without any positive share the strips keep their own masses.
-            let m = if weighted > 0.0 {
+            // Without any positive share (or on a patch's own strips) the strips keep their own masses.
+            let m = if weighted > 0.0 && at.band.is_some() {
                 m * share * total / weighted
             } else {
                 m
@@ -568,10 +576,11 @@ mod tests {
         let heights = Heights::new(&wheel);
         let at = |y_centre, b, angle, direction, band| Placement {
             y_centre,
+            offset: 0.0,
             b,
             angle,
             direction,
-            band,
+            band: Some(band),
             surface: (&heights, -1.0),
         };
         w.add_patch(&at(-0.030, 0.004, 1.2, -1.0, (0.0, 0.0)), &[1.0; 20], |m| m);
@@ -616,10 +625,11 @@ mod tests {
         let centre = y_at(60.0);
         let at = Placement {
             y_centre: centre,
+            offset: 0.0,
             b: 1e-3,
             angle,
             direction: 1.0,
-            band: (y_at(20.0) - centre, y_at(75.0) - centre),
+            band: Some((y_at(20.0) - centre, y_at(75.0) - centre)),
             surface: (&heights, -1.0),
         };
         w.add_patch(&at, &[1.0; 400], |m| m * 1e-9);

@@ -31,6 +31,7 @@
 
 mod gauges;
 mod members;
+mod patches;
 mod rails;
 mod replay;
 mod settings;
@@ -41,6 +42,7 @@ pub use gauges::{
     Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume, stretched,
 };
 pub use members::{MAX_MEMBERS, Members, Spread, SpreadCheck, member_seed, step_factor};
+pub use patches::{DEPARTURE, PATCH_POINT, WearPatches, departs, reshape_samples};
 pub use rails::RailWear;
 pub use replay::{Replay, Stop};
 pub use settings::{FAST_WEAR_INTERVAL, ProfileUpdate, Settings};
@@ -122,6 +124,10 @@ pub struct LoopParameters {
     /// Tolerance of the wear samples' FASTSIM reuse (see
     /// [`crate::pass::PassParameters::fastsim_reuse`]); `None` solves every sample.
     pub fastsim_reuse: Option<f64>,
+    /// Which normal model places the wear samples' strips (default:
+    /// Hertz's ellipse; `Auto` is not yet the default, see
+    /// docs/models/wear.md).
+    pub patches: WearPatches,
     /// The axle position (1 = leading) whose wheels the loop follows, or
     /// `None` for the mean over all the vehicle's wheelsets. Vehicles run
     /// their routes both ways, so position p stands with its mirror n + 1 − p.
@@ -147,6 +153,7 @@ impl Default for LoopParameters {
             rail_side_wear_limit: 0.010,
             max_steps: 2000,
             fastsim_reuse: None,
+            patches: WearPatches::Hertz,
             axle_position: None,
         }
     }

@@ -7,6 +7,7 @@
 
 use super::ProfileUpdate;
 use super::WearLoop;
+use super::patches::reshape_samples;
 use super::trajectory::{Prediction, Trajectory, predicted_profiles};
 use crate::backend::{
     Backend, PassBatch, PassWearGrids, WearBatch, WearSurfaces, solve_wear_samples,
@@ -390,7 +391,7 @@ pub fn route_wears(
         reuse,
     )?;
     drop(setups);
-    Ok(lay_wear(items, solved, backend))
+    Ok(lay_wear(items, solved, backend, grid, law))
 }
 
 /// The FASTSIM grid, wear law and strip reuse that the `active`
@@ -508,21 +509,30 @@ fn run_passes(
 }
 
 /// Stage 4 (after the wear samples' FASTSIM, stage 3): each trajectory's
-/// wear per metre from its solved passes, laid onto its own surfaces.
+/// samples on non-Hertzian patches where its loop puts them there (on
+/// FASTSIM grid `grid`, wear law `law`), then its wear per metre from its
+/// solved passes, laid onto its own surfaces.
 fn lay_wear(
     items: &[(&WearLoop, &mut Trajectory)],
     solved: Vec<(usize, Vec<PassResult>)>,
     backend: &dyn Backend,
+    grid: FastsimParameters,
+    law: WearLaw,
 ) -> Vec<(usize, Result<RouteWear>)> {
     solved
         .into_par_iter()
-        .map(|(i, passes)| {
-            (
-                i,
-                items[i]
-                    .0
-                    .collect_wear(backend, items[i].1.pass_profiles(), passes),
-            )
+        .map(|(i, mut passes)| {
+            let (wl, t) = &items[i];
+            let rails = [&wl.track.left, &wl.track.right];
+            reshape_samples(
+                t.pass_profiles(),
+                rails,
+                &mut passes,
+                wl.params.patches,
+                grid,
+                law,
+            );
+            (i, wl.collect_wear(backend, t.pass_profiles(), passes))
         })
         .collect()
 }

@@ -4,7 +4,7 @@
 
 use super::{GAP_SEARCH, PassWearGrids, WearBatch, WearSurfaces, band_key};
 use crate::contact::Side;
-use crate::pass::WearSample;
+use crate::pass::{StripLayout, WearSample};
 use crate::wear::distribute::{
     GapSearch, Placement, ProfileWear, VIRTUAL_PENETRATION, conformal_band, rail_area_per_passage,
     wheel_area_per_metre,
@@ -37,21 +37,31 @@ fn lay(surfaces: &WearSurfaces, samples: &[&WearSample], dx: f64) -> PassWearGri
             Side::Right => (1, -1.0),
         };
         let (wheel, rail) = (&surfaces.wheel_heights[side], &surfaces.rail_heights[side]);
-        let searches = gaps.entry(band_key(s)).or_insert_with(|| {
-            [-1.0, 1.0]
-                .map(|sign| GapSearch::new(wheel, rail, s.y_wheel, s.y_rail, s.contact_angle, sign))
-        });
-        // As far as this sample's band can reach: the band counts the gaps
-        // below ε·approach, so a search to that gap (at most GAP_SEARCH)
-        // gives the band that a search to GAP_SEARCH gives.
-        let needed = (VIRTUAL_PENETRATION * s.approach).min(GAP_SEARCH);
-        for search in searches.iter_mut() {
-            search.reach(needed);
-        }
-        let [below, above] = &*searches;
-        let band = conformal_band(below.gaps(), above.gaps(), s.approach);
+        let (offset, band) = match s.layout {
+            StripLayout::Patch { offset } => (offset, None),
+            StripLayout::Ellipse => {
+                let searches = gaps.entry(band_key(s)).or_insert_with(|| {
+                    [-1.0, 1.0].map(|sign| {
+                        GapSearch::new(wheel, rail, s.y_wheel, s.y_rail, s.contact_angle, sign)
+                    })
+                });
+                // As far as this sample's band can reach: the band counts the gaps
+                // below ε·approach, so a search to that gap (at most GAP_SEARCH)
+                // gives the band that a search to GAP_SEARCH gives.
+                let needed = (VIRTUAL_PENETRATION * s.approach).min(GAP_SEARCH);
+                for search in searches.iter_mut() {
+                    search.reach(needed);
+                }
+                let [below, above] = &*searches;
+                (
+                    0.0,
+                    Some(conformal_band(below.gaps(), above.gaps(), s.approach)),
+                )
+            }
+        };
         let at = |y_centre, surface| Placement {
             y_centre,
+            offset,
             b: s.b,
             angle: s.contact_angle,
             direction,

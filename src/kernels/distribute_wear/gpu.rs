@@ -8,15 +8,17 @@ use super::{GAP_SEARCH, PassWearGrids, WearBatch, band_sources};
 use crate::contact::Side;
 use crate::error::{Error, Result};
 use crate::kernels::context::{Binding, GpuContext};
+use crate::pass::StripLayout;
 use crate::wear::distribute::{
     BAND_REACH, BAND_STEP, GRID_STEP, Heights, LateralGrid, ProfileWear, VIRTUAL_PENETRATION,
 };
 use crate::wear::law::STEEL_DENSITY;
 
 /// Cross-section area of one count of a cell [m²]: a strip's share of a
-/// sample is ~1e-15 m², resolved to 1e-11 of itself; a cell holds up to
-/// 2⁶⁴ counts, 1.8e-7 m² per pass (a pass's whole wear is ~1e-10 m²).
-const QUANTUM: f64 = 1e-26;
+/// sample is ~1e-15 m², resolved to 1e-10 of itself; a cell holds up to
+/// 2⁶⁴ counts, and a pass's whole rail wear may reach 2⁶³ of them, 9.2e-7
+/// m² (the standard pass's, R 300 m, is 9.3e-8 m² on non-Hertzian patches).
+const QUANTUM: f64 = 1e-25;
 
 /// Appends `h`'s heights to `buffer` (no profile: above NO_HEIGHT) and returns its table.
 fn table(h: &Heights, buffer: &mut Vec<f32>) -> HeightTable {
@@ -133,6 +135,11 @@ pub fn run(gpu: &GpuContext, batch: &WearBatch) -> Result<Vec<PassWearGrids>> {
                         Side::Right => 1,
                     },
                     strips: strips.len() as u32,
+                    strip_layout: crate::kernels::code::layout(s.layout),
+                    offset: match s.layout {
+                        StripLayout::Patch { offset } => offset as f32,
+                        StripLayout::Ellipse => 0.0,
+                    },
                     y_wheel: s.y_wheel as f32,
                     y_rail: s.y_rail as f32,
                     contact_angle: s.contact_angle as f32,

@@ -12,7 +12,7 @@ pub mod gpu;
 pub mod records;
 
 use crate::contact::Side;
-use crate::pass::WearSample;
+use crate::pass::{StripLayout, WearSample};
 use crate::wear::distribute::{Heights, LateralGrid, ProfileWear};
 use std::collections::HashMap;
 
@@ -32,12 +32,17 @@ fn band_key(s: &WearSample) -> (Side, i64, i64) {
     (s.side, at(s.y_wheel), at(s.y_rail))
 }
 
-/// For each of a pass's `samples`, the index of the first sample with its
-/// band-search key: the one whose point and angle its band is searched from.
+/// For each of a pass's `samples`, the index of the first sample laid on
+/// an ellipse with its band-search key: the one whose point and angle its
+/// band is searched from (a non-Hertzian patch's sample, which has no
+/// band, its own).
 pub fn band_sources(samples: &[&WearSample]) -> Vec<usize> {
     let mut first = HashMap::new();
     (0..samples.len())
-        .map(|k| *first.entry(band_key(samples[k])).or_insert(k))
+        .map(|k| match samples[k].layout {
+            StripLayout::Ellipse => *first.entry(band_key(samples[k])).or_insert(k),
+            StripLayout::Patch { .. } => k,
+        })
         .collect()
 }
 

@@ -15,15 +15,15 @@ crate::gpu_record! {
         pub side: u32,
         /// First of its strips in the strip-mass buffer.
         pub strips: u32,
-        /// Padding.
-        pub pad0: u32,
-        /// Patch centre on the wheel profile [m].
+        /// How its strips lie: a `kernels::code::LAYOUT_` code.
+        pub strip_layout: u32,
+        /// Contact point on the wheel profile [m].
         pub y_wheel: f32,
-        /// Patch centre on the rail profile [m].
+        /// Contact point on the rail profile [m].
         pub y_rail: f32,
         /// Contact angle [rad].
         pub contact_angle: f32,
-        /// Lateral semi-axis [m].
+        /// Half-width of the strips' span [m].
         pub b: f32,
         /// Elastic approach [m].
         pub approach: f32,
@@ -37,9 +37,9 @@ crate::gpu_record! {
         pub band_y_rail: f32,
         /// Its contact angle [rad].
         pub band_contact_angle: f32,
+        /// Centre of a patch's strips from the contact point, in the contact plane [m].
+        pub offset: f32,
         /// Padding to 64 bytes.
-        pub pad1: f32,
-        /// Padding.
         pub pad2: f32,
         /// Padding.
         pub pad3: f32,

@@ -19,7 +19,9 @@ use crate::error::{Error, Result};
 use crate::kernels::context::{Binding, GpuContext};
 use crate::kernels::{code, fastsim_strips};
 use crate::pass::contact::PatchGeometry;
-use crate::pass::results::{AxleStats, Derailment, WearSample, WheelStats, YQ_WINDOW, nadal_limit};
+use crate::pass::results::{
+    AxleStats, Derailment, StripLayout, WearSample, WheelStats, YQ_WINDOW, nadal_limit,
+};
 use crate::pass::{PassParameters, PassPlan, PassResult, PassSetup, diverged, left_rail};
 use std::collections::HashMap;
 
@@ -388,6 +390,7 @@ fn wear_samples(r: &WearRecord, setup: &PassSetup, out: &mut Vec<WearSample>) {
             rolling_radius: f(radius),
             approach: f(r.approach),
             b: f(p.b),
+            layout: StripLayout::Ellipse,
             strip_power: Vec::new(),
             strip_mass: Vec::new(),
             t_gamma: f(r.t_gamma) * f(weight),
