@@ -144,12 +144,9 @@ fn a_toroidal_pair_gives_hertz() {
 /// within 5 % of the exact area (195 against 190 mm²).
 #[test]
 fn s1002_on_60e1_against_the_exact_solution() {
-    use railwear::contact::Side;
-    use railwear::contact::geometry::{ContactSearch, SearchParameters, Track, Wheelset};
-    use railwear::contact::patches::{NormalModel, PatchSummary, wheel_patches};
-    use railwear::profile::rail::RailHead;
-    let ws = Wheelset::symmetric(railwear::profile::s1002::s1002(), 1.36, 0.46);
-    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+    use railwear::contact::geometry::{ContactSearch, SearchParameters};
+    use railwear::contact::patches::{NormalModel, PatchSummary};
+    let (ws, track) = s1002_pair();
     let search = ContactSearch::new(&ws, &track, SearchParameters::default()).unwrap();
     let show = |p: &PatchSummary| {
         format!(
@@ -162,17 +159,7 @@ fn s1002_on_60e1_against_the_exact_solution() {
     };
     let off = |p: f64, q: f64| (p / q - 1.0).abs();
     let centred = search.solve(0.0).unwrap();
-    let merged = |m| {
-        wheel_patches(
-            &ws.left,
-            &track.left,
-            centred.side(Side::Left),
-            100e3,
-            m,
-            Elastic::STEEL,
-        )
-        .unwrap()
-    };
+    let merged = |m| left_patches(&ws, &track, &centred, m);
     let (kp, exact) = (merged(NormalModel::NonHertzian), merged(NormalModel::Exact));
     assert_eq!((kp.len(), exact.len()), (1, 1), "{kp:?}");
     assert!(
@@ -190,17 +177,7 @@ fn s1002_on_60e1_against_the_exact_solution() {
         (7.0, true),
     ] {
         let c = search.solve(y_mm * 1e-3).unwrap();
-        let solve = |m| {
-            wheel_patches(
-                &ws.left,
-                &track.left,
-                c.side(Side::Left),
-                100e3,
-                m,
-                Elastic::STEEL,
-            )
-            .unwrap()
-        };
+        let solve = |m| left_patches(&ws, &track, &c, m);
         let (h, kp, exact) = (
             solve(NormalModel::Hertz),
             solve(NormalModel::NonHertzian),
@@ -317,14 +294,46 @@ fn fastsim_on_the_patch_of_a_toroidal_pair_is_fastsim_on_its_ellipse() {
     }
 }
 
-/// The wheel's touching point of the S1002 on 60E1 at 1:40, 1 435 mm
-/// gauge, 1 360 mm flange backs, at wheelset shift `y` [m], with its second point.
+/// The S1002 wheelset (1 360 mm flange backs, 460 mm radius) on 60E1 rails
+/// at 1:40, 1 435 mm gauge.
+fn s1002_pair() -> (
+    railwear::contact::geometry::Wheelset,
+    railwear::contact::geometry::Track,
+) {
+    use railwear::contact::geometry::{Track, Wheelset};
+    use railwear::profile::rail::RailHead;
+    (
+        Wheelset::symmetric(railwear::profile::s1002::s1002(), 1.36, 0.46),
+        Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435),
+    )
+}
+
+/// The left wheel's patches of the pair at contact `c` under 100 kN, by `model`.
+fn left_patches(
+    ws: &railwear::contact::geometry::Wheelset,
+    track: &railwear::contact::geometry::Track,
+    c: &railwear::contact::geometry::WheelsetContact,
+    model: railwear::contact::patches::NormalModel,
+) -> Vec<railwear::contact::patches::PatchSummary> {
+    use railwear::contact::Side;
+    use railwear::contact::patches::wheel_patches;
+    wheel_patches(
+        &ws.left,
+        &track.left,
+        c.side(Side::Left),
+        100e3,
+        model,
+        Elastic::STEEL,
+    )
+    .unwrap()
+}
+
+/// The left wheel's touching point of [`s1002_pair`] at wheelset shift
+/// `y` [m], with its second point.
 fn s1002_point(y: f64) -> (Profile, Profile, ContactPoint, Option<ContactPoint>) {
     use railwear::contact::Side;
-    use railwear::contact::geometry::{ContactSearch, SearchParameters, Track, Wheelset};
-    use railwear::profile::rail::RailHead;
-    let ws = Wheelset::symmetric(railwear::profile::s1002::s1002(), 1.36, 0.46);
-    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+    use railwear::contact::geometry::{ContactSearch, SearchParameters};
+    let (ws, track) = s1002_pair();
     let search = ContactSearch::new(&ws, &track, SearchParameters::default()).unwrap();
     let c = *search.solve(y).unwrap().side(Side::Left);
     (ws.left.clone(), track.left.clone(), c.primary, c.secondary)
