@@ -775,7 +775,7 @@ route = "metro"
 /// committed value of this version. A change of the physics or of the
 /// exports changes it (update it with the value the failure prints, and
 /// say why in the commit).
-const FORECAST_SHA256: &str = "999d37a209f2508969995b49c7e209f79af8bec30bc5f515f9ee7a526d19301c";
+const FORECAST_SHA256: &str = "101ea4496596bc4392dcbc73f92ad223ea746a1d171e819227c560a1f69f3fa9";
 
 /// Determinism as a contract: the test fleet's forecast on the CPU gives
 /// byte-identical exports on 1, 2 and 8 threads, and their hash is the

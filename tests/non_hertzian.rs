@@ -390,17 +390,24 @@ fn the_tabulated_force_law_gives_the_bisected_patch() {
 }
 
 /// The wear loop's choice of patch: the toroidal pair's patch and the
-/// S1002/60E1 tread at 4 mm of shift count as elliptic (within 10 % of
-/// Hertz's ellipse in area, half-width and centre); the tread at 1 mm
-/// (exact area twice Hertz's) and the flange root at 5 mm do not.
+/// S1002/60E1 tread at 4 mm of shift count as elliptic (within 5 % of
+/// Hertz's ellipse in area, half-width and centre: `auto` keeps them on
+/// it whole); the tread at 1 mm (exact area twice Hertz's) and the flange
+/// root at 5 mm depart by over 15 % (`auto` moves them whole).
 #[test]
 fn the_flange_root_and_a_conformal_tread_depart_from_the_ellipse() {
     use railwear::contact::patches::curvatures;
-    use railwear::fleet::wear_loop::departs;
+    use railwear::fleet::wear_loop::{DEPARTURE, DEPARTURE_BAND, departure, patch_share};
     let e_star = contact_modulus(Elastic::STEEL, Elastic::STEEL);
     let n = 100e3;
     let (h, torus) = toroidal(n);
-    assert!(!departs(&torus, h.a, h.b), "{torus:?}");
+    let torus_departure = departure(&torus, h.a, h.b);
+    println!("torus: departure {torus_departure:.3}");
+    assert!(
+        torus_departure < DEPARTURE - DEPARTURE_BAND / 2.0,
+        "{torus:?}"
+    );
+    assert_eq!(patch_share(torus_departure), 0.0);
     for (y_mm, far) in [(1.0, true), (4.0, false), (5.0, true)] {
         let (wheel, rail, p, second) = s1002_point(y_mm * 1e-3);
         let gap = PlaneGap::new(&wheel, &rail, &p, second.as_ref()).unwrap();
@@ -408,15 +415,17 @@ fn the_flange_root_and_a_conformal_tread_depart_from_the_ellipse() {
         let h = hertz(big_a, big_b, n, e_star).unwrap();
         let eps = VirtualPenetration::of(big_a, big_b).unwrap();
         let kp = patch_for_force(&gap, eps, n, e_star, h.approach).unwrap();
+        let d = departure(&kp, h.a, h.b);
         println!(
-            "{y_mm} mm: patch {:.1} mm², half-width {:.2} mm, centre {:+.2} mm; Hertz {:.1} mm², b {:.2} mm",
+            "{y_mm} mm: departure {d:.3}; patch {:.1} mm², half-width {:.2} mm, centre {:+.2} mm; Hertz {:.1} mm², b {:.2} mm",
             kp.area() * 1e6,
             kp.half_width() * 1e3,
             kp.centre() * 1e3,
             std::f64::consts::PI * h.a * h.b * 1e6,
             h.b * 1e3
         );
-        assert_eq!(departs(&kp, h.a, h.b), far, "{y_mm} mm");
+        let whole = if far { 1.0 } else { 0.0 };
+        assert_eq!(patch_share(d), whole, "{y_mm} mm: departure {d}");
     }
 }
 
@@ -493,10 +502,12 @@ fn patch_strips_of_a_toroidal_pair_are_the_ellipses() {
 
 /// The standard pass (the laden two-axle wagon through an R 300 m curve)
 /// with its wear samples on the patches the profiles make: under `auto`
-/// the samples whose non-Hertzian patch departs from the ellipse move
-/// onto it, the others keep theirs. The moved samples' worn mass (the
-/// same creepages and force on a patch of another shape) stays within
-/// 10 % of their ellipses' (measured +4.7 %, the pass +3.3 %), though not
+/// the samples whose non-Hertzian patch departs from the ellipse by over
+/// 15 % move onto it whole (13 731 of 27 930), those between 5 and 15 %
+/// are split (13 515; the ellipse's share keeps its strips, scaled), the
+/// others keep theirs. The mass laid on patches (the same creepages and
+/// force on a patch of another shape) stays within 10 % of what those
+/// shares wore on their ellipses (measured +4.6 %, the pass +3.3 %), though not
 /// sample by sample: spin's work grows with the patch's width, and a
 /// conformal tread's patch (exact area twice Hertz's) wears up to 14
 /// times its ellipse at the small creepages of a tread. On the CPU
@@ -527,35 +538,56 @@ fn the_standard_pass_wears_on_its_patches() {
         standard.params.wear_grid,
         WearLaw::Brr,
     );
-    let moved: Vec<_> = ellipse
-        .wear_samples
-        .iter()
-        .zip(&passes[0].wear_samples)
-        .filter(|(_, p)| matches!(p.layout, StripLayout::Patch { .. }))
-        .collect();
+    let after = &passes[0].wear_samples;
+    let before = &ellipse.wear_samples;
     let mass = |s: &railwear::pass::WearSample| s.strip_mass.iter().sum::<f64>();
-    let (m_ellipse, m_patch): (f64, f64) = moved
+    // Each sample's share on its patch: whole where it moved, the rest of its weight where it was split.
+    let shares: Vec<f64> = before
         .iter()
-        .fold((0.0, 0.0), |(a, b), (e, p)| (a + mass(e), b + mass(p)));
-    let largest = moved
+        .zip(after)
+        .map(|(e, p)| match p.layout {
+            StripLayout::Patch { .. } => 1.0,
+            StripLayout::Ellipse => 1.0 - p.weight / e.weight,
+        })
+        .collect();
+    let whole = shares.iter().filter(|&&x| x == 1.0).count();
+    let split: Vec<usize> = (0..before.len())
+        .filter(|&i| shares[i] > 0.0 && shares[i] < 1.0)
+        .collect();
+    assert_eq!(after.len(), before.len() + split.len());
+    // A split sample's ellipse share keeps its strips, scaled.
+    for &i in &split {
+        let kept = mass(&after[i]) / mass(&before[i]);
+        assert!(
+            (kept - (1.0 - shares[i])).abs() < 1e-12,
+            "{kept} {}",
+            shares[i]
+        );
+    }
+    let on_patch: Vec<_> = after
         .iter()
+        .filter(|p| matches!(p.layout, StripLayout::Patch { .. }))
+        .collect();
+    let m_patch: f64 = on_patch.iter().map(|p| mass(p)).sum();
+    let m_ellipse: f64 = before.iter().zip(&shares).map(|(e, x)| x * mass(e)).sum();
+    let largest = before
+        .iter()
+        .zip(after)
+        .filter(|(_, p)| matches!(p.layout, StripLayout::Patch { .. }))
         .map(|(e, p)| mass(p) / mass(e))
         .fold(0.0, f64::max);
-    let total: (f64, f64) = (
-        ellipse.wear_samples.iter().map(mass).sum(),
-        passes[0].wear_samples.iter().map(mass).sum(),
-    );
+    let total: (f64, f64) = (before.iter().map(mass).sum(), after.iter().map(mass).sum());
     println!(
-        "{} of {} samples on non-Hertzian patches; their mass {:.3e} vs {:.3e} kg/m on the ellipse (largest ratio of a sample {:.1}); the pass's {:.3e} vs {:.3e}",
-        moved.len(),
-        ellipse.wear_samples.len(),
+        "of {} samples {whole} on non-Hertzian patches whole, {} split; the patches' mass {:.3e} vs {:.3e} kg/m on the ellipse (largest ratio of a whole sample {:.1}); the pass's {:.3e} vs {:.3e}",
+        before.len(),
+        split.len(),
         m_patch,
         m_ellipse,
         largest,
         total.1,
         total.0
     );
-    assert!(!moved.is_empty() && moved.len() < ellipse.wear_samples.len());
+    assert!(whole > 0 && whole + split.len() < before.len());
     assert!((m_patch / m_ellipse - 1.0).abs() < 0.10);
     assert!((total.1 / total.0 - 1.0).abs() < 0.10);
     // Each moved sample alone on the CPU distribution.
@@ -568,7 +600,7 @@ fn the_standard_pass_wears_on_its_patches() {
             LateralGrid::covering(&track.right, GRID_STEP),
         ],
     };
-    for (_, p) in moved.iter().step_by(moved.len().div_ceil(40)) {
+    for p in on_patch.iter().step_by(on_patch.len().div_ceil(40)) {
         let batch = WearBatch {
             surfaces: &surfaces,
             passes: vec![(vec![*p], 1.0)],

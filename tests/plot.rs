@@ -111,26 +111,34 @@ fn bars(svg: &str, colour: &str) -> Vec<(f64, f64)> {
     out
 }
 
-/// Bars whose heights are the nonzero `values` times one scale, within 1 px.
+/// Bars whose heights are `values` times one scale (the tallest bar's
+/// over the largest value), within 1 px; a value under half a pixel at
+/// that scale draws no bar.
 fn bars_drawn(svg: &str, colour: &str, values: &[f64]) -> bool {
     let heights: Vec<f64> = bars(svg, colour)
         .iter()
         .map(|b| b.1)
         .filter(|h| *h > 0.0)
         .collect();
-    let nonzero: Vec<f64> = values.iter().copied().filter(|v| *v > 0.0).collect();
-    if heights.len() != nonzero.len() || heights.is_empty() {
+    let top = values.iter().copied().fold(0.0, f64::max);
+    let tallest = heights.iter().copied().fold(0.0, f64::max);
+    let scale = tallest / top;
+    let visible: Vec<f64> = values
+        .iter()
+        .copied()
+        .filter(|v| scale * v >= 0.5)
+        .collect();
+    if heights.len() != visible.len() || heights.is_empty() || top <= 0.0 {
         println!(
-            "{colour}: {} bars for {} values",
+            "{colour}: {} bars for {} values ({values:?})",
             heights.len(),
-            nonzero.len()
+            visible.len()
         );
         return false;
     }
-    let scale = heights.iter().sum::<f64>() / nonzero.iter().sum::<f64>();
     heights
         .iter()
-        .zip(&nonzero)
+        .zip(&visible)
         .all(|(h, v)| (h - scale * v).abs() <= 1.0)
 }
 

@@ -5,21 +5,30 @@
 //! member's first limit equal to the numbers kept in docs/performance.md
 //! (to their 1 km rounding), and the fast settings inside the reference
 //! members' spread by issue 23's criterion ([`SpreadCheck`]). The short
-//! routes' check runs in the default suite (`tests/members.rs`).
+//! routes' check runs in the default suite (`tests/members.rs`). The
+//! numbers kept were measured with the wear on Hertz's ellipses, before
+//! the non-Hertzian patches became the default, and are checked so
+//! (`--wear-patches hertz`).
 
 use railwear::backend::CpuBackend;
 use railwear::fleet::forecast::standard_track;
 use railwear::fleet::route::Route;
-use railwear::fleet::wear_loop::{Forecast, LoopParameters, Members, Settings, SpreadCheck};
+use railwear::fleet::wear_loop::{
+    Forecast, LoopParameters, Members, Settings, SpreadCheck, WearPatches,
+};
 use railwear::vehicle::Vehicle;
 
 const MEMBERS: usize = 5;
 
-/// The first limit of each of five members of `railwear wear --route ROUTE` at `settings`.
+/// The first limit of each of five members of `railwear wear --route
+/// ROUTE --wear-patches hertz` at `settings`.
 fn first_limits(route: &str, settings: Settings) -> Vec<Option<Forecast>> {
     let vehicle = Vehicle::built_in("two-axle-wagon").unwrap();
     let route = Route::load(route).unwrap();
-    let params = settings.applied(LoopParameters::default());
+    let params = settings.applied(LoopParameters {
+        patches: WearPatches::Hertz,
+        ..LoopParameters::default()
+    });
     Members::checked(MEMBERS, false)
         .unwrap()
         .first_limits(

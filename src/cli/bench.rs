@@ -44,8 +44,9 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 1)]
     members: usize,
     /// Where the wear samples' strips lie (forecast, wear; standard-pass:
-    /// the host's stage timed after the passes, per pass, unless `hertz`).
-    #[arg(long, value_enum, default_value = "hertz")]
+    /// the host's stage timed after the passes, per pass, unless `hertz`);
+    /// `auto` as in a forecast.
+    #[arg(long, value_enum, default_value = "auto")]
     wear_patches: PatchesName,
 }
 

@@ -31,7 +31,8 @@ pub enum PatchesName {
     /// Hertz's ellipse everywhere, stretched over the conformal band.
     Hertz,
     /// Kik & Piotrowski's non-Hertzian patch where it departs from Hertz's
-    /// ellipse by more than 10 % (area, half-width or centre), else Hertz's.
+    /// ellipse by more than 15 % (area, half-width or centre), Hertz's
+    /// below 5 %, a sample split between them in between.
     Auto,
     /// The non-Hertzian patch everywhere.
     NonHertzian,
@@ -89,11 +90,12 @@ pub struct LoopSettingsArgs {
     /// the trajectory is the one at 1 with its distances divided by k.
     #[arg(long, default_value_t = 1.0)]
     wear_scale: f64,
-    /// Where the wear samples' strips lie: on Hertz's ellipse, or on the
-    /// non-Hertzian patch of the profiles where it departs from the
-    /// ellipse (`auto`) or wherever there is one (docs/models/wear.md); the
-    /// dynamics keep Hertz's ellipse either way.
-    #[arg(long, value_enum, default_value = "hertz")]
+    /// Where the wear samples' strips lie: on the non-Hertzian patch of
+    /// the profiles where it departs from Hertz's ellipse (`auto`, the
+    /// default), on Hertz's ellipse everywhere (`hertz`, as before issue
+    /// 25) or on the patch wherever there is one (docs/models/wear.md);
+    /// the dynamics keep Hertz's ellipse either way.
+    #[arg(long, value_enum, default_value = "auto")]
     wear_patches: PatchesName,
 }
 

@@ -39,7 +39,9 @@ pub enum StripLayout {
 }
 
 /// FASTSIM's frictional power across one patch at one place (across a
-/// jump of the touching point, a patch's share at each of the two points).
+/// jump of the touching point, a patch's share at each of the two points;
+/// where the wear loop splits it between Hertz's ellipse and the
+/// non-Hertzian patch, each one's share).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WearSample {
     /// Vehicle position along the track [m].
@@ -81,7 +83,9 @@ pub struct WearSample {
     /// The patch's FASTSIM problem, whole.
     pub problem: FastsimProblem,
     /// This sample's share of the patch (1, or the two shares across a
-    /// jump of the touching point); the strips are already scaled by it.
+    /// jump of the touching point, each split again where the wear loop
+    /// lays a share on the non-Hertzian patch); the strips are already
+    /// scaled by it.
     pub weight: f64,
 }
 

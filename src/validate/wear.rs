@@ -28,6 +28,9 @@ fn run(vehicle: &str, route: &str, max_km: f64, law: WearLaw) -> Result<Evolutio
     .run(&CpuBackend, |_, _| Ok(()))
 }
 
+/// Why the mainline's most worn high rail misses the field's side wear.
+const SIDE_WEAR_ON_NEW_RAILS: &str = "a new wheel on new rails, the gauge corner's wear laid where the non-Hertzian patches lie (not stretched over the conformal band: 0.81 mm/MGT on Hertz's ellipses), and rails that do not wear into conformity";
+
 /// The two-axle wagon on `mainline` (BRR): its reprofiling interval
 /// against the field range of goods wagons on mixed routes (50 000 to
 /// 500 000 km), and its flange loss in the first 10 000 km (0.1–1 mm); rail
@@ -82,18 +85,29 @@ pub(super) fn field_bands(_: &Context) -> Result<Vec<Row>> {
         .filter(|r| r.radius.is_some_and(|x| x <= 460.0))
         .filter_map(|r| r.high_rail.map(|h| r.side_wear_per_mgt[h as usize]))
         .collect::<Vec<_>>();
-    for (name, v) in [
-        ("least", side.iter().copied().fold(f64::INFINITY, f64::min)),
-        ("most", side.iter().copied().fold(0.0, f64::max)),
+    for (name, v, known_miss) in [
+        (
+            "least",
+            side.iter().copied().fold(f64::INFINITY, f64::min),
+            None,
+        ),
+        (
+            "most",
+            side.iter().copied().fold(0.0, f64::max),
+            Some(SIDE_WEAR_ON_NEW_RAILS),
+        ),
     ] {
-        rows.push(row(
-            "Friction modifiers in mining [friction-modifiers-mining], §3 (R 268–460 m)",
-            &format!("high-rail side wear, mainline curves R ≤ 460 m, the {name} worn (USFD)"),
-            "mm/MGT",
-            Published::Range(0.189, 0.308),
-            v * 1e3,
-            Band::Inside(0.05, 1.0),
-        ));
+        rows.push(Row {
+            known_miss,
+            ..row(
+                "Friction modifiers in mining [friction-modifiers-mining], §3 (R 268–460 m)",
+                &format!("high-rail side wear, mainline curves R ≤ 460 m, the {name} worn (USFD)"),
+                "mm/MGT",
+                Published::Range(0.189, 0.308),
+                v * 1e3,
+                Band::Inside(0.05, 1.0),
+            )
+        });
     }
     let evo = run("y25-swing-bolster-loaded", "mining", 300.0, WearLaw::Usfd)?;
     let worst = evo

@@ -42,7 +42,9 @@ pub use gauges::{
     Crossing, Forecast, StepRecord, WheelGauges, first_crossing, removed_volume, stretched,
 };
 pub use members::{MAX_MEMBERS, Members, Spread, SpreadCheck, member_seed, step_factor};
-pub use patches::{DEPARTURE, PATCH_POINT, WearPatches, departs, reshape_samples};
+pub use patches::{
+    DEPARTURE, DEPARTURE_BAND, PATCH_POINT, WearPatches, departure, patch_share, reshape_samples,
+};
 pub use rails::RailWear;
 pub use replay::{Replay, Stop};
 pub use settings::{FAST_WEAR_INTERVAL, ProfileUpdate, Settings};
@@ -124,9 +126,9 @@ pub struct LoopParameters {
     /// Tolerance of the wear samples' FASTSIM reuse (see
     /// [`crate::pass::PassParameters::fastsim_reuse`]); `None` solves every sample.
     pub fastsim_reuse: Option<f64>,
-    /// Which normal model places the wear samples' strips (default:
-    /// Hertz's ellipse; `Auto` is not yet the default, see
-    /// docs/models/wear.md).
+    /// Which normal model places the wear samples' strips (default
+    /// `Auto`: the non-Hertzian patch where it departs from Hertz's
+    /// ellipse; docs/models/wear.md).
     pub patches: WearPatches,
     /// The axle position (1 = leading) whose wheels the loop follows, or
     /// `None` for the mean over all the vehicle's wheelsets. Vehicles run
@@ -153,7 +155,7 @@ impl Default for LoopParameters {
             rail_side_wear_limit: 0.010,
             max_steps: 2000,
             fastsim_reuse: None,
-            patches: WearPatches::Hertz,
+            patches: WearPatches::Auto,
             axle_position: None,
         }
     }

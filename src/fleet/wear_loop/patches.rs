@@ -34,32 +34,46 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum WearPatches {
     /// Hertz's ellipse everywhere, stretched over the conformal band.
-    #[default]
     Hertz,
-    /// The non-Hertzian patch where it departs from Hertz's ellipse by
-    /// more than [`DEPARTURE`] (area, half-width or centre), else Hertz's.
+    /// The non-Hertzian patch where it departs from Hertz's ellipse
+    /// (area, half-width or centre), Hertz's where it does not, and a
+    /// sample in between split by [`patch_share`] (the default).
+    #[default]
     Auto,
     /// The non-Hertzian patch everywhere it gives one.
     NonHertzian,
 }
 
-/// How far a non-Hertzian patch may depart from Hertz's ellipse at the
-/// same force and still count as elliptic [-]: its area or half-width
-/// within 10 % of the ellipse's, its centre within 10 % of the ellipse's
-/// semi-axis b of the contact point.
+/// The departure from Hertz's ellipse at which `auto` puts half a sample
+/// on each [-]: a patch's area or half-width 10 % off the ellipse's, or
+/// its centre 10 % of the ellipse's semi-axis b off the contact point.
 pub const DEPARTURE: f64 = 0.10;
+
+/// Width of the departures over which `auto` moves a sample from the
+/// ellipse onto the patch [-]: from 5 % (all on the ellipse) to 15 % (all
+/// on the patch), linearly, so that the wear stays continuous in the
+/// profiles' shape as they wear through the threshold.
+pub const DEPARTURE_BAND: f64 = 0.10;
 
 /// Resolution at which two samples' contact points share one force law
 /// [m]: two wear-grid cells, below the 1 mm smoothing of each step's wear.
 pub const PATCH_POINT: f64 = 0.5e-3;
 
-/// Whether the non-Hertzian `patch` departs from Hertz's ellipse of
-/// semi-axes `a`, `b` [m] by more than [`DEPARTURE`].
-pub fn departs(patch: &NonHertzianPatch, a: f64, b: f64) -> bool {
-    let off = |x: f64, reference: f64| (x / reference - 1.0).abs() > DEPARTURE;
+/// How far the non-Hertzian `patch` departs from Hertz's ellipse of
+/// semi-axes `a`, `b` [m] [-]: the largest of its area's and half-width's
+/// relative differences and its centre's distance from the contact point
+/// over b.
+pub fn departure(patch: &NonHertzianPatch, a: f64, b: f64) -> f64 {
+    let off = |x: f64, reference: f64| (x / reference - 1.0).abs();
     off(patch.area(), PI * a * b)
-        || off(patch.half_width(), b)
-        || patch.centre().abs() > DEPARTURE * b
+        .max(off(patch.half_width(), b))
+        .max(patch.centre().abs() / b)
+}
+
+/// The share of a sample that `auto` lays on the non-Hertzian patch at
+/// `departure` [-] (0 to 1; the rest stays on the ellipse).
+pub fn patch_share(departure: f64) -> f64 {
+    ((departure - DEPARTURE) / DEPARTURE_BAND + 0.5).clamp(0.0, 1.0)
 }
 
 /// The key of a sample's force law: side, patch, both contact points to [`PATCH_POINT`].
@@ -105,7 +119,9 @@ impl Surfaces<'_> {
 /// Stage 3b of a wear step: the samples of `passes` (run on the wheels
 /// `wheels` over the rails `rails`, left then right, their strips solved
 /// on the ellipse) that `model` puts on the non-Hertzian patch, solved
-/// again there with FASTSIM grid `grid` and wear law `law`.
+/// again there with FASTSIM grid `grid` and wear law `law`. A sample
+/// `auto` splits keeps its place with the ellipse's share; its patch
+/// share follows the pass's samples, in their order.
 pub fn reshape_samples(
     wheels: &[Profile; 2],
     rails: [&Profile; 2],
@@ -119,14 +135,17 @@ pub fn reshape_samples(
     }
     let surfaces = Surfaces { wheels, rails };
     let laws = force_laws(&surfaces, passes);
-    passes
-        .par_iter_mut()
-        .flat_map(|p| p.wear_samples.par_iter_mut())
-        .for_each(|s| {
-            if let Some(Some(l)) = laws.get(&law_key(s)) {
-                reshape(s, l, model, &grid, &law);
-            }
-        });
+    passes.par_iter_mut().for_each(|p| {
+        let split: Vec<WearSample> = p
+            .wear_samples
+            .par_iter_mut()
+            .filter_map(|s| match laws.get(&law_key(s)) {
+                Some(Some(l)) => reshape(s, l, model, &grid, &law),
+                _ => None,
+            })
+            .collect();
+        p.wear_samples.extend(split);
+    });
 }
 
 /// Stage 3b's first part: each law key's force law, from the first
@@ -155,21 +174,25 @@ fn force_laws(surfaces: &Surfaces, passes: &[PassResult]) -> HashMap<LawKey, Opt
 }
 
 /// `sample` on its point's non-Hertzian patch (`law` at its normal
-/// force) where `model` puts it there: the strips solved again and laid
-/// as the patch's own.
+/// force) for the share `model` puts there: the strips solved again and
+/// laid as the patch's own. Where that share is partial the sample keeps
+/// the ellipse's share and the patch's is returned as a sample of its own.
 fn reshape(
     sample: &mut WearSample,
     law: &PatchLaw,
     model: WearPatches,
     grid: &FastsimParameters,
     wear_law: &WearLaw,
-) {
+) -> Option<WearSample> {
     let input = sample.problem.input;
-    let Some(patch) = law.patch(input.fn_) else {
-        return;
+    let patch = law.patch(input.fn_)?;
+    let share = match model {
+        WearPatches::Hertz => 0.0,
+        WearPatches::Auto => patch_share(departure(&patch, input.a, input.b)),
+        WearPatches::NonHertzian => 1.0,
     };
-    if model == WearPatches::Auto && !departs(&patch, input.a, input.b) {
-        return;
+    if share == 0.0 {
+        return None;
     }
     // The samples' lateral axis points to +y of the track: a left wheel's
     // field side (the patch's +t), a right wheel's flange.
@@ -188,11 +211,28 @@ fn reshape(
         &mut power,
         &mut mass,
     );
-    let w = sample.weight;
-    sample.strip_power = power.into_iter().map(|x| x * w).collect();
-    sample.strip_mass = mass.into_iter().map(|x| x * w).collect();
-    sample.b = span.half_width;
-    sample.layout = StripLayout::Patch {
-        offset: span.offset,
+    let on_patch = |s: &mut WearSample, share: f64| {
+        let w = s.weight * share;
+        s.strip_power = power.iter().map(|x| x * w).collect();
+        s.strip_mass = mass.iter().map(|x| x * w).collect();
+        s.b = span.half_width;
+        s.layout = StripLayout::Patch {
+            offset: span.offset,
+        };
+        s.t_gamma *= share;
+        s.weight *= share;
     };
+    if share == 1.0 {
+        on_patch(sample, 1.0);
+        return None;
+    }
+    let mut part = sample.clone();
+    on_patch(&mut part, share);
+    let rest = 1.0 - share;
+    for x in sample.strip_power.iter_mut().chain(&mut sample.strip_mass) {
+        *x *= rest;
+    }
+    sample.t_gamma *= rest;
+    sample.weight *= rest;
+    Some(part)
 }
