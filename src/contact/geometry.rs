@@ -55,6 +55,21 @@ pub struct Track {
     pub right: Profile,
     /// Track gauge between the gauge faces, 14 mm below the top of rail [m]; 1.435 m standard.
     pub gauge: f64,
+    /// Where each rail (left, right) was laid, as the gauge point and top
+    /// of its new profile in its rail frame, or `None` for rails placed by
+    /// their own profiles (new rails). A worn rail stays where its new
+    /// profile was laid: its side wear widens the gauge and its head loss
+    /// lowers the wheel ([`Self::worn`]).
+    pub seats: Option<[RailSeat; 2]>,
+}
+
+/// Where a rail was laid: its new profile's gauge point, in its rail frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailSeat {
+    /// Lateral position of the gauge point, 14 mm below the top [m].
+    pub gauge_y: f64,
+    /// Height of the top of rail [m].
+    pub top: f64,
 }
 
 impl Track {
@@ -64,8 +79,30 @@ impl Track {
             left: rail.clone(),
             right: rail,
             gauge,
+            seats: None,
         }
     }
+
+    /// This track's rails worn to `left` and `right` (profiles in the same
+    /// rail frames), left where the new rails were laid.
+    pub fn worn(&self, left: Profile, right: Profile) -> Result<Self> {
+        let seats = match self.seats {
+            Some(s) => s,
+            None => [seat(&self.left)?, seat(&self.right)?],
+        };
+        Ok(Self {
+            left,
+            right,
+            gauge: self.gauge,
+            seats: Some(seats),
+        })
+    }
+}
+
+/// Where `rail`, laid as new, sits: its own gauge point and top.
+fn seat(rail: &Profile) -> Result<RailSeat> {
+    let (gauge_y, top) = gauge_point(rail)?;
+    Ok(RailSeat { gauge_y, top })
 }
 
 /// Parameters of the contact search.
@@ -239,17 +276,31 @@ struct SideGeometry<'a> {
 
 /// The position of the rail's gauge point: (y, top) in the rail frame.
 fn gauge_point(rail: &Profile) -> Result<(f64, f64)> {
+    let top = rail
+        .points()
+        .iter()
+        .map(|p| p.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok((gauge_face_y(rail, top - GAUGE_DEPTH)?, top))
+}
+
+/// Where the gauge face of `rail` (the side of negative y in its rail
+/// frame, from its top down) passes height `level` [m]: the gauge point
+/// when `level` is 14 mm below the top of the rail as laid.
+pub fn gauge_face_y(rail: &Profile, level: f64) -> Result<f64> {
     let pts = rail.points();
-    let (i_top, top) = pts
+    let i_top = pts
         .iter()
         .enumerate()
         .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
-        .map(|(i, p)| (i, p.1))
+        .map(|(i, _)| i)
         .expect("profiles have points");
-    let level = top - GAUGE_DEPTH;
     let k = (0..i_top).rev().find(|&k| pts[k].1 <= level).ok_or_else(|| Error::Profile {
         source_name: rail.name().to_string(),
-        message: "the gauge side does not reach 14 mm below the top of rail, where the gauge is measured".into(),
+        message: format!(
+            "the gauge side does not reach {:.1} mm below the top of rail, where the gauge is measured",
+            (pts[i_top].1 - level) * 1e3
+        ),
     })?;
     let (mut lo, mut hi) = (pts[k].0, pts[k + 1].0);
     for _ in 0..60 {
@@ -260,7 +311,7 @@ fn gauge_point(rail: &Profile) -> Result<(f64, f64)> {
             hi = mid;
         }
     }
-    Ok((0.5 * (lo + hi), top))
+    Ok(0.5 * (lo + hi))
 }
 
 impl<'a> SideGeometry<'a> {
@@ -276,7 +327,10 @@ impl<'a> SideGeometry<'a> {
                     .into(),
             });
         }
-        let (y_gauge, rail_top) = gauge_point(rail)?;
+        let (y_gauge, rail_top) = match track.seats {
+            Some(seats) => (seats[side as usize].gauge_y, seats[side as usize].top),
+            None => gauge_point(rail)?,
+        };
         let (ry0, ry1) = rail.spline().y_range();
         let n = ((ry1 - ry0) / RAIL_TABLE_STEP).floor() as usize;
         let rail_table = (0..=n)

@@ -13,6 +13,7 @@ pub mod draws;
 pub mod forecast;
 pub mod inputs;
 pub mod limits;
+pub mod rail_loop;
 pub mod route;
 pub mod shard;
 pub mod wear_loop;

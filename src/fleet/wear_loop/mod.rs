@@ -288,6 +288,33 @@ impl WearLoop {
         })
     }
 
+    /// This loop's passes over route section `section` alone, on `track`
+    /// (the section's rails, e.g. worn): what those rails see of the
+    /// loop's traffic ([`crate::fleet::rail_loop`]). Its trajectories
+    /// have no critical-speed limit (the rails' loop takes the wear of
+    /// wheels whose life the wheels' loop decides).
+    pub fn on_section_rails(&self, section: usize, track: Track) -> Self {
+        let mut route = self.route.clone();
+        route.sections = vec![route.sections[section].clone()];
+        let mut params = self.params.clone();
+        params.limits.critical_speed_factor = None;
+        Self {
+            route,
+            vehicles: self.vehicles.clone(),
+            mean_mass: self.mean_mass,
+            followed: self.followed.clone(),
+            alignments: vec![self.alignments[section].clone()],
+            track,
+            design: self.design.clone(),
+            params,
+        }
+    }
+
+    /// The track the loop's wheels run on.
+    pub fn track(&self) -> &Track {
+        &self.track
+    }
+
     /// The design wheel resampled on the wear grid.
     pub fn design(&self) -> &Profile {
         &self.design

@@ -1,0 +1,440 @@
+//! Rails that wear: the two rails of one route section worn by the
+//! traffic over it, in steps of million gross tonnes (MGT), until a rail
+//! reaches its side-wear or head-loss limit and is renewed.
+//!
+//! Each step runs the section's passes of every vehicle type of the
+//! traffic (each load state, on each of the wheel pairs it stands for) on
+//! the rails as they are, through the wheels' own pass and wear stages
+//! ([`route_wears`]); the rails' wear per MGT of each vehicle type is
+//! weighted by its share of the section's gross tonnes and by each wheel
+//! pair's share of the type's traffic, smoothed as the wheels' is, and the
+//! step is the most MGT that removes at most `max_step_depth` (normal to
+//! the surface) anywhere: the wheels' step rule, in MGT instead of metres.
+//! The worn rail is the new rail resampled on its wear grid less the
+//! accumulated depth, laid where the new rail was ([`Track::worn`]: side
+//! wear widens the gauge, head loss lowers the wheel). After each step the
+//! rails are measured as a rail gauge measures them: side wear at 14 mm
+//! below the top of the new rail (the gauge point, EN 13848-1), head loss
+//! at the new rail's crown. A limit crossed is interpolated linearly
+//! between steps; that MGT is the rails' life, after which they are
+//! renewed as new. docs/models/rails.md argues the design.
+
+use super::wear_loop::{RailWear, SMOOTHING, Trajectory, WearLoop, route_wears};
+use crate::backend::Backend;
+use crate::contact::Side;
+use crate::contact::geometry::{GAUGE_DEPTH, Track, gauge_face_y};
+use crate::error::{Error, Result};
+use crate::profile::Profile;
+use crate::wear::distribute::{GRID_STEP, LateralGrid, ProfileWear, resampled, worn};
+
+/// How the rails' loop runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailParameters {
+    /// Most material a step removes anywhere, normal to the surface [m]
+    /// (the wheels' 0.1 mm).
+    pub max_step_depth: f64,
+    /// Smoothing of each step's wear [m] (the wheels' 1 mm).
+    pub smoothing: f64,
+    /// Side wear at the gauge point at which a rail is renewed [m].
+    pub side_wear_limit: f64,
+    /// Head loss at the crown at which a rail is renewed [m].
+    pub head_loss_limit: f64,
+    /// Traffic at which the loop stops in any case [MGT].
+    pub max_mgt: f64,
+    /// Most steps the loop takes.
+    pub max_steps: usize,
+}
+
+impl Default for RailParameters {
+    fn default() -> Self {
+        Self {
+            max_step_depth: 0.1e-3,
+            smoothing: SMOOTHING,
+            side_wear_limit: 0.010,
+            head_loss_limit: 0.009,
+            max_mgt: 2000.0,
+            max_steps: 400,
+        }
+    }
+}
+
+/// Wheel pairs (left, right), each with its share of a traffic [-].
+pub type WheelMix = Vec<([Profile; 2], f64)>;
+
+/// One vehicle type's traffic over a section.
+pub struct RailTraffic<'a> {
+    /// The type's wear loop on the route (its vehicle, load states, section
+    /// layouts and friction).
+    pub wear_loop: &'a WearLoop,
+    /// The type's share of the section's gross tonnes [-].
+    pub share: f64,
+    /// The wheel pairs (left, right) its wheelsets run on, each with its
+    /// share of the type's traffic [-] (e.g. wheels at points of their life).
+    pub wheels: WheelMix,
+}
+
+/// One section's rails under their traffic.
+pub struct RailLoop {
+    /// The section's index in its route.
+    section: usize,
+    /// The section's name.
+    name: String,
+    /// Each vehicle type's loop over the section alone, its share of the
+    /// tonnes and its wheel pairs with their shares.
+    traffic: Vec<(WearLoop, f64, WheelMix)>,
+    /// The rails as laid.
+    laid: Track,
+    /// The new rails resampled on their wear grids.
+    start: [Profile; 2],
+    /// Each new rail's crown: (y, height) of its top [m].
+    crowns: [(f64, f64); 2],
+    params: RailParameters,
+}
+
+/// The rails of a section after one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailStep {
+    /// Traffic over the section so far [MGT].
+    pub mgt: f64,
+    /// Side wear of each rail (left, right) at the gauge point [m].
+    pub side_wear: [f64; 2],
+    /// Head loss of each rail (left, right) at the crown [m].
+    pub head_loss: [f64; 2],
+    /// The wear per MGT this step ran on (before smoothing), as the
+    /// wheels' loop reports its rails' ([`WearLoop::rail_report`]); `None`
+    /// on the new rails' record.
+    pub rate: Option<RailWear>,
+    /// Passes run so far.
+    pub passes: usize,
+}
+
+/// Why a section's rails were renewed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Renewal {
+    /// Traffic at the limit, interpolated between steps [MGT].
+    pub mgt: f64,
+    /// The rail that reached it.
+    pub rail: Side,
+    /// The limit: "side wear" or "head loss".
+    pub limit: &'static str,
+}
+
+/// One section's rail history, from new to renewal or the loop's end.
+#[derive(Debug, Clone)]
+pub struct RailEvolution {
+    /// The section's index in its route.
+    pub section: usize,
+    /// The section's name.
+    pub name: String,
+    /// Every step, the new rails first.
+    pub steps: Vec<RailStep>,
+    /// The rails' profiles (left, right) after each step, the new first.
+    pub profiles: Vec<[Profile; 2]>,
+    /// The renewal, where a limit was reached.
+    pub renewal: Option<Renewal>,
+}
+
+/// A section's rails in the middle of their loop.
+struct RailState {
+    worn_area: [ProfileWear; 2],
+    evolution: RailEvolution,
+    done: bool,
+}
+
+impl RailLoop {
+    /// The rails of route section `section` under `traffic` (every type
+    /// running on its route; the shares summing to 1), laid as
+    /// `traffic[0]`'s track.
+    pub fn new(section: usize, traffic: &[RailTraffic], params: RailParameters) -> Result<Self> {
+        let Some(first) = traffic.first() else {
+            return Err(Error::Simulation(format!(
+                "the rails of section {section}: no traffic runs over them"
+            )));
+        };
+        let route = first.wear_loop.route();
+        let Some(sec) = route.sections.get(section) else {
+            return Err(Error::Simulation(format!(
+                "route `{}` has no section {section}",
+                route.name
+            )));
+        };
+        let total: f64 = traffic.iter().map(|t| t.share).sum();
+        if (total - 1.0).abs() > 1e-9 || traffic.iter().any(|t| !(t.share >= 0.0)) {
+            return Err(Error::Simulation(format!(
+                "the rails of section `{}`: the traffic's shares sum to {total}, expected 1",
+                sec.name
+            )));
+        }
+        let laid = first.wear_loop.track().clone();
+        let start =
+            [&laid.left, &laid.right].map(|r| resampled(r, &LateralGrid::covering(r, GRID_STEP)));
+        let [left, right] = start;
+        let start = [left?, right?];
+        let crowns = [&laid.left, &laid.right].map(|r| {
+            r.points()
+                .iter()
+                .copied()
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("profiles have points")
+        });
+        Ok(Self {
+            section,
+            name: sec.name.clone(),
+            traffic: traffic
+                .iter()
+                .map(|t| {
+                    (
+                        t.wear_loop.on_section_rails(section, laid.clone()),
+                        t.share,
+                        t.wheels.clone(),
+                    )
+                })
+                .collect(),
+            laid,
+            start,
+            crowns,
+            params,
+        })
+    }
+
+    /// The rails measured: side wear at the gauge point and head loss at
+    /// the crown of each rail as laid [m].
+    fn measure(&self, rails: &[Profile; 2]) -> Result<([f64; 2], [f64; 2])> {
+        let (mut side, mut head) = ([0.0; 2], [0.0; 2]);
+        for s in 0..2 {
+            let new = [&self.laid.left, &self.laid.right][s];
+            let (crown_y, top) = self.crowns[s];
+            let level = top - GAUGE_DEPTH;
+            side[s] = gauge_face_y(&rails[s], level)? - gauge_face_y(new, level)?;
+            head[s] = top
+                - rails[s].z_at(crown_y).ok_or_else(|| Error::Profile {
+                    source_name: rails[s].name().to_string(),
+                    message: format!("no height at the crown, y = {:.2} mm", crown_y * 1e3),
+                })?;
+        }
+        Ok((side, head))
+    }
+
+    fn state(&self) -> Result<RailState> {
+        let rails = [self.laid.left.clone(), self.laid.right.clone()];
+        let (side_wear, head_loss) = self.measure(&rails)?;
+        Ok(RailState {
+            worn_area: self
+                .start
+                .each_ref()
+                .map(|p| ProfileWear::new(LateralGrid::covering(p, GRID_STEP))),
+            evolution: RailEvolution {
+                section: self.section,
+                name: self.name.clone(),
+                steps: vec![RailStep {
+                    mgt: 0.0,
+                    side_wear,
+                    head_loss,
+                    rate: None,
+                    passes: 0,
+                }],
+                profiles: vec![rails],
+                renewal: None,
+            },
+            done: false,
+        })
+    }
+
+    /// The rails of `state` as the wheels meet them: as laid before the
+    /// first step, worn and laid where the new ones were after it.
+    fn track(&self, state: &RailState) -> Result<Track> {
+        if state.evolution.steps.len() == 1 {
+            return Ok(self.laid.clone());
+        }
+        let [left, right] = state.evolution.profiles.last().expect("profiles").clone();
+        self.laid.worn(left, right)
+    }
+
+    /// Applies one step's wear per MGT `rate` (left, right rail) to
+    /// `state`; `ran_on` is a traffic loop on the rails the step ran on
+    /// (its report classes each rail's wear as side or top wear by their slope).
+    fn apply(
+        &self,
+        state: &mut RailState,
+        rate: [ProfileWear; 2],
+        passes: usize,
+        ran_on: &WearLoop,
+    ) -> Result<()> {
+        let ev = &mut state.evolution;
+        let last = ev.steps.last().expect("a first record").clone();
+        let current = ev.profiles.last().expect("profiles").clone();
+        let smoothed = rate.each_ref().map(|r| r.smoothed(self.params.smoothing));
+        let fastest = (0..2)
+            .map(|s| {
+                smoothed[s]
+                    .normal_depth(&current[s])
+                    .into_iter()
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max);
+        if !(fastest > 0.0) {
+            return Err(Error::Simulation(format!(
+                "section `{}`: its traffic wears the rails by nothing",
+                self.name
+            )));
+        }
+        let step = (self.params.max_step_depth / fastest).min(self.params.max_mgt - last.mgt);
+        let mut next = Vec::with_capacity(2);
+        for s in 0..2 {
+            state.worn_area[s].add_scaled(&smoothed[s], step);
+            let name = format!(
+                "{} worn {:.1} MGT",
+                current[s].name().split(" worn").next().unwrap_or_default(),
+                last.mgt + step
+            );
+            next.push(worn(&self.start[s], &state.worn_area[s], name)?);
+        }
+        let next: [Profile; 2] = next.try_into().expect("two rails");
+        let (side_wear, head_loss) = self.measure(&next)?;
+        let report = ran_on
+            .rail_report(std::slice::from_ref(&rate), 1.0)
+            .remove(0);
+        let record = RailStep {
+            mgt: last.mgt + step,
+            side_wear,
+            head_loss,
+            rate: Some(report),
+            passes: last.passes + passes,
+        };
+        ev.renewal = self.renewal(&last, &record);
+        ev.steps.push(record);
+        ev.profiles.push(next);
+        state.done = ev.renewal.is_some()
+            || ev.steps.len() > self.params.max_steps
+            || ev.steps.last().expect("a step").mgt >= self.params.max_mgt;
+        Ok(())
+    }
+
+    /// The first limit crossed between records `a` and `b`, interpolated.
+    fn renewal(&self, a: &RailStep, b: &RailStep) -> Option<Renewal> {
+        let limits = [
+            (
+                "side wear",
+                self.params.side_wear_limit,
+                a.side_wear,
+                b.side_wear,
+            ),
+            (
+                "head loss",
+                self.params.head_loss_limit,
+                a.head_loss,
+                b.head_loss,
+            ),
+        ];
+        let mut first: Option<Renewal> = None;
+        for (limit, value, before, after) in limits {
+            for (s, rail) in [Side::Left, Side::Right].into_iter().enumerate() {
+                if after[s] < value {
+                    continue;
+                }
+                let f = ((value - before[s]) / (after[s] - before[s])).clamp(0.0, 1.0);
+                let mgt = a.mgt + f * (b.mgt - a.mgt);
+                if first.as_ref().is_none_or(|r| mgt < r.mgt) {
+                    first = Some(Renewal { mgt, rail, limit });
+                }
+            }
+        }
+        first
+    }
+}
+
+/// Runs the rails of every loop in `loops` (any sections, any routes)
+/// from new to their renewal or their loop's end, all in lockstep on
+/// `backend`: one batch of passes per step.
+pub fn run_rails(loops: &[RailLoop], backend: &dyn Backend) -> Result<Vec<RailEvolution>> {
+    let mut states = loops
+        .iter()
+        .map(RailLoop::state)
+        .collect::<Result<Vec<_>>>()?;
+    while states.iter().any(|s| !s.done) {
+        let active: Vec<usize> = (0..loops.len()).filter(|&i| !states[i].done).collect();
+        // Every active section's traffic on its current rails, one wear loop per type.
+        let mut wear_loops = Vec::new();
+        let mut first_loop = vec![0; loops.len()];
+        for &i in &active {
+            let track = loops[i].track(&states[i])?;
+            first_loop[i] = wear_loops.len();
+            for (wl, _, _) in &loops[i].traffic {
+                wear_loops.push(wl.on_section_rails(0, track.clone()));
+            }
+        }
+        // One trajectory per (section, type, wheel pair), the wheels fixed.
+        let mut owners = Vec::new();
+        let mut trajectories: Vec<Trajectory> = Vec::new();
+        let mut k = 0;
+        for &i in &active {
+            for (m, (_, _, wheels)) in loops[i].traffic.iter().enumerate() {
+                for (w, (pair, _)) in wheels.iter().enumerate() {
+                    trajectories.push(wear_loops[k].trajectory_from(pair.clone())?);
+                    owners.push((i, m, w, k));
+                }
+                k += 1;
+            }
+        }
+        let mut items: Vec<(&WearLoop, &mut Trajectory)> = owners
+            .iter()
+            .zip(trajectories.iter_mut())
+            .map(|(&(_, _, _, k), t)| (&wear_loops[k], t))
+            .collect();
+        let wears = route_wears(&mut items, backend)?;
+        drop(items);
+        // A wheel pair out of contact, or a pass derailed, stops the rails' loop.
+        for (&(i, m, _, _), t) in owners.iter().zip(&mut trajectories) {
+            if let Some(e) = t.failure.take() {
+                return Err(section_error(&loops[i], m, e));
+            }
+        }
+        // Each section's rate per MGT of its traffic: the types' by their
+        // shares of the tonnes, the wheel pairs' by theirs.
+        let mut rates: Vec<Option<([ProfileWear; 2], usize)>> = vec![None; loops.len()];
+        for (j, wear) in wears {
+            let (i, m, w, _) = owners[j];
+            let (_, share, wheels) = &loops[i].traffic[m];
+            let wear = wear.map_err(|e| section_error(&loops[i], m, e))?;
+            let weight = share * wheels[w].1;
+            let (sum, passes) = rates[i].get_or_insert_with(|| {
+                (
+                    wear.rails[0]
+                        .each_ref()
+                        .map(|r| ProfileWear::new(r.grid.clone())),
+                    0,
+                )
+            });
+            for s in 0..2 {
+                if sum[s].grid != wear.rails[0][s].grid {
+                    return Err(Error::Simulation(format!(
+                        "the rails of section `{}`: a worn rail's wear grid differs from the new rail's",
+                        loops[i].name
+                    )));
+                }
+                sum[s].add_scaled(&wear.rails[0][s], weight);
+            }
+            *passes += wear.passes;
+        }
+        for &i in &active {
+            let Some((rate, passes)) = rates[i].take() else {
+                return Err(Error::Simulation(format!(
+                    "the rails of section `{}`: no pass of its traffic ran",
+                    loops[i].name
+                )));
+            };
+            loops[i].apply(&mut states[i], rate, passes, &wear_loops[first_loop[i]])?;
+        }
+    }
+    Ok(states.into_iter().map(|s| s.evolution).collect())
+}
+
+/// `e`, met by traffic `m` on the rails of `rails`, with where it happened.
+fn section_error(rails: &RailLoop, m: usize, e: Error) -> Error {
+    Error::Simulation(format!(
+        "the rails of section `{}` of route `{}`, under its traffic {}: {e}",
+        rails.name,
+        rails.traffic[m].0.route().name,
+        m + 1
+    ))
+}

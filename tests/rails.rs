@@ -1,0 +1,289 @@
+//! Rails that wear (`railwear::fleet::rail_loop`): a worn rail laid where
+//! the new one was, the rails' first step against the rail wear the
+//! wheels' loop reports, a sharp curve's high rail worn to its renewal,
+//! and the new wheels' flange wear on that conformal rail.
+
+use railwear::backend::CpuBackend;
+use railwear::contact::Side;
+use railwear::contact::geometry::{Track, Wheelset};
+use railwear::fleet::rail_loop::{RailEvolution, RailLoop, RailParameters, RailTraffic, run_rails};
+use railwear::fleet::route::Route;
+use railwear::fleet::wear_loop::{LoopParameters, RouteWear, SMOOTHING, WearLoop, route_wears};
+use railwear::pass::PassContact;
+use railwear::profile::measure::measure;
+use railwear::profile::rail::RailHead;
+use railwear::profile::s1002::s1002;
+use railwear::profile::{Profile, ProfileKind};
+use railwear::vehicle::Vehicle;
+use railwear::wear::distribute::worn;
+use std::sync::OnceLock;
+
+fn track() -> Track {
+    Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435)
+}
+
+/// A short test route: a dry R 300 m right-hand curve (the high rail the
+/// left) and straight track, half the distance each, the wagon loaded.
+fn curve_route() -> Route {
+    Route::from_toml(
+        r#"
+name = "test R300"
+description = "half curve, half straight"
+annual_distance_km = 60000
+annual_traffic_mgt = 20
+service_start = "2027-01-01"
+[[load]]
+state = "loaded"
+share = 1.0
+[[section]]
+name = "straight"
+share = 0.5
+speed_kmh = 50
+length_m = 40
+[[section]]
+name = "curve"
+share = 0.5
+speed_kmh = 50
+radius_m = 300
+direction = "right"
+cant_mm = 50
+arc_m = 50
+transition_m = 20
+"#,
+        "test route",
+    )
+    .unwrap()
+}
+
+fn wagon_loop(track: Track, params: LoopParameters) -> WearLoop {
+    let v = Vehicle::built_in("two-axle-wagon").unwrap();
+    WearLoop::new(&v, &curve_route(), track, params).unwrap()
+}
+
+/// The rails of section `section` under the wagon on its design wheels alone.
+fn rails_under_new_wheels(wl: &WearLoop, section: usize, params: RailParameters) -> RailLoop {
+    let design = wl.design().clone();
+    let traffic = RailTraffic {
+        wear_loop: wl,
+        share: 1.0,
+        wheels: vec![([design.clone(), design], 1.0)],
+    };
+    RailLoop::new(section, &[traffic], params).unwrap()
+}
+
+/// `rail` moved `d` [m] towards its field side (its gauge face `d` further out).
+fn moved(rail: &Profile, d: f64) -> Profile {
+    let points: Vec<(f64, f64)> = rail.points().iter().map(|&(y, z)| (y + d, z)).collect();
+    Profile::new("moved", ProfileKind::Rail, &points).unwrap()
+}
+
+/// A worn rail stays where the new one was laid: both rails' gauge faces
+/// 1 mm further out is the new track at a gauge 2 mm wider, the rolling
+/// radius difference Δr(y) the same to 1e-9 m at every shift; placed by
+/// its own gauge point instead, the worn rail would stand where the new one
+/// did (Δr unchanged from the new track's), which this tells apart by more
+/// than 0.1 mm.
+#[test]
+fn a_side_worn_rail_widens_the_gauge() {
+    let d = 1e-3;
+    let new = track();
+    let wheelset = Wheelset::symmetric(s1002(), 1.360, 0.46);
+    let worn = new.worn(moved(&new.left, d), moved(&new.right, d)).unwrap();
+    let wider = Track {
+        gauge: new.gauge + 2.0 * d,
+        ..new.clone()
+    };
+    let dr = |t: &Track| PassContact::build(&wheelset, t).unwrap().delta_r().to_vec();
+    let (on_worn, on_wider, on_new) = (dr(&worn), dr(&wider), dr(&new));
+    let mut largest = 0.0f64;
+    for ((a, b), c) in on_worn.iter().zip(&on_wider).zip(&on_new) {
+        assert_eq!(a.0, b.0, "the tables' shifts differ");
+        assert!(
+            (a.1 - b.1).abs() < 1e-9,
+            "y = {:.2} mm: Δr {:.6} mm on the worn rails, {:.6} mm at the wider gauge",
+            a.0 * 1e3,
+            a.1 * 1e3,
+            b.1 * 1e3
+        );
+        largest = largest.max((a.1 - c.1).abs());
+    }
+    assert!(
+        largest > 1e-4,
+        "the worn rails' Δr departs from the new track's by {largest:.2e} m only"
+    );
+}
+
+/// The rails' first step under one vehicle is the rail wear the wheels'
+/// loop reports for its first step: side and top wear per MGT of each rail
+/// of both sections within 1e-9 relative (the same passes on the same
+/// profiles, mixed by the same shares).
+#[test]
+fn the_rails_first_step_is_the_wheel_loops_rail_wear() {
+    let params = LoopParameters {
+        max_steps: 1,
+        ..LoopParameters::default()
+    };
+    let wl = wagon_loop(track(), params);
+    let wheels = wl.run(&CpuBackend, |_, _| Ok(())).unwrap();
+    let one_step = RailParameters {
+        max_steps: 1,
+        ..RailParameters::default()
+    };
+    let loops: Vec<RailLoop> = (0..2)
+        .map(|s| rails_under_new_wheels(&wl, s, one_step.clone()))
+        .collect();
+    let rails = run_rails(&loops, &CpuBackend).unwrap();
+    for (ev, reported) in rails.iter().zip(&wheels.rails) {
+        let rate = ev.steps[1].rate.as_ref().expect("a step's rate");
+        for s in 0..2 {
+            for (ours, theirs, what) in [
+                (
+                    rate.side_wear_per_mgt[s],
+                    reported.side_wear_per_mgt[s],
+                    "side",
+                ),
+                (
+                    rate.top_wear_per_mgt[s],
+                    reported.top_wear_per_mgt[s],
+                    "top",
+                ),
+            ] {
+                println!(
+                    "{} rail {s} {what} wear: {:.4e} m/MGT (wheels' loop {:.4e})",
+                    ev.name, ours, theirs
+                );
+                assert!(
+                    (ours - theirs).abs() <= 1e-9 * theirs.abs().max(f64::MIN_POSITIVE),
+                    "{} rail {s}: {what} wear {ours:e} against the wheels' loop's {theirs:e}",
+                    ev.name
+                );
+            }
+        }
+    }
+}
+
+/// The curve's rails worn by the wagon on new wheels until one is renewed
+/// (0.5 mm steps), run once for the tests that read it.
+fn curve_to_renewal() -> &'static (WearLoop, RailEvolution) {
+    static RUN: OnceLock<(WearLoop, RailEvolution)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let wl = wagon_loop(track(), LoopParameters::default());
+        let rails = rails_under_new_wheels(
+            &wl,
+            1,
+            RailParameters {
+                max_step_depth: 0.5e-3,
+                ..RailParameters::default()
+            },
+        );
+        let ev = run_rails(std::slice::from_ref(&rails), &CpuBackend)
+            .unwrap()
+            .remove(0);
+        (wl, ev)
+    })
+}
+
+/// The sharp curve's high (left) rail wears on its gauge face, its side
+/// wear never falling (to 1 µm), until it is renewed at the 10 mm side-wear
+/// limit; the low rail is not (its side wear stays under 0.1 mm). The rail
+/// conforms to the wheels and wears ever slower: its life from the
+/// evolution, 75 MGT, is 7.7 times the 9.8 MGT that its new profile's
+/// wear per MGT gives (the estimate the wheels' loop reports); asserted at
+/// twice at least.
+#[test]
+fn a_sharp_curves_high_rail_wears_to_its_side_wear_limit() {
+    let (_, ev) = curve_to_renewal();
+    for (a, b) in ev.steps.iter().zip(&ev.steps[1..]) {
+        assert!(
+            b.side_wear[0] >= a.side_wear[0] - 1e-6,
+            "the high rail's side wear falls from {:.4} to {:.4} mm at {:.1} MGT",
+            a.side_wear[0] * 1e3,
+            b.side_wear[0] * 1e3,
+            b.mgt
+        );
+    }
+    let last = ev.steps.last().unwrap();
+    println!(
+        "{} steps; at {:.1} MGT side wear {:.3} / {:.3} mm, head loss {:.3} / {:.3} mm",
+        ev.steps.len() - 1,
+        last.mgt,
+        last.side_wear[0] * 1e3,
+        last.side_wear[1] * 1e3,
+        last.head_loss[0] * 1e3,
+        last.head_loss[1] * 1e3
+    );
+    assert!(
+        last.side_wear[1] < 1e-4,
+        "the low rail's side wear {:e} m",
+        last.side_wear[1]
+    );
+    let renewal = ev.renewal.as_ref().expect("the high rail is renewed");
+    let estimate = ev.steps[1].rate.as_ref().unwrap().mgt_to_limit;
+    println!("{renewal:?}; at the new rail's rate {estimate:.1} MGT");
+    assert_eq!((renewal.rail, renewal.limit), (Side::Left, "side wear"));
+    assert!(
+        renewal.mgt > 2.0 * estimate,
+        "life {:.1} MGT against {estimate:.1} MGT at the new rail's rate",
+        renewal.mgt
+    );
+}
+
+/// Flange thickness Sd lost per 1000 km by a new wheel on the outer rail
+/// of the curve, worn `wear` per metre: its wear over the distance that
+/// takes 0.1 mm off anywhere (a wheel step), smoothed as the loop smooths it.
+fn sd_loss_per_1000_km(design: &Profile, wear: &RouteWear) -> f64 {
+    let rate = wear.wheels[0].smoothed(SMOOTHING);
+    let fastest = rate.normal_depth(design).into_iter().fold(0.0, f64::max);
+    let distance = 1e-4 / fastest;
+    let mut area = rate;
+    area.area.iter_mut().for_each(|a| *a *= distance);
+    let after = worn(design, &area, "worn").unwrap();
+    (measure(design).unwrap().sd - measure(&after).unwrap().sd) / distance * 1e6
+}
+
+/// A new wheel on the curve's rails worn to half their side-wear limit
+/// (5.2 mm, conformal to the new wheels that wore them) against new rails:
+/// the outer wheel's Sd falls by 0.40 mm per 1000 km on new rails and by
+/// none on the worn (its wear leaves the flange face at the Sd point for
+/// the upper flange and the flange root, where the worn gauge corner
+/// touches it), while the outer wheel's worn mass per metre rises by 35 %
+/// (the gauge 5 mm wider, the wheelset's angle of attack larger). Asserted:
+/// the Sd loss on the worn rails under half that on new rails.
+#[test]
+fn a_worn_high_rail_lowers_a_new_wheels_flange_wear() {
+    let (wl, ev) = curve_to_renewal();
+    let half = ev
+        .steps
+        .iter()
+        .position(|s| s.side_wear[0] >= 0.005)
+        .expect("the high rail reaches 5 mm");
+    let [left, right] = ev.profiles[half].clone();
+    let wear_on = |t: Track| {
+        let wl = wl.on_section_rails(1, t);
+        let mut traj = wl.trajectory().unwrap();
+        route_wears(&mut [(&wl, &mut traj)], &CpuBackend)
+            .unwrap()
+            .pop()
+            .unwrap()
+            .1
+            .unwrap()
+    };
+    let on_new = wear_on(track());
+    let on_worn = wear_on(track().worn(left, right).unwrap());
+    let (sd_new, sd_worn) = (
+        sd_loss_per_1000_km(wl.design(), &on_new),
+        sd_loss_per_1000_km(wl.design(), &on_worn),
+    );
+    println!(
+        "outer wheel at {:.2} mm side wear: Sd loss {:.4} mm/1000 km (new rails {:.4}); worn mass {:.4e} kg/m (new rails {:.4e})",
+        ev.steps[half].side_wear[0] * 1e3,
+        sd_worn * 1e3,
+        sd_new * 1e3,
+        on_worn.wheel_mass[0],
+        on_new.wheel_mass[0]
+    );
+    assert!(
+        sd_worn < 0.5 * sd_new,
+        "Sd loss {sd_worn:e} m/1000 km on the worn rails, {sd_new:e} on new"
+    );
+}
