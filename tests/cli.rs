@@ -510,6 +510,110 @@ fn pass_summary_and_errors() {
     assert!(e.contains("bad.toml"), "{e}");
 }
 
+/// `railwear rails` on a one-curve route: the rails' CSV has its columns,
+/// one row per section and step with the traffic rising to its bound and
+/// the high (right) rail's side wear with it, a profile pair per step; the
+/// wheels run again on the worn rails; bad options name themselves.
+#[test]
+fn rails_run_and_errors() {
+    let route = scratch("rails-route.toml");
+    std::fs::write(
+        &route,
+        r#"name = "short"
+description = "one curve"
+annual_distance_km = 50000
+annual_traffic_mgt = 10
+[[load]]
+state = "loaded"
+share = 1.0
+[[section]]
+name = "R300"
+share = 1.0
+speed_kmh = 50
+radius_m = 300
+direction = "left"
+cant_mm = 60
+arc_m = 40
+transition_m = 20
+"#,
+    )
+    .unwrap();
+    let (csv, dir) = (scratch("rails.csv"), scratch("rail-profiles"));
+    let r = route.to_str().unwrap();
+    let out = ok(&[
+        "rails",
+        "--route",
+        r,
+        "--max-km",
+        "0.05",
+        "--rail-step-mm",
+        "0.1",
+        "--max-mgt",
+        "3",
+        "--rails-output",
+        csv.to_str().unwrap(),
+        "--rail-profiles-out",
+        dir.to_str().unwrap(),
+        "--wheels-at-mgt",
+        "2",
+    ]);
+    assert!(out.contains("rails of route `short`"), "{out}");
+    assert!(out.contains("R300") && out.contains("no limit"), "{out}");
+    assert!(
+        out.contains("the wheels again, on the rails after 2 MGT"),
+        "{out}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        rows[0],
+        [
+            "section",
+            "step",
+            "mgt",
+            "passes",
+            "left_side_wear_mm",
+            "right_side_wear_mm",
+            "left_head_loss_mm",
+            "right_head_loss_mm"
+        ]
+    );
+    let num = |row: &[&str], i: usize| -> f64 { row[i].parse().unwrap() };
+    assert!(rows.len() >= 3, "{text}");
+    for (k, (a, b)) in rows[1..].iter().zip(&rows[2..]).enumerate() {
+        assert_eq!(b[1], (k + 1).to_string());
+        assert!(
+            num(b, 2) > num(a, 2) && num(b, 5) >= num(a, 5) - 1e-3,
+            "{a:?} {b:?}"
+        );
+    }
+    let last = rows.last().unwrap();
+    assert!((num(last, 2) - 3.0).abs() < 1e-9, "{last:?}");
+    assert!(num(last, 5) > 0.1, "the high rail's side wear {last:?}");
+    let step = rows.len() - 2;
+    assert!(dir.join(format!("R300_{step:04}_right.csv")).exists());
+
+    let e = fails(&["rails", "--route", r, "--rail-step-mm", "5"]);
+    assert!(
+        e.contains("--rail-step-mm") && e.contains("0.001 to 2 mm"),
+        "{e}"
+    );
+    let e = fails(&[
+        "rails",
+        "--route",
+        r,
+        "--max-km",
+        "0.05",
+        "--rail-step-mm",
+        "1",
+        "--max-mgt",
+        "1",
+        "--wheels-at-mgt",
+        "4",
+    ]);
+    assert!(e.contains("worn to") && e.contains("not to 4.0"), "{e}");
+}
+
 /// `railwear wear` on a short route file: the evolution CSV has its
 /// columns and one row per step as printed, the worn profiles are written
 /// per step and measure as the CSV says, the run ends on its distance

@@ -330,6 +330,95 @@ fn wear_loop_on_the_gpu_matches_the_cpu() {
     );
 }
 
+/// The rails' loop on the GPU: the mountain route's rails under the
+/// two-axle wagon on new wheels, two steps of 0.5 mm on each backend. Each
+/// section's first-step side and top wear per MGT of each rail within 2 %
+/// of that section's largest rate on the CPU (the passes' and wear
+/// kernels' f32 against f64, no feedback yet), and after the second step
+/// (on the rails the first step wore) the traffic within 2 % and each
+/// rail's side wear and head loss within 2 % of the section's largest gauge.
+#[test]
+fn rails_on_the_gpu_match_the_cpu() {
+    use railwear::contact::geometry::Track;
+    use railwear::fleet::rail_loop::{RailLoop, RailParameters, RailTraffic, run_rails};
+    use railwear::fleet::route::Route;
+    use railwear::fleet::wear_loop::{LoopParameters, WearLoop};
+    use railwear::profile::rail::RailHead;
+    use railwear::vehicle::Vehicle;
+    let Some(gpu) = gpu() else { return };
+    let route = Route::load("mountain").unwrap();
+    let vehicle = Vehicle::built_in("two-axle-wagon").unwrap();
+    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
+    let wl = WearLoop::new(&vehicle, &route, track, LoopParameters::default()).unwrap();
+    let design = wl.design().clone();
+    let traffic = [RailTraffic {
+        wear_loop: &wl,
+        share: 1.0,
+        wheels: vec![([design.clone(), design], 1.0)],
+    }];
+    let params = RailParameters {
+        max_step_depth: 0.5e-3,
+        max_steps: 2,
+        ..RailParameters::default()
+    };
+    let loops: Vec<RailLoop> = (0..route.sections.len())
+        .map(|s| RailLoop::new(s, &traffic, params.clone()).unwrap())
+        .collect();
+    let cpu = run_rails(&loops, &CpuBackend, |_, _, _| Ok(())).unwrap();
+    let on_gpu = run_rails(&loops, &gpu, |_, _, _| Ok(())).unwrap();
+    for (c, g) in cpu.iter().zip(&on_gpu) {
+        let (rc, rg) = (
+            c.steps[1].rate.as_ref().unwrap(),
+            g.steps[1].rate.as_ref().unwrap(),
+        );
+        let largest = rc
+            .side_wear_per_mgt
+            .iter()
+            .chain(&rc.top_wear_per_mgt)
+            .fold(0.0f64, |m, &v| m.max(v));
+        for s in 0..2 {
+            for (a, b, what) in [
+                (rc.side_wear_per_mgt[s], rg.side_wear_per_mgt[s], "side"),
+                (rc.top_wear_per_mgt[s], rg.top_wear_per_mgt[s], "top"),
+            ] {
+                println!("{} rail {s} {what}: cpu {a:.4e} gpu {b:.4e} m/MGT", c.name);
+                assert!(
+                    (a - b).abs() <= 0.02 * largest,
+                    "{} rail {s} {what} wear: gpu {b:e} against cpu {a:e} m/MGT",
+                    c.name
+                );
+            }
+        }
+        let (sc, sg) = (&c.steps[2], &g.steps[2]);
+        println!(
+            "{} after two steps: cpu {:.3} MGT, gpu {:.3} MGT",
+            c.name, sc.mgt, sg.mgt
+        );
+        assert!(
+            (sc.mgt / sg.mgt - 1.0).abs() < 0.02,
+            "{}: the traffic",
+            c.name
+        );
+        let gauge = sc
+            .side_wear
+            .iter()
+            .chain(&sc.head_loss)
+            .fold(0.0f64, |m, &v| m.max(v));
+        for s in 0..2 {
+            assert!(
+                (sc.side_wear[s] - sg.side_wear[s]).abs() <= 0.02 * gauge
+                    && (sc.head_loss[s] - sg.head_loss[s]).abs() <= 0.02 * gauge,
+                "{} rail {s}: side wear {:e} / {:e}, head loss {:e} / {:e} m (cpu / gpu)",
+                c.name,
+                sc.side_wear[s],
+                sg.side_wear[s],
+                sc.head_loss[s],
+                sg.head_loss[s]
+            );
+        }
+    }
+}
+
 /// The fleet forecast of the small test fleet (three routes, one batch per
 /// wear step) with the GPU backend: the same trajectories, and each one's
 /// first limit within 2 % of the CPU's distance (the loop's f32 spread on

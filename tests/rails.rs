@@ -132,7 +132,7 @@ fn the_rails_first_step_is_the_wheel_loops_rail_wear() {
     let loops: Vec<RailLoop> = (0..2)
         .map(|s| rails_under_new_wheels(&wl, s, one_step.clone()))
         .collect();
-    let rails = run_rails(&loops, &CpuBackend).unwrap();
+    let rails = run_rails(&loops, &CpuBackend, |_, _, _| Ok(())).unwrap();
     for (ev, reported) in rails.iter().zip(&wheels.rails) {
         let rate = ev.steps[1].rate.as_ref().expect("a step's rate");
         for s in 0..2 {
@@ -176,7 +176,7 @@ fn curve_to_renewal() -> &'static (WearLoop, RailEvolution) {
                 ..RailParameters::default()
             },
         );
-        let ev = run_rails(std::slice::from_ref(&rails), &CpuBackend)
+        let ev = run_rails(std::slice::from_ref(&rails), &CpuBackend, |_, _, _| Ok(()))
             .unwrap()
             .remove(0);
         (wl, ev)
@@ -286,4 +286,48 @@ fn a_worn_high_rail_lowers_a_new_wheels_flange_wear() {
         sd_worn < 0.5 * sd_new,
         "Sd loss {sd_worn:e} m/1000 km on the worn rails, {sd_new:e} on new"
     );
+}
+
+/// The R 300 m high rail's life at rail steps of 0.1, 0.25 and 0.5 mm
+/// (heavy: `--ignored`): 79.6, 73.4 and 75.3 MGT measured, so the 0.5 mm
+/// steps the other tests take lie within 6 % of the 0.1 mm default, inside
+/// the wheels' loop's own spread (a 0.1 % change of its step moves a limit
+/// by 2–13 %). Asserted: 0.25 and 0.5 mm within 10 % of 0.1 mm.
+#[test]
+#[ignore]
+fn rail_life_hardly_depends_on_the_step() {
+    let wl = wagon_loop(track(), LoopParameters::default());
+    let steps = [0.1e-3, 0.25e-3, 0.5e-3];
+    let loops: Vec<RailLoop> = steps
+        .into_iter()
+        .map(|d| {
+            rails_under_new_wheels(
+                &wl,
+                1,
+                RailParameters {
+                    max_step_depth: d,
+                    ..RailParameters::default()
+                },
+            )
+        })
+        .collect();
+    let evs = run_rails(&loops, &CpuBackend, |_, _, _| Ok(())).unwrap();
+    let life: Vec<f64> = evs
+        .iter()
+        .map(|e| e.renewal.as_ref().expect("renewed").mgt)
+        .collect();
+    for ((d, ev), l) in steps.iter().zip(&evs).zip(&life) {
+        println!(
+            "step {} mm: {} steps, life {l:.1} MGT",
+            d * 1e3,
+            ev.steps.len() - 1
+        );
+    }
+    for l in &life[1..] {
+        assert!(
+            (l / life[0] - 1.0).abs() < 0.10,
+            "life {l:.1} MGT against {:.1} at 0.1 mm steps",
+            life[0]
+        );
+    }
 }

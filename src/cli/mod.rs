@@ -10,6 +10,7 @@ mod merge;
 mod pass;
 mod plot;
 mod profile;
+mod rails;
 mod settings;
 mod stability;
 mod validate;
@@ -53,6 +54,8 @@ enum Command {
     Stability(stability::StabilityArgs),
     /// Wheel profile evolution on a route until reprofiling is due; rail wear per MGT.
     Wear(wear::WearArgs),
+    /// A route's rails worn section by section by one wheelset type's traffic until renewed; the wheels again on worn rails (--wheels-at-mgt).
+    Rails(rails::RailsArgs),
     /// Resistive torque of an axlebox bearing over speed (lubricants-2022's tapered-roller model), CSV.
     Bearing(bearing::BearingArgs),
     /// Every validation case against its published value: a Markdown table, and Parquet with --output-dir.
@@ -78,6 +81,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Plot(args) => plot::run(args),
         Command::Stability(args) => stability::run(args),
         Command::Wear(args) => wear::run(args),
+        Command::Rails(args) => rails::run(args),
         Command::Bearing(args) => bearing::run(args),
         Command::Validate(args) => validate::run(args),
         Command::Bench(args) => bench::run(args),

@@ -7,10 +7,11 @@ use super::settings::LoopSettingsArgs;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use railwear::backend::{BackendChoice, select};
+use railwear::contact::geometry::Track;
 use railwear::fleet::limits::Limits;
 use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::{
-    Evolution, LoopParameters, Members, Spread, StepRecord, run_members, step_factor,
+    Evolution, LoopParameters, Members, Spread, StepRecord, WearLoop, run_members, step_factor,
 };
 use railwear::profile::{Profile, import};
 use railwear::wear::law::WearLaw;
@@ -49,13 +50,13 @@ pub struct WearArgs {
     wet_factor: f64,
     /// Limits file (TOML) overriding EN 15313's defaults.
     #[arg(long)]
-    limits: Option<PathBuf>,
+    pub(super) limits: Option<PathBuf>,
     /// Reprofile, too, when the linear critical speed falls below the
     /// route's line speed times this factor (e.g. 1.1) [-].
     #[arg(long)]
     critical_speed_factor: Option<f64>,
     #[command(flatten)]
-    rails: RailArgs,
+    pub(super) rails: RailArgs,
     /// Evolution CSV, one row per step, written as the steps finish.
     #[arg(long)]
     output: Option<PathBuf>,
@@ -72,14 +73,14 @@ pub struct WearArgs {
     /// alternating (the loop's numerical spread); the summary gives their
     /// first limits' min / median / max km (P10 / P50 / P90 from 10 members).
     #[arg(long, default_value_t = 1)]
-    members: usize,
+    pub(super) members: usize,
     /// Members 1… also run on their own realisation of every section's
     /// random irregularities (the spread of a route known by its track class).
     #[arg(long)]
     member_seeds: bool,
     /// Where the passes and their wear samples' FASTSIM run.
     #[arg(long, value_enum, default_value = "auto")]
-    backend: BackendChoice,
+    pub(super) backend: BackendChoice,
     /// Print the backend (and the GPU adapter and graphics API).
     #[arg(long)]
     verbose: bool,
@@ -134,19 +135,37 @@ fn csv_row(r: &StepRecord) -> String {
 }
 
 pub fn run(args: WearArgs) -> anyhow::Result<()> {
+    run_wheels(&args, None, |_, _| {})?;
+    Ok(())
+}
+
+/// The run of `railwear wear` (its lines, files and summary): its members'
+/// loops (each with the sections' rails `rails` where given) and their
+/// evolutions; `keep` sees member 0's every step record and profiles.
+pub(super) fn run_wheels(
+    args: &WearArgs,
+    rails: Option<Vec<Option<Track>>>,
+    mut keep: impl FnMut(&StepRecord, &[Profile; 2]),
+) -> anyhow::Result<(Vec<WearLoop>, Vec<Evolution>)> {
     let started = std::time::Instant::now();
     let vehicle = args.vehicle.load()?;
     let route = Route::load(&args.route)?;
     let track = args.rails.track()?;
-    let (params, law_name) = loop_parameters(&args)?;
+    let (params, law_name) = loop_parameters(args)?;
     let backend = select(args.backend)?;
     if args.verbose {
         println!("backend {}", backend.name());
     }
     let members = Members::checked(args.members, args.member_seeds)?;
-    let loops = members.loops(&vehicle, &route, &track, &params)?;
+    let mut loops = members.loops(&vehicle, &route, &track, &params)?;
+    if let Some(rails) = rails {
+        loops = loops
+            .into_iter()
+            .map(|wl| wl.with_section_rails(rails.clone()))
+            .collect::<railwear::Result<_>>()?;
+    }
     let wear_loop = &loops[0];
-    let mut out = StepWriter::open(&args, members.count)?;
+    let mut out = StepWriter::open(args, members.count)?;
     println!(
         "{} ({} wheels) on route `{}` ({}): {} sections × {} load states per step, {} wear law",
         vehicle.name,
@@ -162,6 +181,9 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         "step", "km", "Mtkm", "Sd L", "Sd R", "Sh L", "Sh R", "qR L", "qR R", "D mm", "depth"
     );
     let evolutions = run_members(&loops, backend.as_ref(), |m, r, profiles| {
+        if m == 0 {
+            keep(r, profiles);
+        }
         out.step(m, r, profiles)
     })?;
     print_outcome(&evolutions[0]);
@@ -182,7 +204,7 @@ pub fn run(args: WearArgs) -> anyhow::Result<()> {
         grouped(started.elapsed().as_secs_f64().round()),
         backend.name()
     );
-    Ok(())
+    Ok((loops, evolutions))
 }
 
 /// The members' first limits, one line each, and their spread.

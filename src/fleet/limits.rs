@@ -110,6 +110,54 @@ impl FlangeClasses {
     }
 }
 
+/// Rail limits: the wear at which a section's rails are renewed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailLimits {
+    /// Side wear at the gauge point, 14 mm below the top of the new rail [m].
+    pub side_wear: f64,
+    /// Head loss (vertical wear) at the crown of the new rail [m].
+    pub head_loss: f64,
+}
+
+impl Default for RailLimits {
+    /// 10 mm of side wear and 9 mm of head loss (assumed: an operator's
+    /// limits for a 60 kg/m rail; give yours in the limits file).
+    fn default() -> Self {
+        Self {
+            side_wear: 0.010,
+            head_loss: 0.009,
+        }
+    }
+}
+
+impl RailLimits {
+    /// The rail limits of a limits file (`rail_side_wear_mm`,
+    /// `rail_head_loss_mm`); what it leaves out keeps the default.
+    pub fn from_toml(text: &str, file: &str) -> Result<Self> {
+        let f = LimitsFile::parse(text, file)?;
+        let d = Self::default();
+        let mm = |field: &str, v: Option<f64>, default: f64| match v {
+            None => Ok(default),
+            Some(v) if v.is_finite() && (0.5..=30.0).contains(&v) => Ok(v * 1e-3),
+            Some(v) => Err(input_error(
+                file,
+                field,
+                format!("{v}; expected 0.5 to 30 mm"),
+            )),
+        };
+        Ok(Self {
+            side_wear: mm("rail_side_wear_mm", f.rail_side_wear_mm, d.side_wear)?,
+            head_loss: mm("rail_head_loss_mm", f.rail_head_loss_mm, d.head_loss)?,
+        })
+    }
+
+    /// [`Self::from_toml`] of the file at `path`.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = crate::error::read_text(path)?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct LimitsFile {
@@ -129,6 +177,10 @@ struct LimitsFile {
     flange_classes_mm: Option<Vec<f64>>,
     #[serde(default)]
     flange_class_margin_mm: Option<f64>,
+    #[serde(default)]
+    rail_side_wear_mm: Option<f64>,
+    #[serde(default)]
+    rail_head_loss_mm: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -19,6 +19,7 @@
 //! between steps; that MGT is the rails' life, after which they are
 //! renewed as new. docs/models/rails.md argues the design.
 
+use super::limits::RailLimits;
 use super::wear_loop::{RailWear, SMOOTHING, Trajectory, WearLoop, route_wears};
 use crate::backend::Backend;
 use crate::contact::Side;
@@ -35,10 +36,8 @@ pub struct RailParameters {
     pub max_step_depth: f64,
     /// Smoothing of each step's wear [m] (the wheels' 1 mm).
     pub smoothing: f64,
-    /// Side wear at the gauge point at which a rail is renewed [m].
-    pub side_wear_limit: f64,
-    /// Head loss at the crown at which a rail is renewed [m].
-    pub head_loss_limit: f64,
+    /// The wear at which a rail is renewed.
+    pub limits: RailLimits,
     /// Traffic at which the loop stops in any case [MGT].
     pub max_mgt: f64,
     /// Most steps the loop takes.
@@ -50,8 +49,7 @@ impl Default for RailParameters {
         Self {
             max_step_depth: 0.1e-3,
             smoothing: SMOOTHING,
-            side_wear_limit: 0.010,
-            head_loss_limit: 0.009,
+            limits: RailLimits::default(),
             max_mgt: 2000.0,
             max_steps: 400,
         }
@@ -128,10 +126,79 @@ pub struct RailEvolution {
     pub name: String,
     /// Every step, the new rails first.
     pub steps: Vec<RailStep>,
-    /// The rails' profiles (left, right) after each step, the new first.
+    /// The rails' profiles (left, right) after each step, the new first
+    /// (all on the rails' wear grids).
     pub profiles: Vec<[Profile; 2]>,
     /// The renewal, where a limit was reached.
     pub renewal: Option<Renewal>,
+}
+
+impl RailEvolution {
+    /// The rails (left, right) after `mgt` of traffic: renewed as new at
+    /// each renewal, linear between the steps either side; an error past
+    /// the end of an evolution that reached no limit.
+    pub fn at(&self, mgt: f64) -> Result<[Profile; 2]> {
+        let last = self.steps.last().expect("a first record").mgt;
+        let m = match &self.renewal {
+            Some(r) if r.mgt > 0.0 => mgt.rem_euclid(r.mgt),
+            _ if mgt <= last => mgt,
+            _ => {
+                return Err(Error::Simulation(format!(
+                    "the rails of section `{}` were worn to {last:.1} MGT, not to {mgt:.1}",
+                    self.name
+                )));
+            }
+        };
+        let k = self
+            .steps
+            .iter()
+            .rposition(|s| s.mgt <= m)
+            .expect("the first record is at 0 MGT");
+        let Some(b) = self.steps.get(k + 1) else {
+            return Ok(self.profiles[k].clone());
+        };
+        let f = (m - self.steps[k].mgt) / (b.mgt - self.steps[k].mgt);
+        let mut out = Vec::with_capacity(2);
+        for s in 0..2 {
+            let (p, q) = (&self.profiles[k][s], &self.profiles[k + 1][s]);
+            let points: Vec<(f64, f64)> = p
+                .points()
+                .iter()
+                .zip(q.points())
+                .map(|(a, b)| (a.0, a.1 + f * (b.1 - a.1)))
+                .collect();
+            let name = format!(
+                "{} worn {m:.1} MGT",
+                p.name().split(" worn").next().unwrap_or_default()
+            );
+            out.push(Profile::new(name, p.kind(), &points)?);
+        }
+        Ok(out.try_into().expect("two rails"))
+    }
+}
+
+/// The wheels at three points of their life, from the profiles (left,
+/// right) of a wheel trajectory's steps with the distance of each [m]:
+/// new, at half the distance (the step nearest it) and at the end, with
+/// Simpson's shares 1/6, 4/6, 1/6 — a fleet whose wheelsets are reprofiled
+/// at their limits holds wheels of every age in about equal numbers, and
+/// these are the weights of the mean over an even spread of ages.
+pub fn life_mix(steps: &[(f64, [Profile; 2])]) -> Result<WheelMix> {
+    let (Some(first), Some(last)) = (steps.first(), steps.last()) else {
+        return Err(Error::Simulation(
+            "the wheels' life mix: the trajectory has no steps".into(),
+        ));
+    };
+    let half = 0.5 * last.0;
+    let middle = steps
+        .iter()
+        .min_by(|a, b| (a.0 - half).abs().total_cmp(&(b.0 - half).abs()))
+        .expect("steps");
+    Ok(vec![
+        (first.1.clone(), 1.0 / 6.0),
+        (middle.1.clone(), 4.0 / 6.0),
+        (last.1.clone(), 1.0 / 6.0),
+    ])
 }
 
 /// A section's rails in the middle of their loop.
@@ -197,26 +264,29 @@ impl RailLoop {
         })
     }
 
-    /// The rails measured: side wear at the gauge point and head loss at
-    /// the crown of each rail as laid [m].
+    /// The rails measured against the new ones (resampled as the worn
+    /// are): side wear at the gauge point and head loss at the crown of
+    /// each rail as laid [m].
     fn measure(&self, rails: &[Profile; 2]) -> Result<([f64; 2], [f64; 2])> {
         let (mut side, mut head) = ([0.0; 2], [0.0; 2]);
         for s in 0..2 {
-            let new = [&self.laid.left, &self.laid.right][s];
+            let new = &self.start[s];
             let (crown_y, top) = self.crowns[s];
             let level = top - GAUGE_DEPTH;
             side[s] = gauge_face_y(&rails[s], level)? - gauge_face_y(new, level)?;
-            head[s] = top
-                - rails[s].z_at(crown_y).ok_or_else(|| Error::Profile {
-                    source_name: rails[s].name().to_string(),
+            let height = |p: &Profile| {
+                p.z_at(crown_y).ok_or_else(|| Error::Profile {
+                    source_name: p.name().to_string(),
                     message: format!("no height at the crown, y = {:.2} mm", crown_y * 1e3),
-                })?;
+                })
+            };
+            head[s] = height(new)? - height(&rails[s])?;
         }
         Ok((side, head))
     }
 
     fn state(&self) -> Result<RailState> {
-        let rails = [self.laid.left.clone(), self.laid.right.clone()];
+        let rails = self.start.clone();
         let (side_wear, head_loss) = self.measure(&rails)?;
         Ok(RailState {
             worn_area: self
@@ -315,13 +385,13 @@ impl RailLoop {
         let limits = [
             (
                 "side wear",
-                self.params.side_wear_limit,
+                self.params.limits.side_wear,
                 a.side_wear,
                 b.side_wear,
             ),
             (
                 "head loss",
-                self.params.head_loss_limit,
+                self.params.limits.head_loss,
                 a.head_loss,
                 b.head_loss,
             ),
@@ -345,65 +415,122 @@ impl RailLoop {
 
 /// Runs the rails of every loop in `loops` (any sections, any routes)
 /// from new to their renewal or their loop's end, all in lockstep on
-/// `backend`: one batch of passes per step.
-pub fn run_rails(loops: &[RailLoop], backend: &dyn Backend) -> Result<Vec<RailEvolution>> {
+/// `backend`: one batch of passes per step. `on_step` sees each loop's
+/// every record and rails (by the loop's index; the new rails first) as
+/// soon as it is made, to write them out: a long run keeps what it finished.
+pub fn run_rails(
+    loops: &[RailLoop],
+    backend: &dyn Backend,
+    mut on_step: impl FnMut(usize, &RailStep, &[Profile; 2]) -> Result<()>,
+) -> Result<Vec<RailEvolution>> {
     let mut states = loops
         .iter()
         .map(RailLoop::state)
         .collect::<Result<Vec<_>>>()?;
+    for (i, s) in states.iter().enumerate() {
+        on_step(i, &s.evolution.steps[0], &s.evolution.profiles[0])?;
+    }
     while states.iter().any(|s| !s.done) {
         let active: Vec<usize> = (0..loops.len()).filter(|&i| !states[i].done).collect();
-        // Every active section's traffic on its current rails, one wear loop per type.
+        let mut batch = StepBatch::on_rails(loops, &states, &active)?;
+        let mut rates = batch.rates(loops, backend)?;
+        for &i in &active {
+            let Some((rate, passes)) = rates[i].take() else {
+                return Err(Error::Simulation(format!(
+                    "the rails of section `{}`: no pass of its traffic ran",
+                    loops[i].name
+                )));
+            };
+            loops[i].apply(&mut states[i], rate, passes, batch.ran_on(i))?;
+            let ev = &states[i].evolution;
+            on_step(
+                i,
+                ev.steps.last().expect("a step"),
+                ev.profiles.last().expect("profiles"),
+            )?;
+        }
+    }
+    Ok(states.into_iter().map(|s| s.evolution).collect())
+}
+
+/// A section's wear per MGT of its traffic on each rail (left, right) and the passes it took.
+type SectionRate = ([ProfileWear; 2], usize);
+
+/// One step of the rails' loop: every active section's traffic on its
+/// rails as they are, one wear loop per (section, type) and one trajectory
+/// per (section, type, wheel pair), the wheels fixed.
+struct StepBatch {
+    wear_loops: Vec<WearLoop>,
+    /// Each section's first wear loop, by the section's loop index.
+    first_loop: Vec<usize>,
+    /// Each trajectory's (section loop, type, wheel pair, wear loop).
+    owners: Vec<(usize, usize, usize, usize)>,
+    trajectories: Vec<Trajectory>,
+}
+
+impl StepBatch {
+    /// The traffic of the `active` sections of `loops` on their rails in `states`.
+    fn on_rails(loops: &[RailLoop], states: &[RailState], active: &[usize]) -> Result<Self> {
         let mut wear_loops = Vec::new();
         let mut first_loop = vec![0; loops.len()];
-        for &i in &active {
+        let mut owners = Vec::new();
+        let mut trajectories = Vec::new();
+        for &i in active {
             let track = loops[i].track(&states[i])?;
             first_loop[i] = wear_loops.len();
-            for (wl, _, _) in &loops[i].traffic {
-                wear_loops.push(wl.on_section_rails(0, track.clone()));
-            }
-        }
-        // One trajectory per (section, type, wheel pair), the wheels fixed.
-        let mut owners = Vec::new();
-        let mut trajectories: Vec<Trajectory> = Vec::new();
-        let mut k = 0;
-        for &i in &active {
-            for (m, (_, _, wheels)) in loops[i].traffic.iter().enumerate() {
+            for (m, (wl, _, wheels)) in loops[i].traffic.iter().enumerate() {
+                let on_rails = wl.on_section_rails(0, track.clone());
                 for (w, (pair, _)) in wheels.iter().enumerate() {
-                    trajectories.push(wear_loops[k].trajectory_from(pair.clone())?);
-                    owners.push((i, m, w, k));
+                    trajectories.push(on_rails.trajectory_from(pair.clone())?);
+                    owners.push((i, m, w, wear_loops.len()));
                 }
-                k += 1;
+                wear_loops.push(on_rails);
             }
         }
-        let mut items: Vec<(&WearLoop, &mut Trajectory)> = owners
+        Ok(Self {
+            wear_loops,
+            first_loop,
+            owners,
+            trajectories,
+        })
+    }
+
+    /// A traffic loop of section loop `i` on the rails its step ran on.
+    fn ran_on(&self, i: usize) -> &WearLoop {
+        &self.wear_loops[self.first_loop[i]]
+    }
+
+    /// The passes of every trajectory in one batch on `backend`, and each
+    /// section's rate per MGT of its traffic (the types' by their shares of
+    /// the tonnes, the wheel pairs' by theirs) with its passes, by the
+    /// section's loop index. A wheel pair out of contact, or a pass
+    /// derailed, stops the rails' loop.
+    fn rates(
+        &mut self,
+        loops: &[RailLoop],
+        backend: &dyn Backend,
+    ) -> Result<Vec<Option<SectionRate>>> {
+        let mut items: Vec<(&WearLoop, &mut Trajectory)> = self
+            .owners
             .iter()
-            .zip(trajectories.iter_mut())
-            .map(|(&(_, _, _, k), t)| (&wear_loops[k], t))
+            .zip(self.trajectories.iter_mut())
+            .map(|(&(_, _, _, k), t)| (&self.wear_loops[k], t))
             .collect();
         let wears = route_wears(&mut items, backend)?;
         drop(items);
-        // A wheel pair out of contact, or a pass derailed, stops the rails' loop.
-        for (&(i, m, _, _), t) in owners.iter().zip(&mut trajectories) {
+        for (&(i, m, _, _), t) in self.owners.iter().zip(&mut self.trajectories) {
             if let Some(e) = t.failure.take() {
                 return Err(section_error(&loops[i], m, e));
             }
         }
-        // Each section's rate per MGT of its traffic: the types' by their
-        // shares of the tonnes, the wheel pairs' by theirs.
-        let mut rates: Vec<Option<([ProfileWear; 2], usize)>> = vec![None; loops.len()];
+        let mut rates: Vec<Option<SectionRate>> = vec![None; loops.len()];
         for (j, wear) in wears {
-            let (i, m, w, _) = owners[j];
+            let (i, m, w, _) = self.owners[j];
             let (_, share, wheels) = &loops[i].traffic[m];
             let wear = wear.map_err(|e| section_error(&loops[i], m, e))?;
-            let weight = share * wheels[w].1;
             let (sum, passes) = rates[i].get_or_insert_with(|| {
-                (
-                    wear.rails[0]
-                        .each_ref()
-                        .map(|r| ProfileWear::new(r.grid.clone())),
-                    0,
-                )
+                let grids = wear.rails[0].each_ref().map(|r| r.grid.clone());
+                (grids.map(ProfileWear::new), 0)
             });
             for s in 0..2 {
                 if sum[s].grid != wear.rails[0][s].grid {
@@ -412,21 +539,12 @@ pub fn run_rails(loops: &[RailLoop], backend: &dyn Backend) -> Result<Vec<RailEv
                         loops[i].name
                     )));
                 }
-                sum[s].add_scaled(&wear.rails[0][s], weight);
+                sum[s].add_scaled(&wear.rails[0][s], share * wheels[w].1);
             }
             *passes += wear.passes;
         }
-        for &i in &active {
-            let Some((rate, passes)) = rates[i].take() else {
-                return Err(Error::Simulation(format!(
-                    "the rails of section `{}`: no pass of its traffic ran",
-                    loops[i].name
-                )));
-            };
-            loops[i].apply(&mut states[i], rate, passes, &wear_loops[first_loop[i]])?;
-        }
+        Ok(rates)
     }
-    Ok(states.into_iter().map(|s| s.evolution).collect())
 }
 
 /// `e`, met by traffic `m` on the rails of `rails`, with where it happened.

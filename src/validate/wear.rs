@@ -5,9 +5,11 @@ use super::{Band, Context, Published, Row};
 use crate::backend::CpuBackend;
 use crate::contact::geometry::Track;
 use crate::error::Result;
+use crate::fleet::rail_loop::{RailLoop, RailParameters, RailTraffic, run_rails};
 use crate::fleet::route::Route;
 use crate::fleet::wear_loop::{Evolution, LoopParameters, WearLoop};
 use crate::profile::rail::RailHead;
+use crate::track::Direction;
 use crate::vehicle::Vehicle;
 use crate::wear::law::WearLaw;
 
@@ -29,7 +31,58 @@ fn run(vehicle: &str, route: &str, max_km: f64, law: WearLaw) -> Result<Evolutio
 }
 
 /// Why the mainline's most worn high rail misses the field's side wear.
-const SIDE_WEAR_ON_NEW_RAILS: &str = "a new wheel on new rails, the gauge corner's wear laid where the non-Hertzian patches lie (not stretched over the conformal band: 0.81 mm/MGT on Hertz's ellipses), and rails that do not wear into conformity";
+const SIDE_WEAR_ON_NEW_RAILS: &str = "a new wheel on new rails, the gauge corner's wear laid where the non-Hertzian patches lie (not stretched over the conformal band: 0.81 mm/MGT on Hertz's ellipses): the new rail's rate, before it wears into conformity (the rows over the rail's life below)";
+
+/// The high rail's mean side wear per MGT over its life in each of the
+/// mainline's curves of R ≤ 460 m: its rails worn under the two-axle wagon
+/// on new wheels (USFD, 0.5 mm rail steps) to their renewal or 400 MGT,
+/// the side wear then over the traffic then [m/MGT].
+fn side_wear_over_rail_life() -> Result<Vec<f64>> {
+    let v = Vehicle::built_in("two-axle-wagon")?;
+    let route = Route::load("mainline")?;
+    let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0))?, 1.435);
+    let params = LoopParameters {
+        law: WearLaw::Usfd,
+        ..LoopParameters::default()
+    };
+    let wl = WearLoop::new(&v, &route, track, params)?;
+    let design = wl.design().clone();
+    let traffic = [RailTraffic {
+        wear_loop: &wl,
+        share: 1.0,
+        wheels: vec![([design.clone(), design], 1.0)],
+    }];
+    let curves: Vec<usize> = (0..route.sections.len())
+        .filter(|&i| route.sections[i].radius.is_some_and(|r| r <= 460.0))
+        .collect();
+    let loops = curves
+        .iter()
+        .map(|&i| {
+            RailLoop::new(
+                i,
+                &traffic,
+                RailParameters {
+                    max_step_depth: 0.5e-3,
+                    max_mgt: 400.0,
+                    ..RailParameters::default()
+                },
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let evolutions = run_rails(&loops, &CpuBackend, |_, _, _| Ok(()))?;
+    Ok(curves
+        .iter()
+        .zip(evolutions)
+        .filter_map(|(&i, ev)| {
+            let high = match route.sections[i].direction? {
+                Direction::Right => 0,
+                Direction::Left => 1,
+            };
+            let last = ev.steps.last()?;
+            Some(last.side_wear[high] / last.mgt)
+        })
+        .collect())
+}
 
 /// The two-axle wagon on `mainline` (BRR): its reprofiling interval
 /// against the field range of goods wagons on mixed routes (50 000 to
@@ -37,7 +90,8 @@ const SIDE_WEAR_ON_NEW_RAILS: &str = "a new wheel on new rails, the gauge corner
 /// side wear by USFD (published for R8T on UIC60 900A) on the high rails of
 /// the mainline's curves of R 270–460 m against friction-modifiers-mining's 0.189–0.308
 /// mm/MGT on R 268–460 m (band 0.05–1), and in the sharpest curve of
-/// `mining` under the Y25 against friction-modifiers-mining's 4–10 mm/MGT in mining curves (band 1–15).
+/// `mining` under the Y25 against friction-modifiers-mining's 4–10 mm/MGT in mining curves (band 1–15);
+/// and the high rails' side wear over their life, the rails worn from new.
 pub(super) fn field_bands(_: &Context) -> Result<Vec<Row>> {
     let mut rows = Vec::new();
     let row = |source, quantity: &str, unit, published, ours, band| Row {
@@ -108,6 +162,25 @@ pub(super) fn field_bands(_: &Context) -> Result<Vec<Row>> {
                 Band::Inside(0.05, 1.0),
             )
         });
+    }
+    let over_life = side_wear_over_rail_life()?;
+    for (name, v) in [
+        (
+            "least",
+            over_life.iter().copied().fold(f64::INFINITY, f64::min),
+        ),
+        ("most", over_life.iter().copied().fold(0.0, f64::max)),
+    ] {
+        rows.push(row(
+            "Friction modifiers in mining [friction-modifiers-mining], §3 (R 268–460 m)",
+            &format!(
+                "high-rail side wear over the rail's life (rails that wear), mainline curves R ≤ 460 m, the {name} worn (USFD)"
+            ),
+            "mm/MGT",
+            Published::Range(0.189, 0.308),
+            v * 1e3,
+            Band::Inside(0.05, 1.0),
+        ));
     }
     let evo = run("y25-swing-bolster-loaded", "mining", 300.0, WearLaw::Usfd)?;
     let worst = evo

@@ -15,9 +15,10 @@
 //! profile is the design resampled on the grid less the accumulated
 //! depth; both wheels evolve on their own. After every step the gauges
 //! are measured and the limits checked; a crossing is interpolated
-//! linearly between steps. Rails stay new for the wheels (a wheelset
-//! meets many rails); the rail wear of each curve is reported per MGT,
-//! averaged over the wheel's life.
+//! linearly between steps. The wheels run on the rails as laid, or on
+//! each section's own (worn) rails where the loop is given them
+//! ([`WearLoop::with_section_rails`], [`crate::fleet::rail_loop`]); the
+//! rail wear of each curve is reported per MGT, averaged over the wheel's life.
 //!
 //! A [`WearLoop`] holds what is fixed (vehicle, route, track, design,
 //! parameters; this file); a [`Trajectory`] is one wear history under it,
@@ -119,7 +120,8 @@ pub struct LoopParameters {
     pub creep: CreepMethod,
     /// Wheel limits.
     pub limits: Limits,
-    /// Side wear of the high rail at which it is renewed [m] (10 mm, assumed).
+    /// Side wear of the high rail at which it is renewed [m] (10 mm,
+    /// assumed: [`super::limits::RailLimits`]).
     pub rail_side_wear_limit: f64,
     /// Most steps the loop takes.
     pub max_steps: usize,
@@ -152,7 +154,7 @@ impl Default for LoopParameters {
             wear_scale: 1.0,
             creep: CreepMethod::ShenHedrickElkins,
             limits: Limits::default(),
-            rail_side_wear_limit: 0.010,
+            rail_side_wear_limit: super::limits::RailLimits::default().side_wear,
             max_steps: 2000,
             fastsim_reuse: None,
             patches: WearPatches::Auto,
@@ -193,7 +195,11 @@ pub struct WearLoop {
     followed: Vec<usize>,
     /// Each section's random alignment, generated once.
     alignments: Vec<Option<Alignment>>,
+    /// The track as laid (new rails): the rails' wear grids, and the
+    /// wheels' equivalent conicity and critical speed.
     track: Track,
+    /// Each section's rails where they are not as laid (e.g. worn), by section.
+    section_rails: Vec<Option<Track>>,
     design: Profile,
     params: LoopParameters,
 }
@@ -283,9 +289,25 @@ impl WearLoop {
             followed,
             alignments,
             track,
+            section_rails: vec![None; route.sections.len()],
             design: resampled(&design, &grid)?,
             params,
         })
+    }
+
+    /// This loop with each section's rails `rails` (by section; `None`:
+    /// as laid), e.g. worn by the traffic ([`crate::fleet::rail_loop`]).
+    pub fn with_section_rails(mut self, rails: Vec<Option<Track>>) -> Result<Self> {
+        if rails.len() != self.route.sections.len() {
+            return Err(Error::Simulation(format!(
+                "route `{}` has {} sections, the rails given {}",
+                self.route.name,
+                self.route.sections.len(),
+                rails.len()
+            )));
+        }
+        self.section_rails = rails;
+        Ok(self)
     }
 
     /// This loop's passes over route section `section` alone, on `track`
@@ -305,14 +327,38 @@ impl WearLoop {
             followed: self.followed.clone(),
             alignments: vec![self.alignments[section].clone()],
             track,
+            section_rails: vec![None],
             design: self.design.clone(),
             params,
         }
     }
 
-    /// The track the loop's wheels run on.
+    /// The track as laid.
     pub fn track(&self) -> &Track {
         &self.track
+    }
+
+    /// The distinct tracks the sections run on, the laid one first, and
+    /// each section's index into them.
+    fn tracks(&self) -> (Vec<&Track>, Vec<usize>) {
+        let mut tracks = vec![&self.track];
+        let of = self
+            .section_rails
+            .iter()
+            .map(|r| match r {
+                Some(t) => {
+                    tracks.push(t);
+                    tracks.len() - 1
+                }
+                None => 0,
+            })
+            .collect();
+        (tracks, of)
+    }
+
+    /// The rails of section `i`.
+    fn section_track(&self, i: usize) -> &Track {
+        self.section_rails[i].as_ref().unwrap_or(&self.track)
     }
 
     /// The design wheel resampled on the wear grid.
@@ -398,9 +444,20 @@ impl WearLoop {
         }
     }
 
-    /// The contact model of the wheels `profiles` (left, right) on the loop's track.
+    /// The contact model of the wheels `profiles` (left, right) on the loop's track as laid.
     fn contact(&self, profiles: &[Profile; 2]) -> Result<PassContact> {
         PassContact::build(&self.wheelset(profiles), &self.track)
+    }
+
+    /// The contact models of the wheels `profiles` on each of the
+    /// sections' distinct tracks ([`Self::tracks`]), the laid one first.
+    fn contacts(&self, profiles: &[Profile; 2]) -> Result<Vec<PassContact>> {
+        let wheelset = self.wheelset(profiles);
+        self.tracks()
+            .0
+            .par_iter()
+            .map(|t| PassContact::build(&wheelset, t))
+            .collect()
     }
 
     /// Equivalent conicity of the wheels `profiles` on the loop's track at
@@ -460,13 +517,16 @@ impl WearLoop {
             .collect()
     }
 
-    /// The step's pass setups on `contact`, in the order of [`Self::jobs`].
-    fn setups<'s>(&'s self, contact: &PassContact) -> Vec<PassSetup<'s>> {
+    /// The step's pass setups on `contacts` (one per distinct track,
+    /// [`Self::contacts`]), in the order of [`Self::jobs`].
+    fn setups<'s>(&'s self, contacts: &[PassContact]) -> Vec<PassSetup<'s>> {
+        let of = self.tracks().1;
         self.jobs()
             .par_iter()
             .map(|&(i, k)| {
                 let sec = &self.route.sections[i];
-                let setup = PassSetup::with_contact(&self.vehicles[k].0, &sec.layout, contact);
+                let setup =
+                    PassSetup::with_contact(&self.vehicles[k].0, &sec.layout, &contacts[of[i]]);
                 match &self.alignments[i] {
                     Some(a) => setup.with_alignment(a.clone()),
                     None => setup,
@@ -536,6 +596,7 @@ impl WearLoop {
                 &self.vehicles,
                 &self.followed,
                 &self.track,
+                &self.section_rails,
                 &self.design,
                 &self.params,
                 start,

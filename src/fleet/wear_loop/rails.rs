@@ -29,14 +29,17 @@ pub struct RailWear {
 }
 
 impl WearLoop {
-    /// Rail wear per MGT of each section, the mean over `distance` [m] run.
+    /// Rail wear per MGT of each section, the mean over `distance` [m] run
+    /// (side or top wear by the slope of the section's rails).
     pub fn rail_report(&self, sums: &[[ProfileWear; 2]], distance: f64) -> Vec<RailWear> {
-        let rails = [&self.track.left, &self.track.right];
         self.route
             .sections
             .iter()
             .zip(sums)
-            .map(|(sec, sum)| {
+            .enumerate()
+            .map(|(i, (sec, sum))| {
+                let track = self.section_track(i);
+                let rails = [&track.left, &track.right];
                 let (mut side_wear, mut top_wear) = ([0.0; 2], [0.0; 2]);
                 for s in 0..2 {
                     let mean = ProfileWear {

@@ -123,33 +123,39 @@ impl WearLoop {
         profiles: &[Profile; 2],
         counted: Vec<CountedPass>,
     ) -> Result<Vec<PassWear>> {
-        let surfaces = WearSurfaces {
-            wheel_heights: [Heights::new(&profiles[0]), Heights::new(&profiles[1])],
-            rail_heights: [
-                Heights::new(&self.track.left),
-                Heights::new(&self.track.right),
-            ],
-            wheel_grid: self.grid(),
-            rail_grids: self.rail_grids(),
-        };
-        let (samples, warnings): (Vec<_>, Vec<_>) = counted
-            .into_iter()
-            .map(|c| ((c.samples, c.dx), c.warning))
-            .unzip();
-        let batch = WearBatch {
-            surfaces: &surfaces,
-            passes: samples,
-        };
-        let grids = backend.distribute_wear(&batch)?;
+        let (tracks, of) = self.tracks();
+        let jobs = self.jobs();
         let n = self.followed.len() as f64;
-        Ok(batch
-            .passes
-            .iter()
-            .zip(warnings)
-            .zip(grids)
-            .zip(&self.jobs())
-            .map(|((((samples, dx), warning), grids), &(i, _))| {
-                let (lo, hi) = self.route.sections[i].counted;
+        let mut out: Vec<Option<PassWear>> = (0..counted.len()).map(|_| None).collect();
+        let mut counted: Vec<Option<CountedPass>> = counted.into_iter().map(Some).collect();
+        // One batch per distinct track, each with its rails' surfaces.
+        for (g, track) in tracks.iter().enumerate() {
+            let members: Vec<usize> = (0..jobs.len()).filter(|&j| of[jobs[j].0] == g).collect();
+            if members.is_empty() {
+                continue;
+            }
+            let surfaces = WearSurfaces {
+                wheel_heights: [Heights::new(&profiles[0]), Heights::new(&profiles[1])],
+                rail_heights: [Heights::new(&track.left), Heights::new(&track.right)],
+                wheel_grid: self.grid(),
+                rail_grids: self.rail_grids(),
+            };
+            let (samples, warnings): (Vec<_>, Vec<_>) = members
+                .iter()
+                .map(|&j| {
+                    let c = counted[j].take().expect("each pass in one batch");
+                    ((c.samples, c.dx), c.warning)
+                })
+                .unzip();
+            let batch = WearBatch {
+                surfaces: &surfaces,
+                passes: samples,
+            };
+            let grids = backend.distribute_wear(&batch)?;
+            for ((((samples, dx), warning), grids), &j) in
+                batch.passes.iter().zip(warnings).zip(grids).zip(&members)
+            {
+                let (lo, hi) = self.route.sections[jobs[j].0].counted;
                 let length = hi - lo;
                 let PassWearGrids {
                     mut wheels,
@@ -164,14 +170,55 @@ impl WearLoop {
                     rails[side].area.iter_mut().for_each(|a| *a /= length);
                     mass[side] /= length * n;
                 }
-                PassWear {
+                out[j] = Some(PassWear {
                     wheels,
                     mass,
                     rails,
                     warning,
-                }
-            })
+                });
+            }
+        }
+        Ok(out
+            .into_iter()
+            .map(|p| p.expect("every pass laid"))
             .collect())
+    }
+
+    /// `passes` (in the order of [`Self::jobs`], their samples solved on
+    /// the wheels `profiles`) with their samples on non-Hertzian patches
+    /// where the loop puts them there, each pass against its section's rails.
+    fn reshaped(
+        &self,
+        profiles: &[Profile; 2],
+        passes: Vec<PassResult>,
+        grid: FastsimParameters,
+        law: WearLaw,
+    ) -> Vec<PassResult> {
+        let (tracks, of) = self.tracks();
+        let jobs = self.jobs();
+        let mut slots: Vec<Option<PassResult>> = passes.into_iter().map(Some).collect();
+        for (g, track) in tracks.iter().enumerate() {
+            let members: Vec<usize> = (0..jobs.len()).filter(|&j| of[jobs[j].0] == g).collect();
+            let mut group: Vec<PassResult> = members
+                .iter()
+                .map(|&j| slots[j].take().expect("each pass in one group"))
+                .collect();
+            reshape_samples(
+                profiles,
+                [&track.left, &track.right],
+                &mut group,
+                self.params.patches,
+                grid,
+                law,
+            );
+            for (j, p) in members.into_iter().zip(group) {
+                slots[j] = Some(p);
+            }
+        }
+        slots
+            .into_iter()
+            .map(|p| p.expect("every pass reshaped"))
+            .collect()
     }
 
     /// The route's wear from its passes' (`per_pass`, in the order of
@@ -411,38 +458,37 @@ fn shared_wear_solve(
     }
 }
 
-/// Stage 1: the contact model of each `active` trajectory's current
-/// wheels (and the conicity it records); a trajectory whose wheels no
-/// longer make contact stops there. Returns the trajectories that go on
-/// and their models.
+/// Stage 1: the contact models of each `active` trajectory's current
+/// wheels, one per distinct track of its sections (and the conicity it
+/// records, on the track as laid); a trajectory whose wheels no longer
+/// make contact stops there. Returns the trajectories that go on and their models.
 fn contact_models(
     items: &mut [(&WearLoop, &mut Trajectory)],
     active: &[usize],
-) -> (Vec<usize>, Vec<PassContact>) {
-    let built: Vec<Result<(PassContact, Option<PassContact>)>> = active
+) -> (Vec<usize>, Vec<Vec<PassContact>>) {
+    let built: Vec<Result<(Vec<PassContact>, Option<PassContact>)>> = active
         .par_iter()
         .map(|&i| {
             let (wl, t) = &items[i];
-            let own = wl.contact(&t.profiles)?;
-            // The trapezoidal update's passes run on the predicted wheels.
-            let passes = match &t.predicted {
-                Some((_, profiles)) => Some(wl.contact(profiles)?),
-                None => None,
-            };
-            Ok((own, passes))
+            // The trapezoidal update's passes run on the predicted wheels;
+            // the conicity is of the current ones, on the track as laid.
+            Ok(match &t.predicted {
+                Some((_, profiles)) => (wl.contacts(profiles)?, Some(wl.contact(&t.profiles)?)),
+                None => (wl.contacts(&t.profiles)?, None),
+            })
         })
         .collect();
     let mut ready = Vec::with_capacity(active.len());
     let mut contacts = Vec::with_capacity(active.len());
     for (&i, c) in active.iter().zip(built) {
         match c {
-            Ok((own, passes)) => {
+            Ok((passes, own)) => {
                 let (wl, t) = &mut items[i];
-                wl.record_stability(t, &own);
+                wl.record_stability(t, own.as_ref().unwrap_or(&passes[0]));
                 // A critical speed below its limit ends the trajectory here.
                 if !t.done {
                     ready.push(i);
-                    contacts.push(passes.unwrap_or(own));
+                    contacts.push(passes);
                 }
             }
             Err(e) => items[i].1.stop_with(e),
@@ -521,17 +567,9 @@ fn lay_wear(
 ) -> Vec<(usize, Result<RouteWear>)> {
     solved
         .into_par_iter()
-        .map(|(i, mut passes)| {
+        .map(|(i, passes)| {
             let (wl, t) = &items[i];
-            let rails = [&wl.track.left, &wl.track.right];
-            reshape_samples(
-                t.pass_profiles(),
-                rails,
-                &mut passes,
-                wl.params.patches,
-                grid,
-                law,
-            );
+            let passes = wl.reshaped(t.pass_profiles(), passes, grid, law);
             (i, wl.collect_wear(backend, t.pass_profiles(), passes))
         })
         .collect()
