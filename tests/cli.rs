@@ -512,8 +512,9 @@ fn pass_summary_and_errors() {
 
 /// `railwear rails` on a one-curve route: the rails' CSV has its columns,
 /// one row per section and step with the traffic rising to its bound and
-/// the high (right) rail's side wear with it, a profile pair per step; the
-/// wheels run again on the worn rails; bad options name themselves.
+/// the high (right) rail's side wear with it, a profile pair per step, a
+/// plot of the rails; the wheels run again on the worn rails; bad options
+/// name themselves.
 #[test]
 fn rails_run_and_errors() {
     let route = scratch("rails-route.toml");
@@ -538,7 +539,11 @@ transition_m = 20
 "#,
     )
     .unwrap();
-    let (csv, dir) = (scratch("rails.csv"), scratch("rail-profiles"));
+    let (csv, dir, plots) = (
+        scratch("rails.csv"),
+        scratch("rail-profiles"),
+        scratch("rail-plots"),
+    );
     let r = route.to_str().unwrap();
     let out = ok(&[
         "rails",
@@ -554,9 +559,16 @@ transition_m = 20
         csv.to_str().unwrap(),
         "--rail-profiles-out",
         dir.to_str().unwrap(),
+        "--plot-dir",
+        plots.to_str().unwrap(),
         "--wheels-at-mgt",
         "2",
     ]);
+    let svg = std::fs::read_to_string(plots.join("rails-short-R300.svg")).unwrap();
+    assert!(
+        svg.contains("<svg") && svg.contains("after 3.0 MGT"),
+        "the rails' plot"
+    );
     assert!(out.contains("rails of route `short`"), "{out}");
     assert!(out.contains("R300") && out.contains("no limit"), "{out}");
     assert!(

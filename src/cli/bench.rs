@@ -87,6 +87,11 @@ enum Workload {
     Forecast,
     /// `railwear wear` on `--route` to its first limit (the two-axle wagon, CPU).
     Wear,
+    /// One wear step of `--route` under the two-axle wagon on new wheels
+    /// (CPU): the wheels' on new rails, the rails' of every section, and
+    /// the wheels' on each section's rails as that rail step wore them;
+    /// seconds per pass of each and their ratios.
+    Rails,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -119,7 +124,85 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         Workload::StandardPass => standard_pass(&args, &pool),
         Workload::Forecast => forecast(&args, &pool),
         Workload::Wear => wear(&args, &pool),
+        Workload::Rails => rails(&args, &pool),
     }
+}
+
+/// The `rails` workload: seconds per pass of a wheel step on new rails, a
+/// rail step of every section (0.5 mm) and a wheel step on those worn
+/// rails, and the latter two over the first.
+fn rails(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
+    use railwear::fleet::rail_loop::{RailLoop, RailParameters, RailTraffic, run_rails};
+    use railwear::fleet::route::Route;
+    use railwear::fleet::wear_loop::{LoopParameters, WearLoop, route_wears};
+    let vehicle = railwear::vehicle::Vehicle::built_in("two-axle-wagon")?;
+    let route = Route::load(&args.route)?;
+    let track = railwear::fleet::forecast::standard_track()?;
+    let params = LoopParameters {
+        patches: args.wear_patches.patches(),
+        ..LoopParameters::default()
+    };
+    println!("workload rails, two-axle-wagon on `{}`", route.name);
+    let wl = WearLoop::new(&vehicle, &route, track.clone(), params)?;
+    let wheel_step = |wl: &WearLoop| -> anyhow::Result<(f64, usize)> {
+        let mut t = wl.trajectory()?;
+        let start = Instant::now();
+        let wears = pool.install(|| route_wears(&mut [(wl, &mut t)], &CpuBackend))?;
+        let s = start.elapsed().as_secs_f64();
+        let passes = wears
+            .into_iter()
+            .map(|(_, w)| w.map(|w| w.passes))
+            .sum::<railwear::Result<usize>>()?;
+        Ok((s, passes))
+    };
+    let (s_new, n_new) = wheel_step(&wl)?;
+    let design = wl.design().clone();
+    let traffic = [RailTraffic {
+        wear_loop: &wl,
+        share: 1.0,
+        wheels: vec![([design.clone(), design], 1.0)],
+    }];
+    let step = RailParameters {
+        max_step_depth: 0.5e-3,
+        max_steps: 1,
+        ..RailParameters::default()
+    };
+    let loops = (0..route.sections.len())
+        .map(|i| RailLoop::new(i, &traffic, step.clone()))
+        .collect::<railwear::Result<Vec<_>>>()?;
+    let start = Instant::now();
+    let evolutions = pool.install(|| run_rails(&loops, &CpuBackend, |_, _, _| Ok(())))?;
+    let s_rails = start.elapsed().as_secs_f64();
+    let n_rails: usize = evolutions.iter().map(|e| e.steps[1].passes).sum();
+    let worn = evolutions
+        .iter()
+        .map(|e| {
+            let [l, r] = e.profiles[1].clone();
+            Ok(Some(track.worn(l, r)?))
+        })
+        .collect::<railwear::Result<Vec<_>>>()?;
+    let on_worn = WearLoop::new(&vehicle, &route, track.clone(), wl.params().clone())?
+        .with_section_rails(worn)?;
+    let (s_worn, n_worn) = wheel_step(&on_worn)?;
+    let per = |s: f64, n: usize| s / n.max(1) as f64;
+    println!(
+        "wheel step on new rails: {n_new} passes, {:.3} s per pass",
+        per(s_new, n_new)
+    );
+    println!(
+        "rail step of every section: {n_rails} passes, {:.3} s per pass",
+        per(s_rails, n_rails)
+    );
+    println!(
+        "wheel step on worn rails: {n_worn} passes, {:.3} s per pass",
+        per(s_worn, n_worn)
+    );
+    println!(
+        "rails_over_wheels {:.3}\nworn_over_new_rails {:.3}",
+        per(s_rails, n_rails) / per(s_new, n_new),
+        per(s_worn, n_worn) / per(s_new, n_new)
+    );
+    Ok(())
 }
 
 /// `railwear wear` on `--route` at each of `--settings` on the CPU: time,

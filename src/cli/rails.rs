@@ -14,6 +14,8 @@ use railwear::fleet::rail_loop::{
 };
 use railwear::fleet::route::Route;
 use railwear::fleet::wear_loop::Evolution;
+use railwear::plot::rail_evolution;
+use railwear::plot::render::{PlotFormat, write};
 use railwear::profile::{Profile, import};
 use std::io::Write;
 use std::path::PathBuf;
@@ -41,6 +43,9 @@ pub struct RailsArgs {
     /// Folder for every section's rail profiles of every step (CSV, mm).
     #[arg(long)]
     rail_profiles_out: Option<PathBuf>,
+    /// Folder for a plot of each section's rails over their life (SVG).
+    #[arg(long)]
+    plot_dir: Option<PathBuf>,
     /// Then run the wheels again from new on every section's rails as they
     /// are after this much traffic [MGT] (renewed at their limits), and
     /// give the change of the reprofiling distance.
@@ -122,6 +127,15 @@ pub fn run(args: RailsArgs) -> anyhow::Result<()> {
         out.step(&names[i], step, rails)
     })?;
     print_rails(&route, &evolutions);
+    if let Some(dir) = &args.plot_dir {
+        let figures: Vec<_> = evolutions
+            .iter()
+            .map(|e| rail_evolution(&route.name, e))
+            .collect();
+        for f in write(&figures, dir, &[PlotFormat::Svg])? {
+            println!("plot: {}", f.display());
+        }
+    }
     println!(
         "{} rail steps: {} s on {}",
         evolutions.iter().map(|e| e.steps.len() - 1).sum::<usize>(),

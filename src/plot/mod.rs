@@ -4,7 +4,8 @@
 //! trajectory or wheelset; the worn wheel profiles step by step over the
 //! design; reprofilings and replacements per month from the plan; rail
 //! side wear per curve, and each curve's worn rails over the new ones;
-//! the plan's reprofilings per month with their band (`plan_bands`). A
+//! the plan's reprofilings per month with their band (`plan_bands`); a
+//! section's rails over their life (`rail_evolution`). A
 //! calibration's figures (`calibration.rs`) show a group's or a
 //! wheelset's measured gauges over its calibrated trajectory and band.
 //! Each [`Figure`] holds its data; [`render`] draws it as SVG or PNG
@@ -18,6 +19,7 @@ pub use calibration::calibration;
 use crate::error::{Error, Result};
 use crate::export::{Table, Values};
 use crate::fleet::inputs::Fleet;
+use crate::fleet::rail_loop::RailEvolution;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -480,6 +482,53 @@ pub fn rail_profiles(fleet: &Fleet, rails: &Table, profiles: &Table, row: usize)
     Figure {
         name: format!("rails-{}-{}", file_stem(&route), file_stem(&section)),
         title: format!("worn rails of {route} {section} under the fleet's traffic"),
+        panels,
+        columns: 2,
+    }
+}
+
+/// The rails of one section worn over their life (`railwear rails`):
+/// each rail (left, right) new and at about a third, two thirds and the
+/// end of its evolution, labelled with the traffic and the side wear.
+pub fn rail_evolution(route: &str, ev: &RailEvolution) -> Figure {
+    let n = ev.steps.len() - 1;
+    let mut shown: Vec<usize> = [0, n / 3, 2 * n / 3, n].into_iter().collect();
+    shown.dedup();
+    let panels = ["left", "right"]
+        .iter()
+        .enumerate()
+        .map(|(side, rail)| {
+            let mut p = Panel::new(
+                format!("{rail} rail"),
+                "lateral position in the rail frame [mm]",
+                "height [mm]",
+            );
+            for &k in &shown {
+                let step = &ev.steps[k];
+                p.series.push(Series {
+                    label: if k == 0 {
+                        "new".into()
+                    } else {
+                        format!(
+                            "after {:.1} MGT (side wear {:.1} mm)",
+                            step.mgt,
+                            step.side_wear[side] * 1e3
+                        )
+                    },
+                    points: ev.profiles[k][side]
+                        .points()
+                        .iter()
+                        .map(|&(y, z)| (y * 1e3, z * 1e3))
+                        .collect(),
+                    kind: SeriesKind::Line,
+                });
+            }
+            p
+        })
+        .collect();
+    Figure {
+        name: format!("rails-{}-{}", file_stem(route), file_stem(&ev.name)),
+        title: format!("rails of {route} {} worn under their traffic", ev.name),
         panels,
         columns: 2,
     }

@@ -200,6 +200,9 @@ pub struct WearLoop {
     track: Track,
     /// Each section's rails where they are not as laid (e.g. worn), by section.
     section_rails: Vec<Option<Track>>,
+    /// Whether each step records the wheels' conicity and critical speed
+    /// (the rails' loop, which takes no wheel steps, needs neither).
+    records_stability: bool,
     design: Profile,
     params: LoopParameters,
 }
@@ -290,6 +293,7 @@ impl WearLoop {
             alignments,
             track,
             section_rails: vec![None; route.sections.len()],
+            records_stability: true,
             design: resampled(&design, &grid)?,
             params,
         })
@@ -313,8 +317,9 @@ impl WearLoop {
     /// This loop's passes over route section `section` alone, on `track`
     /// (the section's rails, e.g. worn): what those rails see of the
     /// loop's traffic ([`crate::fleet::rail_loop`]). Its trajectories
-    /// have no critical-speed limit (the rails' loop takes the wear of
-    /// wheels whose life the wheels' loop decides).
+    /// record no conicity or critical speed and have no critical-speed
+    /// limit (the rails' loop takes the wear of wheels whose life the
+    /// wheels' loop decides).
     pub fn on_section_rails(&self, section: usize, track: Track) -> Self {
         let mut route = self.route.clone();
         route.sections = vec![route.sections[section].clone()];
@@ -328,6 +333,7 @@ impl WearLoop {
             alignments: vec![self.alignments[section].clone()],
             track,
             section_rails: vec![None],
+            records_stability: false,
             design: self.design.clone(),
             params,
         }
@@ -496,8 +502,12 @@ impl WearLoop {
 
     /// Records the conicity and critical speed of `contact` (the trajectory's
     /// current wheels) on its last step, and the forecast if the critical
-    /// speed has crossed its limit (which ends the trajectory like any limit).
+    /// speed has crossed its limit (which ends the trajectory like any
+    /// limit); nothing where the loop records no stability.
     fn record_stability(&self, t: &mut Trajectory, contact: &PassContact) {
+        if !self.records_stability {
+            return;
+        }
         let (conicity, critical) = self.stability(contact);
         let last = t.steps.last_mut().expect("a start record");
         last.conicity = conicity;
