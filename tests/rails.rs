@@ -331,3 +331,44 @@ fn rail_life_hardly_depends_on_the_step() {
         );
     }
 }
+
+/// The rails after any traffic (`RailEvolution::at`): the new rails at 0
+/// MGT, a recorded step's rails at its own traffic, renewed at the
+/// renewal (the rails after the life plus m are those after m, to 1e-12
+/// m), and between two steps a side wear between theirs.
+#[test]
+fn the_rails_after_any_traffic() {
+    let (_, ev) = curve_to_renewal();
+    let side = |p: &[Profile; 2]| {
+        let level = ev.profiles[0][0]
+            .points()
+            .iter()
+            .map(|q| q.1)
+            .fold(f64::NEG_INFINITY, f64::max)
+            - railwear::contact::geometry::GAUGE_DEPTH;
+        railwear::contact::geometry::gauge_face_y(&p[0], level).unwrap()
+    };
+    let same = |a: &[Profile; 2], b: &[Profile; 2]| {
+        a.iter().zip(b).all(|(p, q)| {
+            p.points()
+                .iter()
+                .zip(q.points())
+                .all(|(u, v)| u.0 == v.0 && (u.1 - v.1).abs() < 1e-12)
+        })
+    };
+    assert!(same(&ev.at(0.0).unwrap(), &ev.profiles[0]));
+    let k = ev.steps.len() / 2;
+    assert!(same(&ev.at(ev.steps[k].mgt).unwrap(), &ev.profiles[k]));
+    let life = ev.renewal.as_ref().unwrap().mgt;
+    let m = 0.5 * (ev.steps[k].mgt + ev.steps[k + 1].mgt);
+    assert!(same(&ev.at(life + m).unwrap(), &ev.at(m).unwrap()));
+    let (a, b, mid) = (
+        side(&ev.profiles[k]),
+        side(&ev.profiles[k + 1]),
+        side(&ev.at(m).unwrap()),
+    );
+    assert!(
+        a.min(b) - 1e-9 <= mid && mid <= a.max(b) + 1e-9,
+        "gauge face at {mid:e} m, steps at {a:e} and {b:e}"
+    );
+}
