@@ -510,14 +510,10 @@ fn pass_summary_and_errors() {
     assert!(e.contains("bad.toml"), "{e}");
 }
 
-/// `railwear rails` on a one-curve route: the rails' CSV has its columns,
-/// one row per section and step with the traffic rising to its bound and
-/// the high (right) rail's side wear with it, a profile pair per step, a
-/// plot of the rails; the wheels run again on the worn rails; bad options
-/// name themselves.
-#[test]
-fn rails_run_and_errors() {
-    let route = scratch("rails-route.toml");
+/// A route file `name` in the scratch folder: one loaded R 300 m
+/// left-hand curve at 50 km/h (cant 60 mm), the whole distance.
+fn one_curve_route(name: &str) -> PathBuf {
+    let route = scratch(name);
     std::fs::write(
         &route,
         r#"name = "short"
@@ -539,6 +535,17 @@ transition_m = 20
 "#,
     )
     .unwrap();
+    route
+}
+
+/// `railwear rails` on a one-curve route: the rails' CSV has its columns,
+/// one row per section and step with the traffic rising to its bound and
+/// the high (right) rail's side wear with it, a profile pair per step, a
+/// plot of the rails; the wheels run again on the worn rails; bad options
+/// name themselves.
+#[test]
+fn rails_run_and_errors() {
+    let route = one_curve_route("rails-route.toml");
     let (csv, dir, plots) = (
         scratch("rails.csv"),
         scratch("rail-profiles"),
@@ -632,28 +639,7 @@ transition_m = 20
 /// bound; bad inputs name their field.
 #[test]
 fn wear_run_and_errors() {
-    let route = scratch("route.toml");
-    std::fs::write(
-        &route,
-        r#"name = "short"
-description = "one curve"
-annual_distance_km = 50000
-annual_traffic_mgt = 10
-[[load]]
-state = "loaded"
-share = 1.0
-[[section]]
-name = "R300"
-share = 1.0
-speed_kmh = 50
-radius_m = 300
-direction = "left"
-cant_mm = 60
-arc_m = 40
-transition_m = 20
-"#,
-    )
-    .unwrap();
+    let route = one_curve_route("route.toml");
     let (csv, dir) = (scratch("evolution.csv"), scratch("profiles"));
     let out = ok(&[
         "wear",

@@ -350,12 +350,7 @@ fn rails_on_the_gpu_match_the_cpu() {
     let vehicle = Vehicle::built_in("two-axle-wagon").unwrap();
     let track = Track::symmetric(RailHead::Uic60.inclined(Some(40.0)).unwrap(), 1.435);
     let wl = WearLoop::new(&vehicle, &route, track, LoopParameters::default()).unwrap();
-    let design = wl.design().clone();
-    let traffic = [RailTraffic {
-        wear_loop: &wl,
-        share: 1.0,
-        wheels: vec![([design.clone(), design], 1.0)],
-    }];
+    let traffic = [RailTraffic::on_new_wheels(&wl)];
     let params = RailParameters {
         max_step_depth: 0.5e-3,
         max_steps: 2,

@@ -62,12 +62,7 @@ fn wagon_loop(track: Track, params: LoopParameters) -> WearLoop {
 
 /// The rails of section `section` under the wagon on its design wheels alone.
 fn rails_under_new_wheels(wl: &WearLoop, section: usize, params: RailParameters) -> RailLoop {
-    let design = wl.design().clone();
-    let traffic = RailTraffic {
-        wear_loop: wl,
-        share: 1.0,
-        wheels: vec![([design.clone(), design], 1.0)],
-    };
+    let traffic = RailTraffic::on_new_wheels(wl);
     RailLoop::new(section, &[traffic], params).unwrap()
 }
 

@@ -156,12 +156,7 @@ fn rails(args: &BenchArgs, pool: &rayon::ThreadPool) -> anyhow::Result<()> {
         Ok((s, passes))
     };
     let (s_new, n_new) = wheel_step(&wl)?;
-    let design = wl.design().clone();
-    let traffic = [RailTraffic {
-        wear_loop: &wl,
-        share: 1.0,
-        wheels: vec![([design.clone(), design], 1.0)],
-    }];
+    let traffic = [RailTraffic::on_new_wheels(&wl)];
     let step = RailParameters {
         max_step_depth: 0.5e-3,
         max_steps: 1,

@@ -90,10 +90,7 @@ pub fn run(args: RailsArgs) -> anyhow::Result<()> {
     })?;
     let mix = match args.rail_wheels {
         RailWheels::Life => life_mix(&steps)?,
-        RailWheels::New => {
-            let d = loops[0].design().clone();
-            vec![([d.clone(), d], 1.0)]
-        }
+        RailWheels::New => RailTraffic::on_new_wheels(&loops[0]).wheels,
     };
     let params = RailParameters {
         max_step_depth: args.rail_step_mm * 1e-3,

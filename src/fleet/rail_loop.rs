@@ -71,6 +71,18 @@ pub struct RailTraffic<'a> {
     pub wheels: WheelMix,
 }
 
+impl<'a> RailTraffic<'a> {
+    /// `wear_loop`'s type as the whole traffic, on its design wheels alone.
+    pub fn on_new_wheels(wear_loop: &'a WearLoop) -> Self {
+        let design = wear_loop.design().clone();
+        Self {
+            wear_loop,
+            share: 1.0,
+            wheels: vec![([design.clone(), design], 1.0)],
+        }
+    }
+}
+
 /// One section's rails under their traffic.
 pub struct RailLoop {
     /// The section's index in its route.

@@ -46,12 +46,7 @@ fn side_wear_over_rail_life() -> Result<Vec<f64>> {
         ..LoopParameters::default()
     };
     let wl = WearLoop::new(&v, &route, track, params)?;
-    let design = wl.design().clone();
-    let traffic = [RailTraffic {
-        wear_loop: &wl,
-        share: 1.0,
-        wheels: vec![([design.clone(), design], 1.0)],
-    }];
+    let traffic = [RailTraffic::on_new_wheels(&wl)];
     let curves: Vec<usize> = (0..route.sections.len())
         .filter(|&i| route.sections[i].radius.is_some_and(|r| r <= 460.0))
         .collect();

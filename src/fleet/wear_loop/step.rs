@@ -128,6 +128,8 @@ impl WearLoop {
         let n = self.followed.len() as f64;
         let mut out: Vec<Option<PassWear>> = (0..counted.len()).map(|_| None).collect();
         let mut counted: Vec<Option<CountedPass>> = counted.into_iter().map(Some).collect();
+        let wheel_heights = [Heights::new(&profiles[0]), Heights::new(&profiles[1])];
+        let (wheel_grid, rail_grids) = (self.grid(), self.rail_grids());
         // One batch per distinct track, each with its rails' surfaces.
         for (g, track) in tracks.iter().enumerate() {
             let members: Vec<usize> = (0..jobs.len()).filter(|&j| of[jobs[j].0] == g).collect();
@@ -135,10 +137,10 @@ impl WearLoop {
                 continue;
             }
             let surfaces = WearSurfaces {
-                wheel_heights: [Heights::new(&profiles[0]), Heights::new(&profiles[1])],
+                wheel_heights: wheel_heights.clone(),
                 rail_heights: [Heights::new(&track.left), Heights::new(&track.right)],
-                wheel_grid: self.grid(),
-                rail_grids: self.rail_grids(),
+                wheel_grid: wheel_grid.clone(),
+                rail_grids: rail_grids.clone(),
             };
             let (samples, warnings): (Vec<_>, Vec<_>) = members
                 .iter()
